@@ -48,7 +48,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <limits>
+#include <array>
+#include <unordered_map>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
@@ -68,15 +70,10 @@ const char *const tangential_names[] = {"linear_history", "classic"};
 constexpr int MAX_WARNINGS = 10;    // warnings per run and rank about failed solves
 constexpr int SIZE_SVECTOR = 11;
 
-// the kernel shape of one particle, rebuilt only when its shape or blockiness changed
-// (a slot never built holds NaN half axes, which compare unequal to anything)
-
-void update_shape(const AtomVecEllipsoid::BonusSuper &bonus, SuperEllipsoid::Shape &shape)
+bool same_shape(const AtomVecEllipsoid::BonusSuper &bonus, const SuperEllipsoid::Shape &shape)
 {
-  if (shape.half[0] != bonus.shape[0] || shape.half[1] != bonus.shape[1] ||
-      shape.half[2] != bonus.shape[2] || shape.n1 != bonus.block[0] || shape.n2 != bonus.block[1])
-    shape = SuperEllipsoid::make_shape(bonus.shape[0], bonus.shape[1], bonus.shape[2],
-                                       bonus.block[0], bonus.block[1]);
+  return shape.half[0] == bonus.shape[0] && shape.half[1] == bonus.shape[1] &&
+      shape.half[2] == bonus.shape[2] && shape.n1 == bonus.block[0] && shape.n2 == bonus.block[1];
 }
 
 // place a shape: centre and rotation (body -> space) from the quaternion
@@ -115,6 +112,50 @@ inline bool bad_particle(const AtomVecEllipsoid::BonusSuper &bonus)
 
 }    // namespace
 
+/* ----------------------------------------------------------------------
+   the distinct kernel shapes (half axes and blockiness) of owned + ghost
+   atoms, each built once, and every atom's index into them. An atom's index
+   from the last step is kept while it still names the atom's shape (atoms
+   move between slots when the lists are rebuilt: then the previous atom's
+   shape, then the hash, are tried). Started afresh when atoms leaving have
+   made it much larger than the atoms present.
+------------------------------------------------------------------------- */
+
+struct LAMMPS_NS::ShapeTable {
+  struct KeyHash {
+    size_t operator()(const std::array<double, 5> &k) const
+    {
+      size_t h = 0;
+      for (double v : k) h = h * 1000003u ^ std::hash<double>()(v);
+      return h;
+    }
+  };
+  std::vector<SuperEllipsoid::Shape> shapes;
+  std::unordered_map<std::array<double, 5>, int, KeyHash> index_of;
+  std::vector<int> atom_index;
+
+  int find(const AtomVecEllipsoid::BonusSuper &bonus, int i)
+  {
+    const int last = atom_index[i];
+    if (last >= 0 && last < (int) shapes.size() && same_shape(bonus, shapes[last])) return last;
+    if (i > 0 && same_shape(bonus, shapes[atom_index[i - 1]])) return atom_index[i - 1];
+    const std::array<double, 5> key = {bonus.shape[0], bonus.shape[1], bonus.shape[2],
+                                       bonus.block[0], bonus.block[1]};
+    const auto found = index_of.find(key);
+    if (found != index_of.end()) return found->second;
+    shapes.push_back(SuperEllipsoid::make_shape(key[0], key[1], key[2], key[3], key[4]));
+    index_of.emplace(key, (int) shapes.size() - 1);
+    return (int) shapes.size() - 1;
+  }
+
+  void clear()
+  {
+    shapes.clear();
+    index_of.clear();
+    std::fill(atom_index.begin(), atom_index.end(), -1);
+  }
+};
+
 /* ---------------------------------------------------------------------- */
 
 PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
@@ -123,7 +164,7 @@ PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
     mu(nullptr), cutoff_type(nullptr), kernel_coeffs(nullptr), onerad_dynamic(nullptr),
     onerad_frozen(nullptr), maxrad_dynamic(nullptr), maxrad_frozen(nullptr), fix_dummy(nullptr),
     fix_history(nullptr), id_dummy(nullptr), id_history(nullptr), avec(nullptr), fix_rigid(nullptr),
-    mass_rigid(nullptr), shapes(nullptr), bodies(nullptr), omega_space(nullptr)
+    mass_rigid(nullptr), shape_table(new ShapeTable), bodies(nullptr), omega_space(nullptr)
 {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
@@ -201,7 +242,7 @@ PairGranularSuperellipsoid::~PairGranularSuperellipsoid()
 
   memory->destroy(mass_rigid);
   memory->destroy(omega_space);
-  delete[] shapes;
+  delete shape_table;
   delete[] bodies;
 }
 
@@ -395,6 +436,7 @@ int PairGranularSuperellipsoid::pair_contact(int i, int j, int itype, int jtype,
   guess.point =
       midpoint + Vec3(history[HIST_POINT], history[HIST_POINT + 1], history[HIST_POINT + 2]);
   guess.nu = history[HIST_NU];
+  guess.touching = touched;
 
   // a pair separated at the last solve is first tested against the plane through the
   // warm start (exact support functions: never rejects a touching pair)
@@ -468,27 +510,29 @@ void PairGranularSuperellipsoid::gather_bodies()
   const int nall = atom->nlocal + atom->nghost;
   if (nall > nmax_body) {
     nmax_body = atom->nmax > nall ? atom->nmax : nall;
-    delete[] shapes;
     delete[] bodies;
-    shapes = new SuperEllipsoid::Shape[nmax_body];
     bodies = new SuperEllipsoid::Body[nmax_body];
     memory->grow(omega_space, nmax_body, 3, "pair:omega_space");
-    for (int k = 0; k < nmax_body; k++)
-      shapes[k].half.setConstant(std::numeric_limits<double>::quiet_NaN());
+    shape_table->atom_index.resize(nmax_body, -1);
   }
+  if ((int) shape_table->shapes.size() > 2 * nall + 16) shape_table->clear();
 
   AtomVecEllipsoid::BonusSuper *bonus = avec->bonus_super;
   int *ellipsoid = atom->ellipsoid;
   double **x = atom->x;
   double **angmom = atom->angmom;
 
+  // the shape table first: a new shape may move the table, the bodies point into it
+  std::vector<int> &index = shape_table->atom_index;
   for (int i = 0; i < nall; i++) {
     if (ellipsoid[i] < 0)
       error->one(FLERR, "Pair style granular/superellipsoid: atom {} is not a superellipsoid",
                  atom->tag[i]);
+    index[i] = shape_table->find(bonus[ellipsoid[i]], i);
+  }
+  for (int i = 0; i < nall; i++) {
     const AtomVecEllipsoid::BonusSuper &b = bonus[ellipsoid[i]];
-    update_shape(b, shapes[i]);
-    place_body(b, x[i], shapes[i], bodies[i]);
+    place_body(b, x[i], shape_table->shapes[index[i]], bodies[i]);
     angular_velocity(bodies[i], angmom[i], b.inertia, omega_space[i]);
   }
 }
@@ -1145,7 +1189,10 @@ double PairGranularSuperellipsoid::memory_usage()
             (6 * sizeof(int) + 7 * sizeof(double) + sizeof(SuperEllipsoid::ContactCoeffs)) +
         4 * ntypes1 * sizeof(double);
   bytes += (double) nmax_rigid * sizeof(double);
-  bytes += (double) nmax_body *
-      (sizeof(SuperEllipsoid::Shape) + sizeof(SuperEllipsoid::Body) + 3 * sizeof(double));
+  bytes += (double) nmax_body * (sizeof(SuperEllipsoid::Body) + 3 * sizeof(double) + sizeof(int));
+  bytes += (double) shape_table->shapes.capacity() * sizeof(SuperEllipsoid::Shape);
+  bytes += (double) shape_table->index_of.size() *
+          (sizeof(std::array<double, 5>) + sizeof(int) + 2 * sizeof(void *)) +
+      (double) shape_table->index_of.bucket_count() * sizeof(void *);
   return bytes;
 }

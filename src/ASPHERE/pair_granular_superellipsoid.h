@@ -100,9 +100,10 @@ class PairGranularSuperellipsoid : public Pair {
   double *mass_rigid;
   int nmax_rigid;
 
-  // per-atom data gathered once per step for owned + ghost atoms
+  // per-atom data gathered once per step for owned + ghost atoms; the bodies point into
+  // a table of the distinct shapes (one per grain kind: small, stays in cache)
   int nmax_body;
-  SuperEllipsoid::Shape *shapes;
+  struct ShapeTable *shape_table;
   SuperEllipsoid::Body *bodies;
   double **omega_space;    // angular velocity from angmom and principal inertia
 

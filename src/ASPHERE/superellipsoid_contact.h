@@ -52,6 +52,9 @@ struct ContactGuess {
   bool valid;
   Vec3 point;    // space frame
   double nu;
+  // hint, only the cost depends on it: false if the guess is the solution of a separated
+  // pair, which with plane_rejection is first tested without the Hessians
+  bool touching = true;
 };
 
 struct ContactSolution {
@@ -118,11 +121,13 @@ namespace detail {
   static constexpr double OBB_EPSILON = 1e-6;
 
   // pair values in units of L (y = X / L): phi dimensionless, g = d phi/dy (space frame),
-  // H = d2 phi/dy2 in each body frame (rotated only when a Newton step needs it)
+  // H = d2 phi/dy2 in each body frame (rotated only when a Newton step needs it), valid
+  // if hessian (evaluated only where a Newton step starts)
   struct PairEval {
     double phi_i, phi_j;
     Vec3 g_i, g_j;
     Mat3 H_i, H_j;
+    bool hessian;
   };
 
   struct Iterate {
@@ -144,7 +149,7 @@ namespace detail {
   bool obb_axis_separates(int axis, const Vec3 &a, const Vec3 &b, const Mat3 &c, const Mat3 &absc,
                           const Vec3 &d);
   void evaluate(const Body &bi, const Body &bj, Formulation form, double L, const Vec3 &X,
-                PairEval &e);
+                PairEval &e, bool hessian);
   double merit(const PairEval &e, double nu);
   bool converged(const PairEval &e, const Tolerance &tol);
   Mat3 rotate_symmetric(const Mat3 &R, const Mat3 &H, bool block = false);
@@ -234,27 +239,32 @@ inline bool obb_separated(const Body &bi, const Body &bj, int &axis_cache)
      J = [ H_i + nu H_j   g_j ; (g_i - g_j)^T   0 ]
 ------------------------------------------------------------------------- */
 
-inline void detail::evaluate(const Body &bi, const Body &bj, Formulation form, double L,
-                             const Vec3 &X, PairEval &e)
+// phi and g are the same with and without the Hessians; out of line (four call sites)
+[[gnu::noinline]] inline void detail::evaluate(const Body &bi, const Body &bj, Formulation form, double L,
+                             const Vec3 &X, PairEval &e, bool hessian)
 {
   const Vec3 xi = bi.rot.transpose() * (X - bi.center);
   const Vec3 xj = bj.rot.transpose() * (X - bj.center);
   Vec3 gi, gj;
+  Mat3 *Hi = hessian ? &e.H_i : nullptr, *Hj = hessian ? &e.H_j : nullptr;
   double si = L, sj = L;    // d/dy = L d/dX
   if (form == Formulation::MIDWAY) {
-    e.phi_i = shape_local(*bi.shape, xi, &gi, &e.H_i);
-    e.phi_j = shape_local(*bj.shape, xj, &gj, &e.H_j);
+    e.phi_i = shape_local(*bi.shape, xi, &gi, Hi);
+    e.phi_j = shape_local(*bj.shape, xj, &gj, Hj);
   } else {
     const double ci = bi.shape->avg_radius / L, cj = bj.shape->avg_radius / L;
-    e.phi_i = ci * radial_local(*bi.shape, xi, &gi, &e.H_i);
-    e.phi_j = cj * radial_local(*bj.shape, xj, &gj, &e.H_j);
+    e.phi_i = ci * radial_local(*bi.shape, xi, &gi, Hi);
+    e.phi_j = cj * radial_local(*bj.shape, xj, &gj, Hj);
     si *= ci;
     sj *= cj;
   }
   e.g_i = bi.rot * (si * gi);
   e.g_j = bj.rot * (sj * gj);
-  e.H_i *= si * L;
-  e.H_j *= sj * L;
+  e.hessian = hessian;
+  if (hessian) {
+    e.H_i *= si * L;
+    e.H_j *= sj * L;
+  }
 }
 
 inline double detail::merit(const PairEval &e, double nu)
@@ -380,7 +390,8 @@ inline Vec4 detail::newton_step(const Mat3 &A, const PairEval &e, double nu, dou
    damped Newton from cur (evaluated): step clamp |dX| <= max_step L, nu kept
    >= nu/10, Armijo backtracking on |r|^2; a failed line search raises the
    Tikhonov parameter. |r| never increases, so cur ends as the best iterate.
-   Returns true when converged.
+   Trial points are evaluated without the Hessians (most are the last iterate),
+   which are added when a step starts there. Returns true when converged.
 ------------------------------------------------------------------------- */
 
 inline bool detail::newton(const Body &bi, const Body &bj, Formulation form, double L,
@@ -392,6 +403,7 @@ inline bool detail::newton(const Body &bi, const Body &bj, Formulation form, dou
     if (converged(cur.e, tol)) return true;
     if (it == tol.max_iterations) return false;
     ++iterations;
+    if (!cur.e.hessian) evaluate(bi, bj, form, L, cur.point, cur.e, true);
 
     const bool block = (form == Formulation::MIDWAY);
     const Mat3 A = rotate_symmetric(bi.rot, cur.e.H_i, block) +
@@ -413,7 +425,7 @@ inline bool detail::newton(const Body &bi, const Body &bj, Formulation form, dou
     for (int ls = 0; ls < 12 && !accepted; ++ls, t *= 0.5) {
       trial.point = cur.point + (t * L) * p.head<3>();
       trial.nu = cur.nu + t * p[3];
-      evaluate(bi, bj, form, L, trial.point, trial.e);
+      evaluate(bi, bj, form, L, trial.point, trial.e, false);
       trial.merit = merit(trial.e, trial.nu);
       accepted = trial.merit <= cur.merit + 1e-4 * t * slope;
     }
@@ -529,7 +541,7 @@ inline bool detail::continuation(const Body &bi, const Body &bj, Formulation for
     };
     const Shape mi = (k == stages) ? si : morph(si), mj = (k == stages) ? sj : morph(sj);
     const Body b1 = {&mi, bi.center, bi.rot}, b2 = {&mj, bj.center, bj.rot};
-    evaluate(b1, b2, form, L, cur.point, cur.e);
+    evaluate(b1, b2, form, L, cur.point, cur.e, true);
     cur.merit = merit(cur.e, cur.nu);
     ok = newton(b1, b2, form, L, set.max_step, (k == stages) ? full : loose, cur, iterations);
   }
@@ -551,7 +563,7 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
   if (guess.valid && detail::finite(guess.point) && guess.nu > 0.0 && std::isfinite(guess.nu)) {
     warm.point = guess.point;
     warm.nu = guess.nu;
-    detail::evaluate(bi, bj, form, L, warm.point, warm.e);
+    detail::evaluate(bi, bj, form, L, warm.point, warm.e, !set.plane_rejection || guess.touching);
     warm.merit = detail::merit(warm.e, warm.nu);
     if (set.plane_rejection && warm.e.phi_i > 0.0 && warm.e.phi_j > 0.0) {
       const double len = warm.e.g_i.norm();
@@ -595,7 +607,6 @@ inline bool detail::plane_separates(const Body &bi, const Body &bj, const Vec3 &
   const double d = n.dot(bj.center - bi.center);
   return d - hi - hj > 1e-12 * (hi + hj + std::fabs(d));
 }
-
 inline bool separated_at_guess(const Body &bi, const Body &bj, const ContactGuess &guess)
 {
   if (!guess.valid || !detail::finite(guess.point)) return false;

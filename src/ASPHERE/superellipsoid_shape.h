@@ -141,7 +141,7 @@ namespace detail {
 /* ---------------------------------------------------------------------- */
 
 // binary powering; the small powers of the fast paths spelled out with the same products
-inline double ipow(double x, int k)
+[[gnu::always_inline]] inline double ipow(double x, int k)
 {
   switch (k) {
     case 0:
