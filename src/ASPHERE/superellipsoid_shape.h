@@ -50,6 +50,8 @@ struct Shape {
   Vec3 half;              // half axes a, b, c (= LAMMPS bonus shape[])
   double n1, n2;          // blockiness
   ShapeKind kind;         // fast path, chosen once by make_shape()
+  int blend;              // instance of blended(): 3 root(pow_xy) + root(pow_z) when both roots
+                          // are 1 or 2 (4, 5, 7, 8), else -1 (detail::blend_variant)
   double avg_radius;      // (a + b + c) / 3, the r of the GEOMETRIC formulation
   double bound_radius;    // radius of a sphere about the centre enclosing the shape
   Vec3 inv_half;          // 1/a, 1/b, 1/c
@@ -132,7 +134,11 @@ namespace detail {
 
   double ellipsoid(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
   template <bool WHOLE> double separable(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
+  // RXY, RZ: the roots of pow_xy, pow_z when known at compile time (1 or 2), 0: any
+  template <int RXY, int RZ>
   double blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
+  template <int R> double known_root_power(double x, const Exponent &e);
+  int blend_variant(const Exponent &xy, const Exponent &z);
   double shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
   double root_power(double x, const Exponent &e);    // power() for root > 2, not inlined
   void rotate_derivatives(const Mat3 &rot, const Vec3 &g, const Mat3 &H, Vec3 *grad, Mat3 *hess);
@@ -277,6 +283,7 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
     s.dual_z_inv = {0, 0, 1.0 / q1};
   }
 
+  s.blend = detail::blend_variant(s.pow_xy, s.pow_z);
   const bool simple1 = detail::is_half(n1), simple2 = detail::is_half(n2);
   if (n1 == 2.0 && n2 == 2.0)
     s.kind = ShapeKind::ELLIPSOID;
@@ -333,13 +340,31 @@ inline double detail::separable(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 
      d2f/dz2   = n1 (n1 - 1) Pz / c^2
 ------------------------------------------------------------------------- */
 
+// power() with the root known at compile time (R = 1, 2), the same products; R = 0: power()
+template <int R>
+[[gnu::always_inline]] inline double detail::known_root_power(double x, const Exponent &e)
+{
+  if (R == 1) return ipow(x, e.whole);
+  if (R == 2) return ipow(std::sqrt(x), e.whole);
+  return power(x, e);
+}
+
+// the blended() instance for these exponents: 3 RXY + RZ with roots 1 or 2, else -1 (any)
+inline int detail::blend_variant(const Exponent &xy, const Exponent &z)
+{
+  const bool known = (xy.root == 1 || xy.root == 2) && (z.root == 1 || z.root == 2);
+  return known ? 3 * xy.root + z.root : -1;
+}
+
+template <int RXY, int RZ>
 inline double detail::blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess)
 {
   const double n1 = s.n1, n2 = s.n2;
   const double X = std::fabs(x[0]) * s.inv_half[0];
   const double Y = std::fabs(x[1]) * s.inv_half[1];
   const double Z = std::fabs(x[2]) * s.inv_half[2];
-  const double px = power(X, s.pow_xy), py = power(Y, s.pow_xy), pz = power(Z, s.pow_z);
+  const double px = known_root_power<RXY>(X, s.pow_xy), py = known_root_power<RXY>(Y, s.pow_xy);
+  const double pz = known_root_power<RZ>(Z, s.pow_z);
   const double u = px * X * X + py * Y * Y;
   const double w = power(u, s.pow_outer);
   const double h = w + pz * Z * Z;
@@ -381,7 +406,18 @@ inline double detail::shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, 
     case ShapeKind::EQUAL:
       return separable<false>(s, x, grad, hess);
     default:
-      return blended(s, x, grad, hess);
+      switch (s.blend) {
+        case 4:
+          return blended<1, 1>(s, x, grad, hess);
+        case 5:
+          return blended<1, 2>(s, x, grad, hess);
+        case 7:
+          return blended<2, 1>(s, x, grad, hess);
+        case 8:
+          return blended<2, 2>(s, x, grad, hess);
+        default:
+          return blended<0, 0>(s, x, grad, hess);
+      }
   }
 }
 

@@ -229,6 +229,7 @@ TEST(SuperellipsoidShape, fast_paths_equal_general_path)
       {3.7, 3.7, ShapeKind::EQUAL},           {3.5, 2.5, ShapeKind::INTEGER},
       {4.0, 3.0, ShapeKind::INTEGER},         {2.0, 8.0, ShapeKind::INTEGER},
       {8.0, 2.0, ShapeKind::INTEGER},         {6.5, 4.0, ShapeKind::INTEGER},
+      {4.0, 2.5, ShapeKind::INTEGER},
       {2.2, 5.3, ShapeKind::GENERAL},         {7.1, 3.0, ShapeKind::GENERAL}};
   Random rng(777);
   double worst = 0.0;
@@ -253,6 +254,30 @@ TEST(SuperellipsoidShape, fast_paths_equal_general_path)
     }
   }
   std::printf("[ INFO ] max relative difference fast path vs general path %.2e\n", worst);
+}
+
+// the blended() instances with the roots of pow_xy, pow_z fixed at compile time compute
+// the same products as the instance for any root: bitwise equal values and derivatives
+TEST(SuperellipsoidShape, blended_instances_equal_generic_instance)
+{
+  const struct {
+    double n1, n2;
+    int blend;
+  } cases[] = {{4.0, 3.0, 4}, {6.5, 4.0, 5}, {4.0, 2.5, 7}, {3.5, 2.5, 8}, {2.2, 5.3, -1}};
+  Random rng(31);
+  for (const auto &c : cases) {
+    const Shape s = make_shape(0.7, 0.5, 0.4, c.n1, c.n2);
+    EXPECT_EQ(s.blend, c.blend) << c.n1 << " " << c.n2;
+    for (int p = 0; p < 2000; ++p) {
+      const Vec3 x = random_point(rng, s);
+      Vec3 g, ge;
+      Mat3 H, He;
+      const double f = shape_local(s, x, &g, &H);
+      const double fe = detail::blended<0, 0>(s, x, &ge, &He) - 1.0;
+      ASSERT_EQ(f, fe) << c.n1 << " " << c.n2 << " x " << x.transpose();
+      ASSERT_TRUE(g == ge && H == He) << c.n1 << " " << c.n2 << " x " << x.transpose();
+    }
+  }
 }
 
 TEST(SuperellipsoidShape, make_shape_radii)
