@@ -30,6 +30,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 namespace SuperEllipsoid {
 
@@ -78,9 +79,10 @@ double ipow(double x, int k);
 // outside that range: 0, denormals, negative, inf, nan)
 double cube_root(double x);
 
-// precondition: a, b, c > 0 and n1, n2 >= 2 (not checked). fast_support = false skips the
-// choice of fast paths for support_function() (std::pow there): for throw-away shapes
-Shape make_shape(double a, double b, double c, double n1, double n2, bool fast_support = true);
+// precondition: a, b, c > 0 and n1, n2 >= 2 (not checked). full = false, for the throw-away
+// shapes of the solver's continuation: only what shape_local() and radial_local() need, no
+// fast paths for support_function() (std::pow there) and bound_radius NaN
+Shape make_shape(double a, double b, double c, double n1, double n2, bool full = true);
 
 // f in the local frame; grad, hess (may be nullptr) receive its derivatives
 double shape_local(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
@@ -119,13 +121,19 @@ namespace detail {
   // denominators of the exponents evaluated without std::pow
   static constexpr int ROOTS[] = {1, 2, 3, 4, 6, 8};
 
+  // floor() and round() of x >= 0 by integer conversion (libm calls without SSE4.1); every
+  // double from 2^52 up is whole
+  inline double floor_nonnegative(double x)
+  {
+    return (x < 4503599627370496.0) ? static_cast<double>(static_cast<long long>(x)) : x;
+  }
   inline bool is_whole(double e)
   {
-    return e == std::floor(e);
+    return (e >= 0.0) ? e == floor_nonnegative(e) : e == std::floor(e);
   }
   inline bool is_half(double e)
   {
-    return 2.0 * e == std::floor(2.0 * e);
+    return is_whole(2.0 * e);
   }
   inline double sign(double x)
   {
@@ -209,7 +217,8 @@ inline double cube_root(double x)
 inline Exponent make_exponent(double e)
 {
   for (int d : detail::ROOTS) {
-    const double m = std::round(e * d);
+    // round(e d); floor(x + 0.5) differs from it only where |e d - m| > 1e-13 anyway
+    const double m = (e >= 0.0) ? detail::floor_nonnegative(e * d + 0.5) : std::round(e * d);
     if (m <= 64.0 && std::fabs(e * d - m) <= 1e-13 * std::max(1.0, m))
       return {d, static_cast<int>(m), e};
   }
@@ -251,7 +260,7 @@ inline Exponent make_exponent(double e)
    bound nests for z. Exact for ellipsoids and for spheres/cubes with a = b = c.
 ------------------------------------------------------------------------- */
 
-inline Shape make_shape(double a, double b, double c, double n1, double n2, bool fast_support)
+inline Shape make_shape(double a, double b, double c, double n1, double n2, bool full)
 {
   Shape s;
   s.half = Vec3(a, b, c);
@@ -261,17 +270,20 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
   s.inv_half_sq = s.inv_half.cwiseProduct(s.inv_half);
   s.avg_radius = (a + b + c) / 3.0;
 
-  const double ab = std::max(a, b);
-  const double rxy_sq = std::min(a * a + b * b, ab * ab * std::pow(2.0, 1.0 - 2.0 / n2));
-  const double rmax_sq = std::max(rxy_sq, c * c);
-  s.bound_radius = std::sqrt(std::min(rxy_sq + c * c, rmax_sq * std::pow(2.0, 1.0 - 2.0 / n1)));
+  s.bound_radius = std::numeric_limits<double>::quiet_NaN();
+  if (full) {
+    const double ab = std::max(a, b);
+    const double rxy_sq = std::min(a * a + b * b, ab * ab * std::pow(2.0, 1.0 - 2.0 / n2));
+    const double rmax_sq = std::max(rxy_sq, c * c);
+    s.bound_radius = std::sqrt(std::min(rxy_sq + c * c, rmax_sq * std::pow(2.0, 1.0 - 2.0 / n1)));
+  }
 
   s.pow_xy = make_exponent(n2 - 2.0);
   s.pow_z = make_exponent(n1 - 2.0);
   s.pow_outer = make_exponent(n1 / n2);
   s.pow_radial = make_exponent(1.0 / n1);
   const double q1 = n1 / (n1 - 1.0), q2 = n2 / (n2 - 1.0);
-  if (fast_support) {
+  if (full) {
     s.dual_xy = make_exponent(q2);
     s.dual_xy_inv = make_exponent(1.0 / q2);
     s.dual_z = make_exponent(q1);
