@@ -7,7 +7,11 @@ dense pile, against volume-equivalent spheres with pair_style granular and the
 same contact settings. Settled piles are cached in bench/work/. Prints one
 table and writes it as CSV. Run by hand (never in CI):
 
-    python3 bench/run_bench.py [--lmp build/lmp] [--cases NAME ...] [--ntime STEPS]
+    python3 bench/run_bench.py [--lmp build/lmp] [--cases NAME ...] [--ntime STEPS] [--repeat K]
+    python3 bench/run_bench.py --memory     # 10 x 10,000 steps of the 1k pile: memory in use
+
+Each timing is repeated --repeat times and the fastest kept (on a shared machine
+the other jobs only ever add time).
 """
 
 import argparse
@@ -68,11 +72,12 @@ def parse_log(text):
     result = {"loop": float(loop[0]), "ranks": int(loop[1]), "steps": int(loop[2]),
               "pair": float(pair[1])}
     stats = re.findall(r"(\d+) midway solves, (\d+) contacts, ([\d.]+) mean Newton "
-                       r"iterations, (\d+) not converged", text)
+                       r"iterations, (\d+) not converged; (\d+) of the solves rejected by a "
+                       r"separating plane, ([\d.]+) iterations per Newton solve", text)
     if stats:
-        solves, contacts, iters, failed = stats[-1]
+        solves, contacts, iters, failed, plane, newton = stats[-1]
         result.update(solves=int(solves), contacts=int(contacts), iterations=float(iters),
-                      failed=int(failed))
+                      failed=int(failed), plane=int(plane), newton_iterations=float(newton))
     else:    # spheres: c_ncontacts counts each contact twice, averaged over thermo rows
         rows = re.findall(r"^\s*\d+\s+\d+\s+[\d.eE+-]+\s+([\d.eE+-]+)\s+[\d.eE+-]+\s*$", text, re.M)
         if rows:
@@ -102,7 +107,24 @@ def time_case(args, side, n1, n2, options, ranks, source, style):
     if options:
         variables["options"] = options
     log = f"log.time-{style}-{ranks}-{source}-{options or 'default'}"
-    return parse_log(run_lammps(args.lmp, ranks, workdir, "in.time", variables, log))
+    runs = [parse_log(run_lammps(args.lmp, ranks, workdir, "in.time", variables, log))
+            for _ in range(args.repeat)]
+    return min(runs, key=lambda r: r["pair"])
+
+
+def memory_check(args):
+    """10 x 10,000 steps of the settled 1k (4,3) pile on one rank: memory after each run."""
+    workdir = pile(args, 10, 4.0, 3.0, "super")
+    variables = {"style": "super", "source": "restart", "ntime": 10000, "nrepeat": 10}
+    text = run_lammps(args.lmp, 1, workdir, "in.time", variables, "log.memory")
+    total = re.findall(r"Total dynamically allocated memory: ([\d.]+) Mbyte", text)
+    rss = re.findall(r"Non-shared memory use: ([\d.]+) Mbyte", text)
+    failed = sum(int(f) for f in re.findall(r"(\d+) not converged", text))
+    contacts = sum(int(c) for c in re.findall(r"(\d+) contacts,", text))
+    print("run | steps | allocated MB (info memory) | non-shared MB")
+    for k, (t, r) in enumerate(zip(total, rss)):
+        print(f"{k + 1} | {10000 * (k + 1)} | {t} | {r}")
+    print(f"{contacts} contact-steps, {failed} not converged (log: {workdir}/log.memory)")
 
 
 def main():
@@ -113,8 +135,13 @@ def main():
     parser.add_argument("--cases", nargs="*", default=list(CASES), choices=list(CASES))
     parser.add_argument("--ntime", type=int, default=1000, help="timed steps")
     parser.add_argument("--nsettle", type=int, default=60000, help="maximum settling steps")
+    parser.add_argument("--repeat", type=int, default=3, help="timings per case, fastest kept")
+    parser.add_argument("--memory", action="store_true", help="memory check instead of timings")
     args = parser.parse_args()
     args.lmp = os.path.abspath(args.lmp)
+    if args.memory:
+        memory_check(args)
+        return
 
     rows, baseline = [], {}
     for name in args.cases:
@@ -133,6 +160,8 @@ def main():
             "ns_per_contact_step": 1e9 * r["pair"] * r["ranks"] / max(r.get("contacts", 1), 1),
             "ns_per_particle_step": 1e9 * r["loop"] * r["ranks"] / (side**3 * r["steps"]),
             "newton_iterations": r.get("iterations", float("nan")),
+            "plane_rejected_share": r.get("plane", 0) / max(r.get("solves", 1), 1),
+            "iterations_per_newton_solve": r.get("newton_iterations", float("nan")),
             "not_converged_per_contact_step": r.get("failed", 0) / max(r.get("contacts", 1), 1),
             "sphere_pair_ms_per_step": 1e3 * b["pair"] / b["steps"],
             "ratio_to_spheres": r["pair"] / b["pair"],
@@ -145,6 +174,7 @@ def main():
 
     columns = ["case", "N", "n1", "n2", "ranks", "pair_ms_per_step", "loop_ms_per_step", "contacts",
                "ns_per_contact_step", "ns_per_particle_step", "newton_iterations",
+               "plane_rejected_share", "iterations_per_newton_solve",
                "not_converged_per_contact_step", "sphere_pair_ms_per_step", "ratio_to_spheres",
                "speedup_2_ranks"]
     os.makedirs(os.path.dirname(args.csv), exist_ok=True)

@@ -336,6 +336,11 @@ int main(int argc, char **argv)
   const int npairs = (argc > 1) ? std::atoi(argv[1]) : 400;
   const int nsteps = (argc > 2) ? std::atoi(argv[2]) : 100;
 
+  // the per-atom cache of pair granular/superellipsoid is one Body (plus omega, 3 doubles,
+  // and a shape index); one Shape per distinct grain shape
+  std::printf("sizes: Shape %zu B (one per distinct grain shape), Body %zu B (one per owned "
+              "or ghost atom)\n\n",
+              sizeof(Shape), sizeof(Body));
   bench_shape_local();
   bench_obb();
 

@@ -189,7 +189,7 @@ PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
   neighprev = 0;
   nmax_rigid = 0;
   nmax_body = 0;
-  stat_solves = stat_contacts = stat_iterations = stat_failed = 0.0;
+  stat_solves = stat_contacts = stat_iterations = stat_failed = stat_plane = 0.0;
   nwarnings = 0;
 
   // dummy fix as placeholder for fix neigh/history, which replaces it in init_style(),
@@ -325,6 +325,7 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       if (info.solved) {
         stat_solves += 1.0;
         stat_iterations += info.iterations;
+        stat_plane += info.plane_rejected;
         if (!info.converged) {
           stat_failed += 1.0;
           warn_not_converged(a, b);
@@ -410,6 +411,7 @@ int PairGranularSuperellipsoid::pair_contact(int i, int j, int itype, int jtype,
   using namespace SuperEllipsoid;
 
   info.solved = 0;
+  info.plane_rejected = 0;
   info.converged = 1;
   info.iterations = 0;
   double *tangential = history + HIST_XI;
@@ -446,6 +448,7 @@ int PairGranularSuperellipsoid::pair_contact(int i, int j, int itype, int jtype,
       bi, bj, geometric_flag ? Formulation::GEOMETRIC : Formulation::MIDWAY, guess, settings);
   info.solved = 1;
   info.iterations = sol.iterations;
+  info.plane_rejected = sol.plane_rejected;
   info.converged = (sol.status != ContactStatus::NOT_CONVERGED);
 
   // a failed solve is no good start for the next step
@@ -959,14 +962,16 @@ void PairGranularSuperellipsoid::setup()
 
 void PairGranularSuperellipsoid::finish()
 {
-  double local[4] = {stat_solves, stat_contacts, stat_iterations, stat_failed}, all[4];
-  MPI_Allreduce(local, all, 4, MPI_DOUBLE, MPI_SUM, world);
+  double local[5] = {stat_solves, stat_contacts, stat_iterations, stat_failed, stat_plane}, all[5];
+  MPI_Allreduce(local, all, 5, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0 && all[0] > 0.0)
     utils::logmesg(lmp,
                    "Pair granular/superellipsoid contact solver: {:.0f} midway solves, {:.0f} "
-                   "contacts, {:.3f} mean Newton iterations, {:.0f} not converged\n",
-                   all[0], all[1], all[2] / all[0], all[3]);
-  stat_solves = stat_contacts = stat_iterations = stat_failed = 0.0;
+                   "contacts, {:.3f} mean Newton iterations, {:.0f} not converged; {:.0f} of the "
+                   "solves rejected by a separating plane, {:.3f} iterations per Newton solve\n",
+                   all[0], all[1], all[2] / all[0], all[3], all[4],
+                   (all[0] > all[4]) ? all[2] / (all[0] - all[4]) : 0.0);
+  stat_solves = stat_contacts = stat_iterations = stat_failed = stat_plane = 0.0;
   nwarnings = 0;
 }
 

@@ -108,12 +108,13 @@ class PairGranularSuperellipsoid : public Pair {
   double **omega_space;    // angular velocity from angmom and principal inertia
 
   // contact solver statistics, accumulated during a run and reported by finish()
-  double stat_solves, stat_contacts, stat_iterations, stat_failed;
+  double stat_solves, stat_contacts, stat_iterations, stat_failed, stat_plane;
   int nwarnings;
 
   // result of one exact contact test, plain values (no kernel types in this header)
   struct ContactInfo {
     int solved, converged, iterations;    // midway solve done?, its status, Newton steps
+    int plane_rejected;                   // separated by the plane through the warm start
     double force_i[3], torque_i[3], torque_j[3];
     double fnormal;    // normal force magnitude F_n, repulsive > 0
     double normal[3], branch_i[3], branch_j[3], delta;

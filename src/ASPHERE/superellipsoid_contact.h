@@ -61,6 +61,7 @@ struct ContactSolution {
   ContactStatus status;
   bool touching;              // also decided when NOT_CONVERGED: the point lies inside both bodies
   int iterations;             // Newton iterations, all continuation stages included
+  bool plane_rejected;        // SEPARATED by the plane through the warm start (plane_rejection)
   Vec3 point;                 // X0, always finite; the best point found when not converged
   double nu;                  // Lagrange multiplier, g_i + nu g_j = 0 (> 0)
   Vec3 normal;                // unit, from i towards j
@@ -470,6 +471,7 @@ inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, 
   ContactSolution sol;
   sol.formulation = form;
   sol.iterations = iterations;
+  sol.plane_rejected = false;
   sol.point = it.point;
   sol.nu = it.nu;
   const double ni = it.e.g_i.norm(), nj = it.e.g_j.norm();
@@ -567,8 +569,11 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
     warm.merit = detail::merit(warm.e, warm.nu);
     if (set.plane_rejection && warm.e.phi_i > 0.0 && warm.e.phi_j > 0.0) {
       const double len = warm.e.g_i.norm();
-      if (len > 0.0 && std::isfinite(len) && detail::plane_separates(bi, bj, warm.e.g_i / len))
-        return detail::finish(bi, bj, L, warm, true, 0, form);
+      if (len > 0.0 && std::isfinite(len) && detail::plane_separates(bi, bj, warm.e.g_i / len)) {
+        ContactSolution sol = detail::finish(bi, bj, L, warm, true, 0, form);
+        sol.plane_rejected = true;
+        return sol;
+      }
     }
     if (detail::newton(bi, bj, form, L, set.max_step, full, warm, iterations))
       return detail::finish(bi, bj, L, warm, true, iterations, form);
