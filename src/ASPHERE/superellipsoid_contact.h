@@ -171,7 +171,7 @@ namespace detail {
   bool plane_separates(const Body &bi, const Body &bj, const Vec3 &n);
   double surface_distance(const Body &b, const Vec3 &point, const Vec3 &dir, double G0 = 0.0,
                           double slope0 = 0.0);
-  double inverse_radius(const Body &b, const Vec3 &surface, CurvatureMode mode);
+  double inverse_radius(const Vec3 &g, const Mat3 &H, CurvatureMode mode);
 }    // namespace detail
 
 /* ---------------------------------------------------------------------- */
@@ -249,13 +249,17 @@ inline bool obb_separated(const Body &bi, const Body &bj, int &axis_cache)
   Vec3 gi, gj;
   Mat3 *Hi = hessian ? &e.H_i : nullptr, *Hj = hessian ? &e.H_j : nullptr;
   double si = L, sj = L;    // d/dy = L d/dX
+  double hi, hj;            // f + 1 of both bodies, evaluated together
   if (form == Formulation::MIDWAY) {
-    e.phi_i = shape_local(*bi.shape, xi, &gi, Hi);
-    e.phi_j = shape_local(*bj.shape, xj, &gj, Hj);
-  } else {
+    shape_plus_one_pair(*bi.shape, xi, &gi, Hi, hi, *bj.shape, xj, &gj, Hj, hj);
+    e.phi_i = hi - 1.0;
+    e.phi_j = hj - 1.0;
+  } else {    // radial_local() of both
     const double ci = bi.shape->avg_radius / L, cj = bj.shape->avg_radius / L;
-    e.phi_i = ci * radial_local(*bi.shape, xi, &gi, Hi);
-    e.phi_j = cj * radial_local(*bj.shape, xj, &gj, Hj);
+    Vec3 fi, fj;
+    shape_plus_one_pair(*bi.shape, xi, &fi, Hi, hi, *bj.shape, xj, &fj, Hj, hj);
+    e.phi_i = ci * radial_from_shape(*bi.shape, hi, fi, &gi, Hi);
+    e.phi_j = cj * radial_from_shape(*bj.shape, hj, fj, &gj, Hj);
     si *= ci;
     sj *= cj;
   }
@@ -607,10 +611,17 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
 // n: unit normal (space frame) of the plane, pointing from i towards j
 inline bool detail::plane_separates(const Body &bi, const Body &bj, const Vec3 &n)
 {
-  const double hi = support_function(*bi.shape, bi.rot.transpose() * n);
-  const double hj = support_function(*bj.shape, bj.rot.transpose() * n);
+  const Vec3 dir[2] = {bi.rot.transpose() * n, bj.rot.transpose() * n};
+  double h[2];    // support_function() of both, together when they take the same path
+  if (bi.shape->kind == bj.shape->kind) {
+    const Shape *const sp[2] = {bi.shape, bj.shape};
+    support_lanes<2>(sp, dir, h);
+  } else {
+    h[0] = support_function(*bi.shape, dir[0]);
+    h[1] = support_function(*bj.shape, dir[1]);
+  }
   const double d = n.dot(bj.center - bi.center);
-  return d - hi - hj > 1e-12 * (hi + hj + std::fabs(d));
+  return d - h[0] - h[1] > 1e-12 * (h[0] + h[1] + std::fabs(d));
 }
 inline bool separated_at_guess(const Body &bi, const Body &bj, const ContactGuess &guess)
 {
@@ -705,12 +716,9 @@ inline Overlap compute_overlap(const Body &bi, const Body &bj, const ContactSolu
 
 /* ---------------------------------------------------------------------- */
 
-inline double detail::inverse_radius(const Body &b, const Vec3 &surface, CurvatureMode mode)
+// curvature is invariant under rotation: g and H in the body frame
+inline double detail::inverse_radius(const Vec3 &g, const Mat3 &H, CurvatureMode mode)
 {
-  // curvature is invariant under rotation: stay in the body frame
-  Vec3 g;
-  Mat3 H;
-  shape_local(*b.shape, b.rot.transpose() * (surface - b.center), &g, &H);
   if (mode == CurvatureMode::MEAN) return std::fabs(mean_curvature(g, H));
   return std::sqrt(std::max(gaussian_curvature(g, H), 0.0));
 }
@@ -719,8 +727,13 @@ inline double contact_radius(const Body &bi, const Body &bj, const Overlap &o, C
                              double ri, double rj)
 {
   const double rmin = std::min(ri, rj);
-  const double ksum =
-      detail::inverse_radius(bi, o.surface_i, mode) + detail::inverse_radius(bj, o.surface_j, mode);
+  Vec3 gi, gj;
+  Mat3 Hi, Hj;
+  double hi, hj;
+  detail::shape_plus_one_pair(*bi.shape, bi.rot.transpose() * (o.surface_i - bi.center), &gi, &Hi,
+                              hi, *bj.shape, bj.rot.transpose() * (o.surface_j - bj.center), &gj,
+                              &Hj, hj);
+  const double ksum = detail::inverse_radius(gi, Hi, mode) + detail::inverse_radius(gj, Hj, mode);
   if (!(ksum > 0.0) || !std::isfinite(ksum)) return rmin;
   const double a = std::sqrt(std::max(o.delta, 0.0) / ksum);
   return std::max(std::min(a, rmin), 1e-4 * rmin);

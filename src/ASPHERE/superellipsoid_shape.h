@@ -145,6 +145,17 @@ namespace detail {
   // RXY, RZ: the roots of pow_xy, pow_z when known at compile time (1 or 2), 0: any
   template <int RXY, int RZ>
   double blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
+  // lanes: N bodies at once, see blended_lanes()
+  template <int RXY, int RZ, int N>
+  void blended_lanes(const Shape *const s[], const Vec3 *const x[], double h[],
+                     Vec3 *const grad[], Mat3 *const hess[]);
+  bool blended_path(const Shape &s);
+  // shape_plus_one() of two bodies, interleaved when they take the same blended() instance
+  void shape_plus_one_pair(const Shape &si, const Vec3 &xi, Vec3 *gi, Mat3 *Hi, double &hi,
+                           const Shape &sj, const Vec3 &xj, Vec3 *gj, Mat3 *Hj, double &hj);
+  // G and its derivatives from h = f + 1 and those of f (hess: hess f in, hess G out)
+  double radial_from_shape(const Shape &s, double h, const Vec3 &g, Vec3 *grad, Mat3 *hess);
+  template <int N> void support_lanes(const Shape *const s[], const Vec3 d[], double h[]);
   template <int R> double known_root_power(double x, const Exponent &e);
   int blend_variant(const Exponent &xy, const Exponent &z);
   double shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
@@ -368,42 +379,71 @@ inline int detail::blend_variant(const Exponent &xy, const Exponent &z)
   return known ? 3 * xy.root + z.root : -1;
 }
 
+/* ----------------------------------------------------------------------
+   blended() of N bodies (N = 1, 2) at once: each statement for all bodies before
+   the next, so that their independent chains of roots and divisions overlap in
+   the processor; lane k computes exactly what blended() computes for body k
+------------------------------------------------------------------------- */
+
+template <int RXY, int RZ, int N>
+[[gnu::always_inline]] inline void detail::blended_lanes(const Shape *const s[],
+                                                         const Vec3 *const x[], double h[],
+                                                         Vec3 *const grad[], Mat3 *const hess[])
+{
+  double X[N], Y[N], Z[N], px[N], py[N], pz[N], u[N], w[N];
+  for (int k = 0; k < N; ++k) {
+    X[k] = std::fabs((*x[k])[0]) * s[k]->inv_half[0];
+    Y[k] = std::fabs((*x[k])[1]) * s[k]->inv_half[1];
+    Z[k] = std::fabs((*x[k])[2]) * s[k]->inv_half[2];
+  }
+  for (int k = 0; k < N; ++k) {
+    px[k] = known_root_power<RXY>(X[k], s[k]->pow_xy);
+    py[k] = known_root_power<RXY>(Y[k], s[k]->pow_xy);
+    pz[k] = known_root_power<RZ>(Z[k], s[k]->pow_z);
+    u[k] = px[k] * X[k] * X[k] + py[k] * Y[k] * Y[k];
+  }
+  for (int k = 0; k < N; ++k) w[k] = power(u[k], s[k]->pow_outer);
+  for (int k = 0; k < N; ++k) {
+    h[k] = w[k] + pz[k] * Z[k] * Z[k];
+    if (!grad[k] && !hess[k]) continue;
+
+    const Shape &sk = *s[k];
+    const Vec3 &xk = *x[k];
+    const double n1 = sk.n1, n2 = sk.n2;
+    const bool on_axis = u[k] <= AXIS_U;
+    const double w1 = on_axis ? 0.0 : w[k] / u[k];
+    const double w2 = on_axis ? 0.0 : w1 / u[k];
+    const double ex = px[k] * xk[0] * sk.inv_half_sq[0];
+    const double ey = py[k] * xk[1] * sk.inv_half_sq[1];
+    if (grad[k]) *grad[k] = Vec3(n1 * w1 * ex, n1 * w1 * ey, n1 * pz[k] * xk[2] * sk.inv_half_sq[2]);
+    if (hess[k]) {
+      Mat3 &H = *hess[k];
+      H.setZero();
+      if (on_axis) {
+        const double axis = (n1 == 2.0) ? 2.0 : 0.0;    // n1 (n1-1) 0^(n1-2)
+        H(0, 0) = axis * sk.inv_half_sq[0];
+        H(1, 1) = axis * sk.inv_half_sq[1];
+      } else {
+        const double cross = n1 * (n1 - n2) * w2;
+        H(0, 0) = cross * ex * ex + n1 * (n2 - 1.0) * w1 * px[k] * sk.inv_half_sq[0];
+        H(1, 1) = cross * ey * ey + n1 * (n2 - 1.0) * w1 * py[k] * sk.inv_half_sq[1];
+        H(0, 1) = H(1, 0) = cross * ex * ey;
+      }
+      H(2, 2) = n1 * (n1 - 1.0) * pz[k] * sk.inv_half_sq[2];
+    }
+  }
+}
+
 template <int RXY, int RZ>
 inline double detail::blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess)
 {
-  const double n1 = s.n1, n2 = s.n2;
-  const double X = std::fabs(x[0]) * s.inv_half[0];
-  const double Y = std::fabs(x[1]) * s.inv_half[1];
-  const double Z = std::fabs(x[2]) * s.inv_half[2];
-  const double px = known_root_power<RXY>(X, s.pow_xy), py = known_root_power<RXY>(Y, s.pow_xy);
-  const double pz = known_root_power<RZ>(Z, s.pow_z);
-  const double u = px * X * X + py * Y * Y;
-  const double w = power(u, s.pow_outer);
-  const double h = w + pz * Z * Z;
-  if (!grad && !hess) return h;
-
-  const bool on_axis = u <= AXIS_U;
-  const double w1 = on_axis ? 0.0 : w / u;
-  const double w2 = on_axis ? 0.0 : w1 / u;
-  const double ex = px * x[0] * s.inv_half_sq[0];
-  const double ey = py * x[1] * s.inv_half_sq[1];
-  if (grad) *grad = Vec3(n1 * w1 * ex, n1 * w1 * ey, n1 * pz * x[2] * s.inv_half_sq[2]);
-  if (hess) {
-    Mat3 &H = *hess;
-    H.setZero();
-    if (on_axis) {
-      const double axis = (n1 == 2.0) ? 2.0 : 0.0;    // n1 (n1-1) 0^(n1-2)
-      H(0, 0) = axis * s.inv_half_sq[0];
-      H(1, 1) = axis * s.inv_half_sq[1];
-    } else {
-      const double cross = n1 * (n1 - n2) * w2;
-      H(0, 0) = cross * ex * ex + n1 * (n2 - 1.0) * w1 * px * s.inv_half_sq[0];
-      H(1, 1) = cross * ey * ey + n1 * (n2 - 1.0) * w1 * py * s.inv_half_sq[1];
-      H(0, 1) = H(1, 0) = cross * ex * ey;
-    }
-    H(2, 2) = n1 * (n1 - 1.0) * pz * s.inv_half_sq[2];
-  }
-  return h;
+  const Shape *const sp[1] = {&s};
+  const Vec3 *const xp[1] = {&x};
+  Vec3 *const gp[1] = {grad};
+  Mat3 *const hp[1] = {hess};
+  double h[1];
+  blended_lanes<RXY, RZ, 1>(sp, xp, h, gp, hp);
+  return h[0];
 }
 
 /* ---------------------------------------------------------------------- */
@@ -431,6 +471,45 @@ inline double detail::shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, 
           return blended<0, 0>(s, x, grad, hess);
       }
   }
+}
+
+inline bool detail::blended_path(const Shape &s)
+{
+  return s.kind == ShapeKind::INTEGER || s.kind == ShapeKind::GENERAL;
+}
+
+inline void detail::shape_plus_one_pair(const Shape &si, const Vec3 &xi, Vec3 *gi, Mat3 *Hi,
+                                        double &hi, const Shape &sj, const Vec3 &xj, Vec3 *gj,
+                                        Mat3 *Hj, double &hj)
+{
+  if (blended_path(si) && blended_path(sj) && si.blend == sj.blend) {
+    const Shape *const sp[2] = {&si, &sj};
+    const Vec3 *const xp[2] = {&xi, &xj};
+    Vec3 *const gp[2] = {gi, gj};
+    Mat3 *const hp[2] = {Hi, Hj};
+    double h[2];
+    switch (si.blend) {
+      case 4:
+        blended_lanes<1, 1, 2>(sp, xp, h, gp, hp);
+        break;
+      case 5:
+        blended_lanes<1, 2, 2>(sp, xp, h, gp, hp);
+        break;
+      case 7:
+        blended_lanes<2, 1, 2>(sp, xp, h, gp, hp);
+        break;
+      case 8:
+        blended_lanes<2, 2, 2>(sp, xp, h, gp, hp);
+        break;
+      default:
+        blended_lanes<0, 0, 2>(sp, xp, h, gp, hp);
+    }
+    hi = h[0];
+    hj = h[1];
+    return;
+  }
+  hi = shape_plus_one(si, xi, gi, Hi);
+  hj = shape_plus_one(sj, xj, gj, Hj);
 }
 
 inline double shape_local(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess)
@@ -481,21 +560,46 @@ inline double shape_local_general(const Shape &s, const Vec3 &x, Vec3 *grad, Mat
    support function; n1 = n2 collapses to one q-norm, ellipsoids to a 2-norm
 ------------------------------------------------------------------------- */
 
-inline double support_function(const Shape &s, const Vec3 &d)
+// N bodies at once (N = 1, 2) of the same kind, interleaved as in blended_lanes()
+template <int N>
+[[gnu::always_inline]] inline void detail::support_lanes(const Shape *const s[], const Vec3 d[],
+                                                         double h[])
 {
-  const Vec3 e = s.half.cwiseProduct(d).cwiseAbs();
-  switch (s.kind) {
+  Vec3 e[N];
+  for (int k = 0; k < N; ++k) e[k] = s[k]->half.cwiseProduct(d[k]).cwiseAbs();
+  switch (s[0]->kind) {
     case ShapeKind::ELLIPSOID:
-      return e.norm();
+      for (int k = 0; k < N; ++k) h[k] = e[k].norm();
+      return;
     case ShapeKind::EQUAL_INTEGER:
-    case ShapeKind::EQUAL:
-      return power(power(e[0], s.dual_z) + power(e[1], s.dual_z) + power(e[2], s.dual_z),
-                   s.dual_z_inv);
+    case ShapeKind::EQUAL: {
+      double sum[N];
+      for (int k = 0; k < N; ++k) {
+        const Exponent &q = s[k]->dual_z;
+        sum[k] = power(e[k][0], q) + power(e[k][1], q) + power(e[k][2], q);
+      }
+      for (int k = 0; k < N; ++k) h[k] = power(sum[k], s[k]->dual_z_inv);
+      return;
+    }
     default: {
-      const double xy = power(power(e[0], s.dual_xy) + power(e[1], s.dual_xy), s.dual_xy_inv);
-      return power(power(xy, s.dual_z) + power(e[2], s.dual_z), s.dual_z_inv);
+      double sxy[N], xy[N], z[N], sum[N];
+      for (int k = 0; k < N; ++k) {
+        sxy[k] = power(e[k][0], s[k]->dual_xy) + power(e[k][1], s[k]->dual_xy);
+        z[k] = power(e[k][2], s[k]->dual_z);
+      }
+      for (int k = 0; k < N; ++k) xy[k] = power(sxy[k], s[k]->dual_xy_inv);
+      for (int k = 0; k < N; ++k) sum[k] = power(xy[k], s[k]->dual_z) + z[k];
+      for (int k = 0; k < N; ++k) h[k] = power(sum[k], s[k]->dual_z_inv);
     }
   }
+}
+
+inline double support_function(const Shape &s, const Vec3 &d)
+{
+  const Shape *const sp[1] = {&s};
+  double h[1];
+  detail::support_lanes<1>(sp, &d, h);
+  return h[0];
 }
 
 /* ----------------------------------------------------------------------
@@ -508,6 +612,12 @@ inline double radial_local(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess
 {
   Vec3 g;
   const double h = detail::shape_plus_one(s, x, (grad || hess) ? &g : nullptr, hess);
+  return detail::radial_from_shape(s, h, g, grad, hess);
+}
+
+inline double detail::radial_from_shape(const Shape &s, double h, const Vec3 &g, Vec3 *grad,
+                                        Mat3 *hess)
+{
   if (h <= detail::CENTRE_H) {
     if (grad) grad->setZero();
     if (hess) hess->setZero();

@@ -280,6 +280,45 @@ TEST(SuperellipsoidShape, blended_instances_equal_generic_instance)
   }
 }
 
+// two bodies evaluated together (interleaved lanes) give bitwise what each gives alone:
+// values, gradients, Hessians and support functions, for pairs of every kind combination
+TEST(SuperellipsoidShape, pair_evaluation_equals_single)
+{
+  const double blocks[][2] = {{2.0, 2.0}, {4.0, 4.0}, {3.7, 3.7}, {4.0, 3.0}, {3.5, 2.5},
+                              {6.5, 4.0}, {4.0, 2.5}, {2.2, 5.3}, {8.0, 3.0}};
+  Random rng(57);
+  int together = 0;
+  for (const auto &bi : blocks)
+    for (const auto &bj : blocks) {
+      const Shape si = make_shape(0.7, 0.5, 0.4, bi[0], bi[1]);
+      const Shape sj = make_shape(0.6, 0.6, 0.3, bj[0], bj[1]);
+      together += detail::blended_path(si) && detail::blended_path(sj) && si.blend == sj.blend;
+      for (int p = 0; p < 200; ++p) {
+        const Vec3 xi = random_point(rng, si), xj = random_point(rng, sj);
+        Vec3 gi, gj, gi1, gj1;
+        Mat3 Hi, Hj, Hi1, Hj1;
+        double hi, hj;
+        detail::shape_plus_one_pair(si, xi, &gi, &Hi, hi, sj, xj, &gj, &Hj, hj);
+        ASSERT_EQ(hi, detail::shape_plus_one(si, xi, &gi1, &Hi1));
+        ASSERT_EQ(hj, detail::shape_plus_one(sj, xj, &gj1, &Hj1));
+        ASSERT_TRUE(gi == gi1 && gj == gj1 && Hi == Hi1 && Hj == Hj1);
+        detail::shape_plus_one_pair(si, xi, &gi, nullptr, hi, sj, xj, nullptr, nullptr, hj);
+        ASSERT_EQ(hi, detail::shape_plus_one(si, xi, nullptr, nullptr));
+        ASSERT_EQ(hj, detail::shape_plus_one(sj, xj, nullptr, nullptr));
+        ASSERT_TRUE(gi == gi1);
+
+        if (si.kind != sj.kind) continue;
+        const Vec3 d[2] = {rng.unit(), rng.unit()};
+        const Shape *const sp[2] = {&si, &sj};
+        double h[2];
+        detail::support_lanes<2>(sp, d, h);
+        ASSERT_EQ(h[0], support_function(si, d[0]));
+        ASSERT_EQ(h[1], support_function(sj, d[1]));
+      }
+    }
+  EXPECT_EQ(together, 8);    // (4,3) and (8,3) with each other, the other blended ones with themselves
+}
+
 TEST(SuperellipsoidShape, make_shape_radii)
 {
   const Shape ell = make_shape(1.0, 2.0, 3.0, 2.0, 2.0);
