@@ -169,8 +169,8 @@ namespace detail {
   bool continuation(const Body &bi, const Body &bj, Formulation form, double L,
                     const SolverSettings &set, Iterate &best, int &iterations);
   bool plane_separates(const Body &bi, const Body &bj, const Vec3 &n);
-  double surface_distance(const Body &b, const Vec3 &point, const Vec3 &dir, double G0 = 0.0,
-                          double slope0 = 0.0);
+  struct SurfaceSearch;    // surface_distance along a line, one step at a time
+  void surface_searches(SurfaceSearch &a, SurfaceSearch &b);
   double inverse_radius(const Vec3 &g, const Mat3 &H, CurvatureMode mode);
 }    // namespace detail
 
@@ -641,76 +641,142 @@ inline bool separated_at_guess(const Body &bi, const Body &bj, const ContactGues
    bracket (bisection when a step leaves it); near the surface the steps are taken
    on f, which has the same root and is as well conditioned there. From outside the
    iterates decrease monotonically and the error after a step s is ~ s^2 / R: a step
-   below 1e-8 R is taken as the last one. A point outside gives a finite (negative) Newton estimate
-   towards the body. G0, slope0: G and dG/dl at the point if known (slope0 > 0).
+   below 1e-8 R is taken as the last one. A point outside gives a finite (negative)
+   Newton estimate towards the body. G0, slope0: G and dG/dl at the point if known
+   (slope0 > 0).
+   One SurfaceSearch per body: compute_overlap() advances both searches together,
+   their shape evaluations paired (shape_plus_one_pair) while both need one, so that
+   the two chains of roots overlap; each search takes exactly its own steps.
 ------------------------------------------------------------------------- */
 
-inline double detail::surface_distance(const Body &b, const Vec3 &point, const Vec3 &dir, double G0,
-                                       double slope0)
-{
-  const Shape &s = *b.shape;
-  const Vec3 x0 = b.rot.transpose() * (point - b.center);
-  const Vec3 v = b.rot.transpose() * dir;
-  // G and dG/dl; within 10% of the surface f itself (same root and sign, f ~ n1 G there):
-  // the Newton steps need no root of h
-  auto radial = [&](double l, double &slope) {
-    Vec3 g;
-    const double h = detail::shape_plus_one(s, x0 + l * v, &g, nullptr);
-    if (std::fabs(h - 1.0) < 0.1) {
-      slope = g.dot(v);
-      return h - 1.0;
-    }
-    if (h <= CENTRE_H) {
-      slope = 0.0;
-      return -1.0;
-    }
-    const double gauge = power(h, s.pow_radial);
-    slope = gauge / (s.n1 * h) * g.dot(v);
-    return gauge - 1.0;
-  };
+struct detail::SurfaceSearch {
+  enum Phase { START, OUTSIDE, BRACKET, DONE };
+  const Shape *s;
+  Vec3 x0, v;    // point and direction in the body frame
+  double R, l, G, slope, lo, hi, step, result;
+  int phase, it;
 
-  const double R = s.bound_radius;
-  double slope = slope0, l = 0.0;
-  double G = (slope0 > 0.0) ? G0 : radial(l, slope);
-  if (G >= 0.0) {
-    for (int it = 0; it < 20 && G > 1e-15; ++it) {
-      if (!(slope > 0.0)) break;
-      l -= std::min(G / slope, R);
-      G = radial(l, slope);
-    }
-    return std::isfinite(l) ? l : 0.0;
+  SurfaceSearch(const Body &b, const Vec3 &point, const Vec3 &dir, double G0, double slope0) :
+      s(b.shape), x0(b.rot.transpose() * (point - b.center)), v(b.rot.transpose() * dir),
+      R(b.shape->bound_radius), l(0.0), G(G0), slope(slope0), lo(0.0), hi(2.0 * R), step(0.0),
+      result(0.0), phase(START), it(0)
+  {
+    if (slope0 > 0.0) choose();
   }
 
-  double lo = 0.0, hi = 2.0 * R;
-  for (int it = 0; it < 60; ++it) {
-    const double newton = (slope > 0.0) ? l - G / slope : hi;
-    if (G > 0.0 && std::fabs(newton - l) <= 1e-8 * R && newton > lo) return newton;
-    const double next = (newton > lo && newton < hi) ? newton : 0.5 * (lo + hi);
-    const double step = std::fabs(next - l);
-    l = next;
-    G = radial(l, slope);
+  bool done() const { return phase == DONE; }
+  Vec3 where() const { return x0 + l * v; }
+
+  // G and dG/dl at l from h = f + 1 and grad f there; within 10% of the surface f itself
+  // (same root and sign, f ~ n1 G there): the Newton steps need no root of h
+  void evaluated(double h, const Vec3 &g)
+  {
+    if (std::fabs(h - 1.0) < 0.1) {
+      slope = g.dot(v);
+      G = h - 1.0;
+    } else if (h <= CENTRE_H) {
+      slope = 0.0;
+      G = -1.0;
+    } else {
+      const double gauge = power(h, s->pow_radial);
+      slope = gauge / (s->n1 * h) * g.dot(v);
+      G = gauge - 1.0;
+    }
+    if (phase == START) {
+      choose();
+      return;
+    }
+    if (phase == OUTSIDE) {
+      ++it;
+      outside();
+      return;
+    }
     if (G < 0.0)
       lo = l;
     else
       hi = l;
-    if (G == 0.0 || step <= 1e-15 * R || hi - lo <= 1e-15 * R) break;
+    if (G == 0.0 || step <= 1e-15 * R || hi - lo <= 1e-15 * R) {
+      finish(l);
+      return;
+    }
+    ++it;
+    bracket();
   }
-  return l;
+
+ private:
+  void finish(double value)
+  {
+    result = value;
+    phase = DONE;
+  }
+  void choose()
+  {
+    phase = (G >= 0.0) ? OUTSIDE : BRACKET;
+    if (phase == OUTSIDE)
+      outside();
+    else
+      bracket();
+  }
+  // from outside: Newton towards the body, monotone
+  void outside()
+  {
+    if (!(it < 20 && G > 1e-15) || !(slope > 0.0)) {
+      finish(std::isfinite(l) ? l : 0.0);
+      return;
+    }
+    l -= std::min(G / slope, R);
+  }
+  // from inside: Newton safeguarded by the bracket [lo, hi]
+  void bracket()
+  {
+    if (it == 60) {
+      finish(l);
+      return;
+    }
+    const double newton = (slope > 0.0) ? l - G / slope : hi;
+    if (G > 0.0 && std::fabs(newton - l) <= 1e-8 * R && newton > lo) {
+      finish(newton);
+      return;
+    }
+    const double next = (newton > lo && newton < hi) ? newton : 0.5 * (lo + hi);
+    step = std::fabs(next - l);
+    l = next;
+  }
+};
+
+// both searches to the end, their evaluations paired while both need one
+inline void detail::surface_searches(SurfaceSearch &a, SurfaceSearch &b)
+{
+  Vec3 ga, gb;
+  double ha, hb;
+  while (!a.done() && !b.done()) {
+    shape_plus_one_pair(*a.s, a.where(), &ga, nullptr, ha, *b.s, b.where(), &gb, nullptr, hb);
+    a.evaluated(ha, ga);
+    b.evaluated(hb, gb);
+  }
+  for (SurfaceSearch *c : {&a, &b})
+    while (!c->done()) {
+      const double h = shape_plus_one(*c->s, c->where(), &ga, nullptr);
+      c->evaluated(h, ga);
+    }
 }
 
 inline Overlap compute_overlap(const Body &bi, const Body &bj, const Vec3 &point,
                                const Vec3 &normal)
 {
-  const double li = detail::surface_distance(bi, point, normal);
-  const double lj = detail::surface_distance(bj, point, -normal);
+  detail::SurfaceSearch si(bi, point, normal, 0.0, 0.0), sj(bj, point, -normal, 0.0, 0.0);
+  detail::surface_searches(si, sj);
+  const double li = si.result, lj = sj.result;
   return {li + lj, point + li * normal, point - lj * normal};
 }
 
 inline Overlap compute_overlap(const Body &bi, const Body &bj, const ContactSolution &sol)
 {
   const Vec3 &n = sol.normal;
-  const double li = detail::surface_distance(bi, sol.point, n, sol.radial_i, sol.slope_i);
-  const double lj = detail::surface_distance(bj, sol.point, -n, sol.radial_j, sol.slope_j);
+  detail::SurfaceSearch si(bi, sol.point, n, sol.radial_i, sol.slope_i);
+  detail::SurfaceSearch sj(bj, sol.point, -n, sol.radial_j, sol.slope_j);
+  detail::surface_searches(si, sj);
+  const double li = si.result, lj = sj.result;
   return {li + lj, sol.point + li * n, sol.point - lj * n};
 }
 
