@@ -118,12 +118,13 @@ def memory_check(args):
     variables = {"style": "super", "source": "restart", "ntime": 10000, "nrepeat": 10}
     text = run_lammps(args.lmp, 1, workdir, "in.time", variables, "log.memory")
     total = re.findall(r"Total dynamically allocated memory: ([\d.]+) Mbyte", text)
-    rss = re.findall(r"Non-shared memory use: ([\d.]+) Mbyte", text)
+    pool = re.findall(r"Current reserved memory pool size: ([\d.]+) Mbyte", text)
+    rss = re.findall(r"Maximum resident set size: ([\d.]+) Mbyte", text)
     failed = sum(int(f) for f in re.findall(r"(\d+) not converged", text))
     contacts = sum(int(c) for c in re.findall(r"(\d+) contacts,", text))
-    print("run | steps | allocated MB (info memory) | non-shared MB")
-    for k, (t, r) in enumerate(zip(total, rss)):
-        print(f"{k + 1} | {10000 * (k + 1)} | {t} | {r}")
+    print("run | steps | allocated MB | reserved pool MB | max resident MB (info memory)")
+    for k, (t, p, r) in enumerate(zip(total, pool, rss)):
+        print(f"{k + 1} | {10000 * (k + 1)} | {t} | {p} | {r}")
     print(f"{contacts} contact-steps, {failed} not converged (log: {workdir}/log.memory)")
 
 
