@@ -145,6 +145,7 @@ namespace detail {
   struct Tolerance {
     double angle, value;
     int max_iterations;
+    bool eager_hessian;    // trial points evaluated with their Hessians
   };
 
   bool obb_axis_separates(int axis, const Vec3 &a, const Vec3 &b, const Mat3 &c, const Mat3 &absc,
@@ -395,8 +396,9 @@ inline Vec4 detail::newton_step(const Mat3 &A, const PairEval &e, double nu, dou
    damped Newton from cur (evaluated): step clamp |dX| <= max_step L, nu kept
    >= nu/10, Armijo backtracking on |r|^2; a failed line search raises the
    Tikhonov parameter. |r| never increases, so cur ends as the best iterate.
-   Trial points are evaluated without the Hessians (most are the last iterate),
-   which are added when a step starts there. Returns true when converged.
+   From a warm start trial points are evaluated without the Hessians (most are
+   the last iterate), added when a step starts there; in the continuation, where
+   most are not the last, with them. Returns true when converged.
 ------------------------------------------------------------------------- */
 
 inline bool detail::newton(const Body &bi, const Body &bj, Formulation form, double L,
@@ -430,7 +432,7 @@ inline bool detail::newton(const Body &bi, const Body &bj, Formulation form, dou
     for (int ls = 0; ls < 12 && !accepted; ++ls, t *= 0.5) {
       trial.point = cur.point + (t * L) * p.head<3>();
       trial.nu = cur.nu + t * p[3];
-      evaluate(bi, bj, form, L, trial.point, trial.e, false);
+      evaluate(bi, bj, form, L, trial.point, trial.e, tol.eager_hessian);
       trial.merit = merit(trial.e, trial.nu);
       accepted = trial.merit <= cur.merit + 1e-4 * t * slope;
     }
@@ -536,8 +538,8 @@ inline bool detail::continuation(const Body &bi, const Body &bj, Formulation for
   }
 
   const int stages = (set.stages > 0) ? set.stages : automatic_stages(si, sj);
-  const Tolerance loose = {1e-3, 1e-3, 8};
-  const Tolerance full = {set.angle_tol, set.value_tol, set.max_iterations};
+  const Tolerance loose = {1e-3, 1e-3, 8, true};
+  const Tolerance full = {set.angle_tol, set.value_tol, set.max_iterations, true};
   bool ok = false;
   for (int k = 1; k <= stages; ++k) {
     const double t = static_cast<double>(k) / stages;
@@ -561,7 +563,7 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
                                      const ContactGuess &guess, const SolverSettings &set)
 {
   const double L = std::min(bi.shape->avg_radius, bj.shape->avg_radius);
-  const detail::Tolerance full = {set.angle_tol, set.value_tol, set.max_iterations};
+  const detail::Tolerance full = {set.angle_tol, set.value_tol, set.max_iterations, false};
   int iterations = 0;
 
   detail::Iterate warm;
