@@ -81,7 +81,8 @@ double cube_root(double x);
 
 // precondition: a, b, c > 0 and n1, n2 >= 2 (not checked). full = false, for the throw-away
 // shapes of the solver's continuation: only what shape_local() and radial_local() need, no
-// fast paths for support_function() (std::pow there) and bound_radius NaN
+// fast paths for support_function() (std::pow there) nor, for n1 = n2, for pow_xy and
+// pow_outer (unused there), and bound_radius NaN
 Shape make_shape(double a, double b, double c, double n1, double n2, bool full = true);
 
 // f in the local frame; grad, hess (may be nullptr) receive its derivatives
@@ -289,10 +290,15 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
     s.bound_radius = std::sqrt(std::min(rxy_sq + c * c, rmax_sq * std::pow(2.0, 1.0 - 2.0 / n1)));
   }
 
-  s.pow_xy = make_exponent(n2 - 2.0);
   s.pow_z = make_exponent(n1 - 2.0);
-  s.pow_outer = make_exponent(n1 / n2);
   s.pow_radial = make_exponent(1.0 / n1);
+  if (full || n1 != n2) {
+    s.pow_xy = make_exponent(n2 - 2.0);
+    s.pow_outer = make_exponent(n1 / n2);
+  } else {    // the paths of n1 = n2 (ellipsoid, separable) use pow_z only: no search
+    s.pow_xy = {0, 0, n2 - 2.0};
+    s.pow_outer = {0, 0, n1 / n2};
+  }
   const double q1 = n1 / (n1 - 1.0), q2 = n2 / (n2 - 1.0);
   if (full) {
     s.dual_xy = make_exponent(q2);
