@@ -100,16 +100,26 @@ def pile(args, side, n1, n2, style):
     return workdir
 
 
-def time_case(args, side, n1, n2, options, ranks, source, style):
+def time_once(args, side, n1, n2, options, ranks, source, style):
     workdir = pile(args, side, n1, n2, style)
     # empty options stay unset: a literal "" would reach pair_style as a keyword
     variables = {"style": style, "source": source, "ntime": args.ntime}
     if options:
         variables["options"] = options
     log = f"log.time-{style}-{ranks}-{source}-{options or 'default'}"
-    runs = [parse_log(run_lammps(args.lmp, ranks, workdir, "in.time", variables, log))
-            for _ in range(args.repeat)]
-    return min(runs, key=lambda r: r["pair"])
+    return parse_log(run_lammps(args.lmp, ranks, workdir, "in.time", variables, log))
+
+
+def time_case(args, side, n1, n2, options, ranks, source):
+    """Fastest of --repeat timings of the case and of its sphere baseline, taken in turns
+    (the speed of a shared machine drifts: the ratio compares neighbouring runs)."""
+    runs, spheres = [], []
+    for _ in range(args.repeat):
+        runs.append(time_once(args, side, n1, n2, options, ranks, source, "super"))
+        # the baseline of every shape class: spheres volume-equivalent to the (4,3) grains
+        spheres.append(time_once(args, side, 4.0, 3.0, "", ranks, "restart", "sphere"))
+    fastest = lambda rs: min(rs, key=lambda r: r["pair"])
+    return fastest(runs), fastest(spheres)
 
 
 def memory_check(args):
@@ -144,14 +154,11 @@ def main():
         memory_check(args)
         return
 
-    rows, baseline = [], {}
+    rows = []
     for name in args.cases:
         side, n1, n2, options, ranks, source = CASES[name]
         print(f"case {name}", file=sys.stderr, flush=True)
-        r = time_case(args, side, n1, n2, options, ranks, source, "super")
-        if (side, ranks) not in baseline:
-            baseline[(side, ranks)] = time_case(args, side, n1, n2, "", ranks, "restart", "sphere")
-        b = baseline[(side, ranks)]
+        r, b = time_case(args, side, n1, n2, options, ranks, source)
         contacts_per_step = r.get("contacts", 0) / r["steps"]
         row = {
             "case": name, "N": side**3, "n1": n1, "n2": n2, "ranks": ranks,
