@@ -113,13 +113,15 @@ def time_once(args, side, n1, n2, options, ranks, source, style):
 def time_case(args, side, n1, n2, options, ranks, source):
     """Fastest of --repeat timings of the case and of its sphere baseline, taken in turns
     (the speed of a shared machine drifts: the ratio compares neighbouring runs)."""
-    runs, spheres = [], []
+    runs, spheres, serial = [], [], []
     for _ in range(args.repeat):
         runs.append(time_once(args, side, n1, n2, options, ranks, source, "super"))
         # the baseline of every shape class: spheres volume-equivalent to the (4,3) grains
         spheres.append(time_once(args, side, 4.0, 3.0, "", ranks, "restart", "sphere"))
-    fastest = lambda rs: min(rs, key=lambda r: r["pair"])
-    return fastest(runs), fastest(spheres)
+        if ranks > 1:    # the same case on one rank, for the speed-up
+            serial.append(time_once(args, side, n1, n2, options, 1, source, "super"))
+    fastest = lambda rs: min(rs, key=lambda r: r["pair"]) if rs else None
+    return fastest(runs), fastest(spheres), fastest(serial)
 
 
 def memory_check(args):
@@ -158,7 +160,7 @@ def main():
     for name in args.cases:
         side, n1, n2, options, ranks, source = CASES[name]
         print(f"case {name}", file=sys.stderr, flush=True)
-        r, b = time_case(args, side, n1, n2, options, ranks, source)
+        r, b, serial = time_case(args, side, n1, n2, options, ranks, source)
         contacts_per_step = r.get("contacts", 0) / r["steps"]
         row = {
             "case": name, "N": side**3, "n1": n1, "n2": n2, "ranks": ranks,
@@ -174,11 +176,9 @@ def main():
             "sphere_pair_ms_per_step": 1e3 * b["pair"] / b["steps"],
             "ratio_to_spheres": r["pair"] / b["pair"],
         }
+        if serial:    # loop time on one rank over that on `ranks`, runs taken in turns
+            row["speedup_2_ranks"] = serial["loop"] / r["loop"]
         rows.append(row)
-    one = {row["N"]: row for row in rows if row["ranks"] == 1 and row["case"].startswith("blocky")}
-    for row in rows:
-        if row["ranks"] == 2 and row["N"] in one:
-            row["speedup_2_ranks"] = one[row["N"]]["loop_ms_per_step"] / row["loop_ms_per_step"]
 
     columns = ["case", "N", "n1", "n2", "ranks", "pair_ms_per_step", "loop_ms_per_step", "contacts",
                "ns_per_contact_step", "ns_per_particle_step", "newton_iterations",
