@@ -170,7 +170,7 @@ namespace detail {
   bool continuation(const Body &bi, const Body &bj, Formulation form, double L,
                     const SolverSettings &set, Iterate &best, int &iterations);
   bool plane_separates(const Body &bi, const Body &bj, const Vec3 &n);
-  struct SurfaceSearch;    // surface_distance along a line, one step at a time
+  struct SurfaceSearch;    // distance to a body's surface along a line, one step at a time
   void surface_searches(SurfaceSearch &a, SurfaceSearch &b);
   double inverse_radius(const Vec3 &g, const Mat3 &H, CurvatureMode mode);
 }    // namespace detail
