@@ -203,26 +203,74 @@ namespace detail {
 }
 
 /* ----------------------------------------------------------------------
-   cube root without libm (glibc's cbrt calls frexp and ldexp, ~15 ns): the bit
-   pattern divided by 3 plus 2/3 of the exponent bias approximates log2 x / 3
-   (relative error < 3.2% with the offset tuned), two Halley steps
-   c <- c (c^3 + 2x) / (2c^3 + x) (cubic: 3e-2 -> 1e-5 -> 1e-15), then one Newton
-   correction in the form c + (x/c^2 - c)/3, where the correction is tiny and
-   its own round-off harmless: measured max 0.74 ulp against cbrtl.
+   cube root without libm (glibc's cbrt calls frexp and ldexp, ~15 ns), one
+   division deep: x = 2^(3k+j) m with m in [1, 2) and j in {0, 1, 2}; m lies
+   within 2^-7 (relative) of the centre m_i of its interval of 2^-6, so with
+   s = (m - m_i)/m_i the table value cbrt(2^j m_i) times the cubic Taylor
+   polynomial of (1 + s)^(1/3) gives cbrt(x) to 1e-10 (error (10/243) s^4);
+   then one Newton correction in the form c + (x/c^2 - c)/3, where the correction
+   is tiny and its own round-off harmless: measured max 0.73 ulp against cbrtl.
+   The table (2 KB) is built at compile time in long double.
 ------------------------------------------------------------------------- */
+
+namespace detail {
+  static constexpr int CBRT_BITS = 6;    // mantissa bits indexing the table
+  static constexpr int CBRT_SIZE = 1 << CBRT_BITS;
+
+  struct CbrtTable {
+    double root[3][CBRT_SIZE];    // cbrt(2^j m_i), m_i = 1 + (i + 1/2) / CBRT_SIZE
+    double inv_centre[CBRT_SIZE];    // 1 / m_i
+  };
+
+  constexpr long double cbrt_newton(long double z)    // z in [1, 8)
+  {
+    long double c = 1.5L;
+    for (int it = 0; it < 40; ++it) c -= (c * c * c - z) / (3.0L * c * c);
+    return c;
+  }
+
+  constexpr CbrtTable make_cbrt_table()
+  {
+    CbrtTable t{};
+    for (int i = 0; i < CBRT_SIZE; ++i) {
+      const long double centre = 1.0L + (i + 0.5L) / CBRT_SIZE;
+      t.inv_centre[i] = static_cast<double>(1.0L / centre);
+      for (int j = 0; j < 3; ++j)
+        t.root[j][i] = static_cast<double>(cbrt_newton(centre * static_cast<long double>(1 << j)));
+    }
+    return t;
+  }
+
+  inline constexpr CbrtTable CBRT_TABLE = make_cbrt_table();
+
+  inline double from_bits(std::uint64_t bits)
+  {
+    double d;
+    std::memcpy(&d, &bits, sizeof(d));
+    return d;
+  }
+}    // namespace detail
 
 inline double cube_root(double x)
 {
+  using detail::CBRT_BITS;
   if (!(x >= 2.2250738585072014e-308 && x <= 1e300)) return std::cbrt(x);
   std::uint64_t bits;
   std::memcpy(&bits, &x, sizeof(bits));
-  bits = bits / 3 + 0x2A9F7893782DA1CEull;
-  double c;
-  std::memcpy(&c, &bits, sizeof(c));
-  double c3 = c * c * c;
-  c *= (c3 + 2.0 * x) / (2.0 * c3 + x);
-  c3 = c * c * c;
-  c *= (c3 + 2.0 * x) / (2.0 * c3 + x);
+  // biased exponent + 2049 = E + 3072 = 3 (k + 1024) + j, for the unbiased exponent E
+  const unsigned eo = static_cast<unsigned>(bits >> 52) + 2049u;
+  const unsigned k = eo / 3u, j = eo - 3u * k;
+  const std::uint64_t mant = bits & 0x000FFFFFFFFFFFFFull;
+  const unsigned i = static_cast<unsigned>(mant >> (52 - CBRT_BITS));
+  const std::uint64_t one = 0x3FF0000000000000ull;
+  const double m = detail::from_bits(mant | one);
+  const double centre = detail::from_bits((mant & ~((1ull << (52 - CBRT_BITS)) - 1)) |
+                                          (1ull << (51 - CBRT_BITS)) | one);
+  const double scale = detail::from_bits(static_cast<std::uint64_t>(k - 1u) << 52);    // 2^k
+  const double s = (m - centre) * detail::CBRT_TABLE.inv_centre[i];    // m - centre exact
+  const double p = s * ((1.0 / 3.0) + s * ((-1.0 / 9.0) + s * (5.0 / 81.0)));
+  const double c0 = detail::CBRT_TABLE.root[j][i] * scale;
+  const double c = c0 + c0 * p;
   return c + (x / (c * c) - c) * (1.0 / 3.0);
 }
 
