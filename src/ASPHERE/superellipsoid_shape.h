@@ -285,12 +285,13 @@ inline Exponent make_exponent(double e)
   return {0, 0, e};
 }
 
-// the whole and square-root (2, 4, 8) cases inline at every call (most calls of the fast
-// paths: in a shared library an out-of-line call also pays the PLT), cube roots and std::pow
-// out of line (noinline), so that power() is small enough to be inlined everywhere
+// the whole, square-root (2, 4, 8) and cube-root cases inline at every call (most calls of
+// the fast paths: an out-of-line call also spills every live SSE register), sixth roots and
+// std::pow out of line (noinline), so that power() stays small enough to be inlined everywhere
 [[gnu::always_inline]] inline double power(double x, const Exponent &e)
 {
-  if (e.root == 0 || e.root == 3 || e.root == 6) return detail::root_power(x, e);
+  if (e.root == 3) return ipow(cube_root(x), e.whole);
+  if (e.root == 0 || e.root == 6) return detail::root_power(x, e);
   double root = x;    // roots 1, 2, 4, 8: nested square roots
   if (e.root >= 2) root = std::sqrt(root);
   if (e.root >= 4) root = std::sqrt(root);
