@@ -417,16 +417,24 @@ int PairGranularSuperellipsoid::pair_contact(int i, int j, int itype, int jtype,
   double *tangential = history + HIST_XI;
 
   // oriented bounding boxes, trying the last separating axis first; not for a pair that
-  // touched at the last step (nonzero tangential history): its boxes intersect all but surely
+  // touched at the last step (nonzero tangential history): its boxes intersect all but surely.
+  // Boxes that intersected at their last test most likely still do: that test (15 axes, all
+  // failing) waits until the plane through the warm start has not separated the pair
 
   const bool touched = tangential[0] != 0.0 || tangential[1] != 0.0 || tangential[2] != 0.0;
+  int axis = -1;
+  bool defer_box = false;
   if (bounding_box_flag && !touched) {
-    int axis = static_cast<int>(history[HIST_AXIS]) - 1;
-    const bool separated = obb_separated(bi, bj, axis);
-    if (history_update) history[HIST_AXIS] = axis + 1;
-    if (separated) {
-      tangential[0] = tangential[1] = tangential[2] = 0.0;
-      return 0;
+    if (history[HIST_AXIS] == BOXES_INTERSECT) {
+      defer_box = true;
+    } else {
+      axis = static_cast<int>(history[HIST_AXIS]) - 1;
+      const bool separated = obb_separated(bi, bj, axis);
+      if (history_update) history[HIST_AXIS] = separated ? axis + 1 : BOXES_INTERSECT;
+      if (separated) {
+        tangential[0] = tangential[1] = tangential[2] = 0.0;
+        return 0;
+      }
     }
   }
 
@@ -444,8 +452,16 @@ int PairGranularSuperellipsoid::pair_contact(int i, int j, int itype, int jtype,
   // warm start (exact support functions: never rejects a touching pair)
   SolverSettings settings;
   settings.plane_rejection = true;
+  if (defer_box) settings.box_axis = &axis;
   const ContactSolution sol = solve_contact(
       bi, bj, geometric_flag ? Formulation::GEOMETRIC : Formulation::MIDWAY, guess, settings);
+
+  // the deferred box test separated the pair: as if made first (the history point kept)
+  if (sol.box_separated) {
+    if (history_update) history[HIST_AXIS] = axis + 1;
+    tangential[0] = tangential[1] = tangential[2] = 0.0;
+    return 0;
+  }
   info.solved = 1;
   info.iterations = sol.iterations;
   info.plane_rejected = sol.plane_rejected;

@@ -67,8 +67,10 @@ class PairGranularSuperellipsoid : public Pair {
     HIST_XI = 0,       // tangential displacement of the lower-ID particle (3)
     HIST_POINT = 3,    // midway point relative to the centre midpoint (X_i + X_j)/2 (3)
     HIST_NU = 6,       // Lagrange multiplier nu of the midway solve, 0 = no warm start
-    HIST_AXIS = 7      // last separating axis + 1, 0 = none (only with bounding box test)
+    HIST_AXIS = 7      // last separating axis + 1, 0 = none, BOXES_INTERSECT: the boxes
+                       // intersected at the last test (only with the bounding box test)
   };
+  static constexpr double BOXES_INTERSECT = -1.0;
 
  protected:
   // per type pair coefficients, as given by pair_coeff or mixed in init_one

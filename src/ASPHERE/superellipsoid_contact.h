@@ -62,6 +62,7 @@ struct ContactSolution {
   bool touching;              // also decided when NOT_CONVERGED: the point lies inside both bodies
   int iterations;             // Newton iterations, all continuation stages included
   bool plane_rejected;        // SEPARATED by the plane through the warm start (plane_rejection)
+  bool box_separated;         // SEPARATED by the deferred box test (SolverSettings::box_axis)
   Vec3 point;                 // X0, always finite; the best point found when not converged
   double nu;                  // Lagrange multiplier, g_i + nu g_j = 0 (> 0)
   Vec3 normal;                // unit, from i towards j
@@ -81,6 +82,11 @@ struct SolverSettings {
   // grad F_i (as separated_at_guess(), sharing the evaluation): if it separates the
   // bodies, the result is SEPARATED after 0 iterations with the guess as its point
   bool plane_rejection = false;
+  // non-null: the caller's oriented-bounding-box test (obb_separated() with this axis cache),
+  // deferred to after the plane rejection (for a pair whose boxes intersected at the last
+  // step): boxes separated give SEPARATED after 0 iterations with box_separated set, the same
+  // result as that test made first would give, and no Newton iteration is spent on the pair
+  int *box_axis = nullptr;
 };
 
 // !guess.valid: robust start (centre-weighted point, then continuation from spheres).
@@ -478,6 +484,7 @@ inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, 
   sol.formulation = form;
   sol.iterations = iterations;
   sol.plane_rejected = false;
+  sol.box_separated = false;
   sol.point = it.point;
   sol.nu = it.nu;
   const double ni = it.e.g_i.norm(), nj = it.e.g_j.norm();
@@ -568,7 +575,9 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
 
   detail::Iterate warm;
   warm.merit = HUGE_VAL;
-  if (guess.valid && detail::finite(guess.point) && guess.nu > 0.0 && std::isfinite(guess.nu)) {
+  const bool warm_start =
+      guess.valid && detail::finite(guess.point) && guess.nu > 0.0 && std::isfinite(guess.nu);
+  if (warm_start) {
     warm.point = guess.point;
     warm.nu = guess.nu;
     detail::evaluate(bi, bj, form, L, warm.point, warm.e, !set.plane_rejection || guess.touching);
@@ -581,9 +590,22 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
         return sol;
       }
     }
-    if (detail::newton(bi, bj, form, L, set.max_step, full, warm, iterations))
-      return detail::finish(bi, bj, L, warm, true, iterations, form);
   }
+  if (set.box_axis && obb_separated(bi, bj, *set.box_axis)) {
+    detail::Iterate apart = warm;    // the guess, or the centre midpoint: a finite point
+    if (!warm_start) {
+      apart.point = 0.5 * (bi.center + bj.center);
+      apart.nu = 1.0;
+      detail::evaluate(bi, bj, form, L, apart.point, apart.e, false);
+    }
+    ContactSolution sol = detail::finish(bi, bj, L, apart, true, 0, form);
+    sol.status = ContactStatus::SEPARATED;
+    sol.touching = false;
+    sol.box_separated = true;
+    return sol;
+  }
+  if (warm_start && detail::newton(bi, bj, form, L, set.max_step, full, warm, iterations))
+    return detail::finish(bi, bj, L, warm, true, iterations, form);
 
   detail::Iterate cold;
   const bool ok = detail::continuation(bi, bj, form, L, set, cold, iterations);

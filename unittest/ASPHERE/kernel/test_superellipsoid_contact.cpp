@@ -269,6 +269,107 @@ TEST(SuperellipsoidContact, plane_rejection_trajectories)
 }
 
 // the block-structured rotation of Hessians of f equals the full product bit for bit
+// the pair style's protocol for a pair not touching at its last step: the box test first,
+// or (boxes intersecting at the last test) deferred to after the plane rejection through
+// SolverSettings::box_axis. Every step gives the same midway point and multiplier, bitwise,
+// either way, and a touching pair the same normal and overlap
+TEST(SuperellipsoidContact, deferred_box_test_trajectories)
+{
+  Random rng(17);
+  int steps = 0, deferred = 0, box_separated = 0, touching = 0;
+  for (int pair = 0; pair < 200; ++pair) {
+    const Shape si = rng.shape(2.0, 8.0), sj = rng.shape(2.0, 8.0);
+    Body bi = {&si, Vec3::Zero(), rng.rotation()};
+    const double L = std::min(si.avg_radius, sj.avg_radius);
+    const Vec3 e = rng.unit();
+    Body bj = {&sj, (si.bound_radius + sj.bound_radius) * e, rng.rotation()};
+    // j approaches to a first contact (bisection on the centre distance), then breathes in
+    // and out along e by up to 0.05 L while both roll
+    double lo = 0.0, hi = si.bound_radius + sj.bound_radius;
+    for (int it = 0; it < 30; ++it) {
+      bj.center = 0.5 * (lo + hi) * e;
+      (solve_contact(bi, bj, Formulation::MIDWAY, NEW_CONTACT).touching ? lo : hi) =
+          0.5 * (lo + hi);
+    }
+    bj.center = hi * e;
+    const Vec3 wi = 1e-3 * rng.unit(), wj = 1e-3 * rng.unit();
+    struct Run {
+      ContactSolution sol;
+      int axis = -1;
+      bool intersect = false;    // the pair style's BOXES_INTERSECT
+    } a, b;
+    a.sol = b.sol = solve_contact(bi, bj, Formulation::MIDWAY, NEW_CONTACT);
+    for (int step = 0; step < 300; ++step) {
+      bi.rot = axis_rotation(wi, wi.norm()) * bi.rot;
+      bj.rot = axis_rotation(wj, wj.norm()) * bj.rot;
+      bj.center += (((step / 50) % 2) ? -1e-3 : 1e-3) * L * e;
+      for (Run *r : {&a, &b}) {
+        const bool defer = (r == &b) && r->intersect && !r->sol.touching;
+        SolverSettings set;
+        set.plane_rejection = true;
+        if (defer) set.box_axis = &r->axis;
+        if (!r->sol.touching && !defer) {
+          r->intersect = !obb_separated(bi, bj, r->axis);
+          if (!r->intersect) continue;    // separated, the guess kept
+        }
+        deferred += defer;
+        const ContactGuess g = {true, r->sol.point, r->sol.nu, r->sol.touching};
+        const ContactSolution sol = solve_contact(bi, bj, Formulation::MIDWAY, g, set);
+        ASSERT_NE(sol.status, ContactStatus::NOT_CONVERGED);
+        if (sol.box_separated) {
+          ++box_separated;
+          r->intersect = false;
+          continue;    // the guess kept
+        }
+        r->sol = sol;
+      }
+      ++steps;
+      ASSERT_EQ(a.sol.touching, b.sol.touching) << "pair " << pair << " step " << step;
+      EXPECT_EQ(a.sol.point, b.sol.point);
+      EXPECT_EQ(a.sol.nu, b.sol.nu);
+      if (!a.sol.touching) continue;
+      ++touching;
+      EXPECT_EQ(a.sol.normal, b.sol.normal);
+      EXPECT_EQ(compute_overlap(bi, bj, a.sol).delta, compute_overlap(bi, bj, b.sol).delta);
+    }
+  }
+  std::printf("[ INFO ] deferred box test on trajectories: %d steps, %d touching, %d box tests "
+              "deferred, %d of them separated the boxes; same solutions\n",
+              steps, touching, deferred, box_separated);
+  EXPECT_GT(touching, steps / 5);
+  EXPECT_GT(deferred, steps / 10);
+
+  // the plane not tried (the guess inside body i), boxes apart: the deferred test decides
+  const Shape s = make_shape(0.7, 0.5, 0.4, 4.0, 3.0);
+  const Body bi = {&s, Vec3::Zero(), Mat3::Identity()};
+  const Body bj = {&s, Vec3(1.5, 0, 0), Mat3::Identity()};
+  const ContactGuess inside_i = {true, Vec3(0.1, 0, 0), 1.0};
+  SolverSettings set;
+  set.plane_rejection = true;
+  int axis = -1;
+  set.box_axis = &axis;
+  const ContactSolution sol = solve_contact(bi, bj, Formulation::MIDWAY, inside_i, set);
+  EXPECT_TRUE(sol.box_separated);
+  EXPECT_FALSE(sol.plane_rejected);
+  EXPECT_EQ(sol.status, ContactStatus::SEPARATED);
+  EXPECT_FALSE(sol.touching);
+  EXPECT_EQ(sol.iterations, 0);
+  EXPECT_EQ(sol.point, Vec3(0.1, 0, 0));
+  EXPECT_EQ(axis, 0);
+  // no guess: the same, at the centre midpoint
+  axis = -1;
+  const ContactSolution cold = solve_contact(bi, bj, Formulation::MIDWAY, NEW_CONTACT, set);
+  EXPECT_TRUE(cold.box_separated);
+  EXPECT_EQ(cold.point, Vec3(0.75, 0, 0));
+  // boxes intersecting: the solve goes on
+  set.box_axis = &axis;
+  const Body bk = {&s, Vec3(1.39, 0, 0), Mat3::Identity()};
+  const ContactSolution near = solve_contact(bi, bk, Formulation::MIDWAY, inside_i, set);
+  EXPECT_FALSE(near.box_separated);
+  EXPECT_GT(near.iterations, 0);
+  EXPECT_EQ(near.status, ContactStatus::TOUCHING);
+}
+
 TEST(SuperellipsoidContact, rotate_symmetric_block)
 {
   Random rng(15);
