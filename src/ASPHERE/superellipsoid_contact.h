@@ -67,9 +67,11 @@ struct ContactSolution {
   double nu;                  // Lagrange multiplier, g_i + nu g_j = 0 (> 0)
   Vec3 normal;                // unit, from i towards j
   Formulation formulation;    // the one solved (GEOMETRIC may fall back to MIDWAY, see below)
-  // G_i, G_j at X0 and their slopes dG_i/dl along +n, dG_j/dl along -n (they save
-  // compute_overlap one evaluation per body; slopes are 0 when not converged)
-  double radial_i, radial_j, slope_i, slope_j;
+  // G_i, G_j at X0, their slopes dG_i/dl along +n, dG_j/dl along -n and curvatures
+  // d2G/dl2 there (from the Hessians where the last Newton step started: an estimate, 0 if
+  // none) of a touching solution; compute_overlap starts from them (slopes and curvatures are
+  // 0 when not converged); all 0 when not touching
+  double radial_i, radial_j, slope_i, slope_j, curvature_i, curvature_j;
 };
 
 struct SolverSettings {
@@ -129,12 +131,13 @@ namespace detail {
 
   // pair values in units of L (y = X / L): phi dimensionless, g = d phi/dy (space frame),
   // H = d2 phi/dy2 in each body frame (rotated only when a Newton step needs it), valid
-  // if hessian (evaluated only where a Newton step starts)
+  // if hessian (evaluated only where a Newton step starts); nearby: not valid, but those of
+  // the point where the Newton step to this one started (an estimate)
   struct PairEval {
     double phi_i, phi_j;
     Vec3 g_i, g_j;
     Mat3 H_i, H_j;
-    bool hessian;
+    bool hessian, nearby;
   };
 
   struct Iterate {
@@ -169,8 +172,9 @@ namespace detail {
   bool finite(const Vec3 &v);
   ContactSolution finish(const Body &bi, const Body &bj, double L, const Iterate &it,
                          bool converged, int iterations, Formulation form);
-  void radial_at_point(const Shape &s, Formulation form, double L, double phi, const Vec3 &g,
-                       double &radial, double &slope);
+  void radial_at_point(const Body &b, Formulation form, double L, double phi, const Vec3 &g,
+                       const Mat3 *H, const Vec3 &n, double &radial, double &slope,
+                       double &curvature);
   bool better(const Iterate &a, const Iterate &b);
   int automatic_stages(const Shape &si, const Shape &sj);
   bool continuation(const Body &bi, const Body &bj, Formulation form, double L,
@@ -273,6 +277,7 @@ inline bool obb_separated(const Body &bi, const Body &bj, int &axis_cache)
   e.g_i = bi.rot * (si * gi);
   e.g_j = bj.rot * (sj * gj);
   e.hessian = hessian;
+  e.nearby = false;
   if (hessian) {
     e.H_i *= si * L;
     e.H_j *= sj * L;
@@ -442,6 +447,12 @@ inline bool detail::newton(const Body &bi, const Body &bj, Formulation form, dou
       trial.merit = merit(trial.e, trial.nu);
       accepted = trial.merit <= cur.merit + 1e-4 * t * slope;
     }
+    // a trial without Hessians keeps those of the step's start, as an estimate
+    if (!trial.e.hessian && (accepted || trial.merit < cur.merit)) {
+      trial.e.H_i = cur.e.H_i;
+      trial.e.H_j = cur.e.H_j;
+      trial.e.nearby = true;
+    }
     if (accepted) {
       cur = trial;
       lambda = 0.0;
@@ -463,17 +474,38 @@ inline bool detail::better(const Iterate &a, const Iterate &b)
   return a.merit < b.merit;
 }
 
-// G and |grad G| at X0 from the solver's scaled values
-inline void detail::radial_at_point(const Shape &s, Formulation form, double L, double phi,
-                                    const Vec3 &g, double &radial, double &slope)
+/* ----------------------------------------------------------------------
+   G, |grad G| and (H not null, in the body frame) d2G/dl2 along the unit normal n
+   (either sign) at X0 from the solver's scaled values: GEOMETRIC phi = (r/L) G,
+   g = r grad G, H = r L hess G; MIDWAY phi = F, g = L grad f, H = L^2 hess f, and with
+   h = f + 1, G = h^(1/n1) - 1, f' = |grad f| (g parallel to n):
+     G' = h^(1/n1) / (n1 h) f',  G'' = h^(1/n1) / (n1 h) [ f'' + (1/n1 - 1) f'^2 / h ]
+------------------------------------------------------------------------- */
+
+inline void detail::radial_at_point(const Body &b, Formulation form, double L, double phi,
+                                    const Vec3 &g, const Mat3 *H, const Vec3 &n, double &radial,
+                                    double &slope, double &curvature)
 {
+  const Shape &s = *b.shape;
+  curvature = 0.0;
+  double vHv = 0.0;
+  if (H) {
+    const Vec3 v = b.rot.transpose() * n;
+    vHv = v.dot(*H * v);
+  }
   if (form == Formulation::GEOMETRIC) {
     radial = phi * L / s.avg_radius;
     slope = g.norm() / s.avg_radius;
+    if (H) curvature = vHv / (s.avg_radius * L);
   } else {
     const double h = phi + 1.0, gauge = power(std::max(h, 0.0), s.pow_radial);
     radial = gauge - 1.0;
-    slope = (h > CENTRE_H) ? gauge / (s.n1 * h) * g.norm() / L : 0.0;
+    slope = 0.0;
+    if (h > CENTRE_H) {
+      const double scale = gauge / (s.n1 * h), df = g.norm() / L;
+      slope = scale * df;
+      if (H) curvature = scale * (vHv / (L * L) + (1.0 / s.n1 - 1.0) * df * df / h);
+    }
   }
 }
 
@@ -503,8 +535,14 @@ inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, 
     sol.status = ContactStatus::NOT_CONVERGED;
   else
     sol.status = sol.touching ? ContactStatus::TOUCHING : ContactStatus::SEPARATED;
-  radial_at_point(*bi.shape, form, L, it.e.phi_i, it.e.g_i, sol.radial_i, sol.slope_i);
-  radial_at_point(*bj.shape, form, L, it.e.phi_j, it.e.g_j, sol.radial_j, sol.slope_j);
+  sol.radial_i = sol.radial_j = sol.slope_i = sol.slope_j = 0.0;
+  sol.curvature_i = sol.curvature_j = 0.0;
+  if (!sol.touching) return sol;
+  const bool curv = converged && (it.e.hessian || it.e.nearby);
+  radial_at_point(bi, form, L, it.e.phi_i, it.e.g_i, curv ? &it.e.H_i : nullptr, sol.normal,
+                  sol.radial_i, sol.slope_i, sol.curvature_i);
+  radial_at_point(bj, form, L, it.e.phi_j, it.e.g_j, curv ? &it.e.H_j : nullptr, sol.normal,
+                  sol.radial_j, sol.slope_j, sol.curvature_j);
   if (!converged) sol.slope_i = sol.slope_j = 0.0;
   return sol;
 }
@@ -667,7 +705,8 @@ inline bool separated_at_guess(const Body &bi, const Body &bj, const ContactGues
    iterates decrease monotonically and the error after a step s is ~ s^2 / R: a step
    below 1e-8 R is taken as the last one. A point outside gives a finite (negative)
    Newton estimate towards the body. G0, slope0: G and dG/dl at the point if known
-   (slope0 > 0).
+   (slope0 > 0); curv0 > 0, an estimate of d2G/dl2 there, makes the first step from
+   inside the root of the quadratic model, most often within 1e-8 R of the surface.
    One SurfaceSearch per body: compute_overlap() advances both searches together,
    their shape evaluations paired (shape_plus_one_pair) while both need one, so that
    the two chains of roots overlap; each search takes exactly its own steps.
@@ -677,13 +716,14 @@ struct detail::SurfaceSearch {
   enum Phase { START, OUTSIDE, BRACKET, DONE };
   const Shape *s;
   Vec3 x0, v;    // point and direction in the body frame
-  double R, l, G, slope, lo, hi, step, result;
+  double R, l, G, slope, curv, lo, hi, step, result;
   int phase, it;
 
-  SurfaceSearch(const Body &b, const Vec3 &point, const Vec3 &dir, double G0, double slope0) :
+  SurfaceSearch(const Body &b, const Vec3 &point, const Vec3 &dir, double G0, double slope0,
+                double curv0 = 0.0) :
       s(b.shape), x0(b.rot.transpose() * (point - b.center)), v(b.rot.transpose() * dir),
-      R(b.shape->bound_radius), l(0.0), G(G0), slope(slope0), lo(0.0), hi(2.0 * R), step(0.0),
-      result(0.0), phase(START), it(0)
+      R(b.shape->bound_radius), l(0.0), G(G0), slope(slope0), curv(curv0), lo(0.0),
+      hi(2.0 * R), step(0.0), result(0.0), phase(START), it(0)
   {
     if (slope0 > 0.0) choose();
   }
@@ -757,8 +797,12 @@ struct detail::SurfaceSearch {
       finish(l);
       return;
     }
-    const double newton = (slope > 0.0) ? l - G / slope : hi;
-    if (G > 0.0 && std::fabs(newton - l) <= 1e-8 * R && newton > lo) {
+    double newton = (slope > 0.0) ? l - G / slope : hi;
+    if (curv > 0.0 && slope > 0.0) {    // G0 + slope l + curv l^2 / 2 = 0, the nearer root
+      newton = l - G / slope * 2.0 / (1.0 + std::sqrt(1.0 - 2.0 * curv * G / (slope * slope)));
+      curv = 0.0;
+    }
+    if (std::fabs(newton - l) <= 1e-8 * R && newton > lo && newton <= hi) {
       finish(newton);
       return;
     }
@@ -797,8 +841,8 @@ inline Overlap compute_overlap(const Body &bi, const Body &bj, const Vec3 &point
 inline Overlap compute_overlap(const Body &bi, const Body &bj, const ContactSolution &sol)
 {
   const Vec3 &n = sol.normal;
-  detail::SurfaceSearch si(bi, sol.point, n, sol.radial_i, sol.slope_i);
-  detail::SurfaceSearch sj(bj, sol.point, -n, sol.radial_j, sol.slope_j);
+  detail::SurfaceSearch si(bi, sol.point, n, sol.radial_i, sol.slope_i, sol.curvature_i);
+  detail::SurfaceSearch sj(bj, sol.point, -n, sol.radial_j, sol.slope_j, sol.curvature_j);
   detail::surface_searches(si, sj);
   const double li = si.result, lj = sj.result;
   return {li + lj, sol.point + li * n, sol.point - lj * n};

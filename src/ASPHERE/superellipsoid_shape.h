@@ -251,7 +251,7 @@ namespace detail {
   }
 }    // namespace detail
 
-inline double cube_root(double x)
+[[gnu::always_inline]] inline double cube_root(double x)
 {
   using detail::CBRT_BITS;
   if (!(x >= 2.2250738585072014e-308 && x <= 1e300)) return std::cbrt(x);

@@ -814,7 +814,7 @@ TEST(SuperellipsoidContact, blocky_edges_and_corners)
 TEST(SuperellipsoidContact, warm_start)
 {
   Random rng(11);
-  int solves = 0, total = 0, worst = 0, same = 0;
+  int solves = 0, total = 0, worst = 0, same = 0, touching = 0, curved = 0;
   for (int pair = 0; pair < 2000; ++pair) {
     const Shape si = rng.shape(3.0, 8.0), sj = rng.shape(3.0, 8.0);
     Body bi = {&si, Vec3::Zero(), rng.rotation()};
@@ -839,6 +839,17 @@ TEST(SuperellipsoidContact, warm_start)
       EXPECT_NEAR(vw, vc, 1e-9 * ((form == Formulation::MIDWAY) ? 1.0 : L));
       EXPECT_LT((warm.normal - cold.normal).norm(), 1e-6);
       if ((warm.point - cold.point).norm() < 1e-8 * L) ++same;
+      // the overlap search started from the warm solution's values and curvatures (from
+      // the Hessians of a nearby point) reaches the same surface points as from scratch
+      if (warm.touching) {
+        const Overlap ow = compute_overlap(bi, bj, warm);
+        const Overlap o = compute_overlap(bi, bj, warm.point, warm.normal);
+        EXPECT_NEAR(ow.delta, o.delta, 1e-13 * L);
+        EXPECT_LT((ow.surface_i - o.surface_i).norm(), 1e-13 * L);
+        EXPECT_LT((ow.surface_j - o.surface_j).norm(), 1e-13 * L);
+        curved += warm.curvature_i != 0.0 && warm.curvature_j != 0.0;
+        ++touching;
+      }
       ++solves;
       total += warm.iterations;
       worst = std::max(worst, warm.iterations);
@@ -853,8 +864,10 @@ TEST(SuperellipsoidContact, warm_start)
   }
   const double mean = static_cast<double>(total) / solves;
   std::printf("[ INFO ] warm start: %d solves, %.2f iterations on average, at most %d; "
-              "%d of them at the cold-start point to 1e-8 L\n",
-              solves, mean, worst, same);
+              "%d of them at the cold-start point to 1e-8 L; %d touching, %d with curvatures\n",
+              solves, mean, worst, same, touching, curved);
+  EXPECT_EQ(curved, touching);
+  EXPECT_GT(touching, 200);
   EXPECT_LE(mean, 3.0);
   EXPECT_LE(worst, 10);
 }
