@@ -457,7 +457,20 @@ template <int RXY, int RZ, int N>
     pz[k] = known_root_power<RZ>(Z[k], s[k]->pow_z);
     u[k] = px[k] * X[k] * X[k] + py[k] * Y[k] * Y[k];
   }
-  for (int k = 0; k < N; ++k) w[k] = power(u[k], s[k]->pow_outer);
+  // w = u^e and w1 = u^(e-1): with e = m/d (d = 2, 3; m >= d) both powers of the same root
+  // (r^m, r^(m-d)), so that w2 = w1 / u is the only division after the root
+  double w1[N];
+  for (int k = 0; k < N; ++k) {
+    const Exponent &e = s[k]->pow_outer;
+    if ((e.root == 2 || e.root == 3) && e.whole >= e.root) {
+      const double r = (e.root == 2) ? std::sqrt(u[k]) : cube_root(u[k]);
+      w[k] = ipow(r, e.whole);
+      w1[k] = ipow(r, e.whole - e.root);
+    } else {
+      w[k] = power(u[k], e);
+      w1[k] = -1.0;    // w / u, where needed
+    }
+  }
   for (int k = 0; k < N; ++k) {
     h[k] = w[k] + pz[k] * Z[k] * Z[k];
     if (!grad[k] && !hess[k]) continue;
@@ -466,11 +479,11 @@ template <int RXY, int RZ, int N>
     const Vec3 &xk = *x[k];
     const double n1 = sk.n1, n2 = sk.n2;
     const bool on_axis = u[k] <= AXIS_U;
-    const double w1 = on_axis ? 0.0 : w[k] / u[k];
-    const double w2 = on_axis ? 0.0 : w1 / u[k];
+    const double wu = on_axis ? 0.0 : ((w1[k] < 0.0) ? w[k] / u[k] : w1[k]);
+    const double w2 = on_axis ? 0.0 : wu / u[k];
     const double ex = px[k] * xk[0] * sk.inv_half_sq[0];
     const double ey = py[k] * xk[1] * sk.inv_half_sq[1];
-    if (grad[k]) *grad[k] = Vec3(n1 * w1 * ex, n1 * w1 * ey, n1 * pz[k] * xk[2] * sk.inv_half_sq[2]);
+    if (grad[k]) *grad[k] = Vec3(n1 * wu * ex, n1 * wu * ey, n1 * pz[k] * xk[2] * sk.inv_half_sq[2]);
     if (hess[k]) {
       Mat3 &H = *hess[k];
       H.setZero();
@@ -480,8 +493,8 @@ template <int RXY, int RZ, int N>
         H(1, 1) = axis * sk.inv_half_sq[1];
       } else {
         const double cross = n1 * (n1 - n2) * w2;
-        H(0, 0) = cross * ex * ex + n1 * (n2 - 1.0) * w1 * px[k] * sk.inv_half_sq[0];
-        H(1, 1) = cross * ey * ey + n1 * (n2 - 1.0) * w1 * py[k] * sk.inv_half_sq[1];
+        H(0, 0) = cross * ex * ex + n1 * (n2 - 1.0) * wu * px[k] * sk.inv_half_sq[0];
+        H(1, 1) = cross * ey * ey + n1 * (n2 - 1.0) * wu * py[k] * sk.inv_half_sq[1];
         H(0, 1) = H(1, 0) = cross * ex * ey;
       }
       H(2, 2) = n1 * (n1 - 1.0) * pz[k] * sk.inv_half_sq[2];
