@@ -670,20 +670,28 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
    the small motion of a step it still is a good one.
 ------------------------------------------------------------------------- */
 
-// n: unit normal (space frame) of the plane, pointing from i towards j
+// n: unit normal (space frame) of the plane, pointing from i towards j. First with upper
+// bounds of the support functions (fast cube roots): what they separate the exact ones do
 inline bool detail::plane_separates(const Body &bi, const Body &bj, const Vec3 &n)
 {
   const Vec3 dir[2] = {bi.rot.transpose() * n, bj.rot.transpose() * n};
-  double h[2];    // support_function() of both, together when they take the same path
+  const double d = n.dot(bj.center - bi.center);
+  const auto separates = [d](const double h[2]) {
+    return d - h[0] - h[1] > 1e-12 * (h[0] + h[1] + std::fabs(d));
+  };
+  double h[2];    // support functions of both, together when they take the same path
+  const Shape *const sp[2] = {bi.shape, bj.shape};
   if (bi.shape->kind == bj.shape->kind) {
-    const Shape *const sp[2] = {bi.shape, bj.shape};
+    support_lanes<2, true>(sp, dir, h);
+    if (separates(h)) return true;
     support_lanes<2>(sp, dir, h);
   } else {
+    for (int k = 0; k < 2; ++k) support_lanes<1, true>(sp + k, dir + k, h + k);
+    if (separates(h)) return true;
     h[0] = support_function(*bi.shape, dir[0]);
     h[1] = support_function(*bj.shape, dir[1]);
   }
-  const double d = n.dot(bj.center - bi.center);
-  return d - h[0] - h[1] > 1e-12 * (h[0] + h[1] + std::fabs(d));
+  return separates(h);
 }
 inline bool separated_at_guess(const Body &bi, const Body &bj, const ContactGuess &guess)
 {

@@ -63,6 +63,9 @@ struct Shape {
   Exponent pow_radial;    // 1 / n1, applied to f + 1
   // support function (dual gauge) exponents q = n/(n-1) and 1/q, see support_function()
   Exponent dual_xy, dual_xy_inv, dual_z, dual_z_inv;
+  // relative error bound of detail::support_lanes<N, true> (fast cube roots): their value
+  // times 1 + support_slack is an upper bound of the support function
+  double support_slack;
 };
 
 // rigid placement of a shape; rot maps body to space (columns = body axes)
@@ -156,7 +159,14 @@ namespace detail {
                            const Shape &sj, const Vec3 &xj, Vec3 *gj, Mat3 *Hj, double &hj);
   // G and its derivatives from h = f + 1 and those of f (hess: hess f in, hess G out)
   double radial_from_shape(const Shape &s, double h, const Vec3 &g, Vec3 *grad, Mat3 *hess);
-  template <int N> void support_lanes(const Shape *const s[], const Vec3 d[], double h[]);
+  // BOUND: upper bounds of the support functions through cbrt_fast() (see support_slack)
+  template <int N, bool BOUND = false>
+  void support_lanes(const Shape *const s[], const Vec3 d[], double h[]);
+  // x^(1/3) to a relative error below CBRT_FAST_ERROR, one division, for x in [DBL_MIN, 1e300]
+  double cbrt_fast(double x);
+  double power_bound(double x, const Exponent &e);    // power() with cbrt_fast()
+  double power_bound_error(const Exponent &e);          // its relative error bound
+  double support_slack(const Shape &s);
   template <int R> double known_root_power(double x, const Exponent &e);
   int blend_variant(const Exponent &xy, const Exponent &z);
   double shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
@@ -274,6 +284,26 @@ namespace detail {
   return c + (x / (c * c) - c) * (1.0 / 3.0);
 }
 
+/* ----------------------------------------------------------------------
+   cube root to 2.1e-5 (relative; measured over every exponent residue mod 3 and the
+   mantissas in steps of 2^-22): the bit-pattern start of the old cube root (3.2%) and
+   one Halley step; for bounds only (support_lanes<N, true>)
+------------------------------------------------------------------------- */
+
+namespace detail {
+  static constexpr double CBRT_FAST_ERROR = 2.5e-5;
+
+  [[gnu::always_inline]] inline double cbrt_fast(double x)
+  {
+    if (!(x >= 2.2250738585072014e-308 && x <= 1e300)) return std::cbrt(x);
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof(bits));
+    const double c = from_bits(bits / 3 + 0x2A9F7893782DA1CEull);
+    const double c3 = c * c * c;
+    return c * ((c3 + 2.0 * x) / (2.0 * c3 + x));    // the ratio first: no overflow
+  }
+}    // namespace detail
+
 inline Exponent make_exponent(double e)
 {
   for (int d : detail::ROOTS) {
@@ -373,6 +403,7 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
     s.kind = ShapeKind::INTEGER;
   else
     s.kind = ShapeKind::GENERAL;
+  s.support_slack = detail::support_slack(s);
   return s;
 }
 
@@ -629,10 +660,13 @@ inline double shape_local_general(const Shape &s, const Vec3 &x, Vec3 *grad, Mat
 ------------------------------------------------------------------------- */
 
 // N bodies at once (N = 1, 2) of the same kind, interleaved as in blended_lanes()
-template <int N>
+template <int N, bool BOUND>
 [[gnu::always_inline]] inline void detail::support_lanes(const Shape *const s[], const Vec3 d[],
                                                          double h[])
 {
+  const auto pw = [](double x, const Exponent &e) {
+    return BOUND ? power_bound(x, e) : power(x, e);
+  };
   Vec3 e[N];
   for (int k = 0; k < N; ++k) e[k] = s[k]->half.cwiseProduct(d[k]).cwiseAbs();
   switch (s[0]->kind) {
@@ -644,22 +678,65 @@ template <int N>
       double sum[N];
       for (int k = 0; k < N; ++k) {
         const Exponent &q = s[k]->dual_z;
-        sum[k] = power(e[k][0], q) + power(e[k][1], q) + power(e[k][2], q);
+        sum[k] = pw(e[k][0], q) + pw(e[k][1], q) + pw(e[k][2], q);
       }
-      for (int k = 0; k < N; ++k) h[k] = power(sum[k], s[k]->dual_z_inv);
-      return;
+      for (int k = 0; k < N; ++k) h[k] = pw(sum[k], s[k]->dual_z_inv);
+      break;
     }
     default: {
       double sxy[N], xy[N], z[N], sum[N];
       for (int k = 0; k < N; ++k) {
-        sxy[k] = power(e[k][0], s[k]->dual_xy) + power(e[k][1], s[k]->dual_xy);
-        z[k] = power(e[k][2], s[k]->dual_z);
+        sxy[k] = pw(e[k][0], s[k]->dual_xy) + pw(e[k][1], s[k]->dual_xy);
+        z[k] = pw(e[k][2], s[k]->dual_z);
       }
-      for (int k = 0; k < N; ++k) xy[k] = power(sxy[k], s[k]->dual_xy_inv);
-      for (int k = 0; k < N; ++k) sum[k] = power(xy[k], s[k]->dual_z) + z[k];
-      for (int k = 0; k < N; ++k) h[k] = power(sum[k], s[k]->dual_z_inv);
+      for (int k = 0; k < N; ++k) xy[k] = pw(sxy[k], s[k]->dual_xy_inv);
+      for (int k = 0; k < N; ++k) sum[k] = pw(xy[k], s[k]->dual_z) + z[k];
+      for (int k = 0; k < N; ++k) h[k] = pw(sum[k], s[k]->dual_z_inv);
     }
   }
+  if (BOUND)
+    for (int k = 0; k < N; ++k) h[k] *= 1.0 + s[k]->support_slack;
+}
+
+// power() with cbrt_fast() for the cube and sixth roots
+[[gnu::always_inline]] inline double detail::power_bound(double x, const Exponent &e)
+{
+  if (e.root == 3) return ipow(cbrt_fast(x), e.whole);
+  if (e.root == 6) return ipow(cbrt_fast(std::sqrt(x)), e.whole);
+  return power(x, e);
+}
+
+// first order in the root's error, with 1e-15 per multiplication for the rounding
+inline double detail::power_bound_error(const Exponent &e)
+{
+  const double rounding = 1e-15 * (1.0 + std::abs(e.whole));
+  return (e.root == 3 || e.root == 6) ? std::abs(e.whole) * CBRT_FAST_ERROR + rounding
+                                      : rounding;
+}
+
+// relative error bound of support_lanes<N, true> before its slack: each power adds its own
+// error to e times that of its argument; sums of positive terms keep the largest (twice
+// the first-order bound covers the higher orders)
+inline double detail::support_slack(const Shape &s)
+{
+  const auto err = [](double arg, const Exponent &e) {
+    return e.value * arg + power_bound_error(e);
+  };
+  double bound;
+  switch (s.kind) {
+    case ShapeKind::ELLIPSOID:
+      return 0.0;
+    case ShapeKind::EQUAL_INTEGER:
+    case ShapeKind::EQUAL:
+      bound = err(err(0.0, s.dual_z), s.dual_z_inv);
+      break;
+    default: {
+      const double xy = err(err(0.0, s.dual_xy), s.dual_xy_inv);
+      const double sum = std::max(err(xy, s.dual_z), err(0.0, s.dual_z));
+      bound = err(sum, s.dual_z_inv);
+    }
+  }
+  return 2.0 * bound + 1e-14;
 }
 
 inline double support_function(const Shape &s, const Vec3 &d)

@@ -215,6 +215,40 @@ TEST(SuperellipsoidContact, support_function_matches_reference)
   std::printf("[ INFO ] support function: max relative difference %.2e\n", worst);
 }
 
+// the upper bounds of the plane rejection's first test (fast cube roots): never below the
+// exact support function (so that they separate only what it separates), above the closed
+// form by at most twice support_slack (the approximation's error and the slack added), small
+TEST(SuperellipsoidContact, support_bound_is_an_upper_bound)
+{
+  Random rng(33);
+  const double blockiness[][2] = {{2, 2}, {3, 3}, {4, 4}, {4, 3},  {3, 4}, {3.5, 2.5}, {2.5, 3.5},
+                                  {8, 8}, {6, 3}, {3, 6}, {5, 4}, {10, 10}, {2, 3}, {3, 2}};
+  double worst_slack = 0.0, tightest = HUGE_VAL;
+  for (int shape = 0; shape < 300; ++shape) {
+    const auto &n = blockiness[shape % 14];
+    const Shape s = (shape < 280) ? make_shape(rng.uniform(0.3, 1.0), rng.uniform(0.3, 1.0),
+                                               rng.uniform(0.3, 1.0), n[0], n[1])
+                                  : rng.shape(3.0, 10.0);
+    worst_slack = std::max(worst_slack, s.support_slack);
+    const Shape *const sp[1] = {&s};
+    for (int t = 0; t < 200; ++t) {
+      Vec3 d = rng.uniform(0.1, 3.0) * rng.unit();
+      if (t % 5 == 0) d[rng.integer(0, 2)] = 0.0;
+      const double ref = support_local(s, d);
+      double bound;
+      detail::support_lanes<1, true>(sp, &d, &bound);
+      EXPECT_GE(bound, support_function(s, d)) << n[0] << " " << n[1] << " d " << d.transpose();
+      EXPECT_LE(bound, ref * (1.0 + 2.0 * s.support_slack + 1e-14)) << n[0] << " " << n[1];
+      if (s.support_slack > 1e-10)
+        tightest = std::min(tightest, (bound / ref - 1.0) / s.support_slack);
+    }
+  }
+  EXPECT_LT(worst_slack, 1e-3);
+  std::printf("[ INFO ] support bounds: slack at most %.2e; bound / exact - 1 at least %.2f "
+              "slack\n",
+              worst_slack, tightest);
+}
+
 // persistent pairs over many steps, as the pair style runs them: with the plane rejection
 // every step reaches the same verdict as without it, and touching pairs the same contact
 // (the two runs warm start from histories that differ for rejected steps)

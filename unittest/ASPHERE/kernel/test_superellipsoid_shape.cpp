@@ -217,6 +217,24 @@ TEST(SuperellipsoidShape, cube_root_matches_libm)
   EXPECT_TRUE(std::isnan(cube_root(NAN)));
 }
 
+// the bounds' cube root (one Halley step from the bit pattern): within CBRT_FAST_ERROR
+TEST(SuperellipsoidShape, cbrt_fast_error_bound)
+{
+  Random rng(4343);
+  double worst = 0.0;
+  for (int i = 0; i < 2000000; ++i) {
+    const double x = std::ldexp(rng.uniform(1.0, 2.0), rng.integer(-996, 995));
+    const long double exact = cbrtl(static_cast<long double>(x));
+    worst = std::max(worst, static_cast<double>(fabsl(detail::cbrt_fast(x) - exact) / exact));
+  }
+  EXPECT_LT(worst, detail::CBRT_FAST_ERROR);
+  for (double x : {2.3e-308, 1e-300, 1e300})    // the ends of its range
+    EXPECT_LT(std::fabs(detail::cbrt_fast(x) / std::cbrt(x) - 1.0), detail::CBRT_FAST_ERROR) << x;
+  EXPECT_EQ(detail::cbrt_fast(0.0), 0.0);
+  std::printf("[ INFO ] cbrt_fast: max relative error %.3e (bound %.1e)\n", worst,
+              detail::CBRT_FAST_ERROR);
+}
+
 TEST(SuperellipsoidShape, fast_paths_equal_general_path)
 {
   struct Case {
