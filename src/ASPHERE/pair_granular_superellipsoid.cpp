@@ -156,6 +156,19 @@ struct LAMMPS_NS::ShapeTable {
   }
 };
 
+/* ----------------------------------------------------------------------
+   what the pair loop reads of an owned or ghost atom, packed
+------------------------------------------------------------------------- */
+
+struct PairGranularSuperellipsoid::Particle {
+  SuperEllipsoid::Body body;    // shape, centre (= x), rotation
+  double radius;                // bounding radius
+  double mass;                  // of the rigid body the atom belongs to, if any
+  double omega[3];              // space-frame angular velocity from angmom, principal inertia
+  double v[3];
+  int frozen;                   // in the group of a fix freeze: infinitely heavy
+};
+
 /* ---------------------------------------------------------------------- */
 
 PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
@@ -164,7 +177,7 @@ PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
     mu(nullptr), cutoff_type(nullptr), kernel_coeffs(nullptr), onerad_dynamic(nullptr),
     onerad_frozen(nullptr), maxrad_dynamic(nullptr), maxrad_frozen(nullptr), fix_dummy(nullptr),
     fix_history(nullptr), id_dummy(nullptr), id_history(nullptr), avec(nullptr), fix_rigid(nullptr),
-    mass_rigid(nullptr), shape_table(new ShapeTable), bodies(nullptr), omega_space(nullptr)
+    mass_rigid(nullptr), shape_table(new ShapeTable), particles(nullptr)
 {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
@@ -241,9 +254,8 @@ PairGranularSuperellipsoid::~PairGranularSuperellipsoid()
   }
 
   memory->destroy(mass_rigid);
-  memory->destroy(omega_space);
   delete shape_table;
-  delete[] bodies;
+  delete[] particles;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -261,10 +273,8 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
   if (neighbor->ago == 0) check_particles("run");
   gather_bodies();
 
-  // read in the pair loop: positions, bounding radii, types and IDs (for the pair order);
-  // accumulated: forces and torques (on ghosts too with newton pair on)
-  const double *const *const x = atom->x;
-  const double *const radius = atom->radius;
+  // read in the pair loop: the particles (positions, bounding radii, ...), types and IDs (for
+  // the pair order); accumulated: forces and torques (on ghosts too with newton pair on)
   const int *const type = atom->type;
   const tagint *const tag = atom->tag;
   const double *const special_lj = force->special_lj;
@@ -284,7 +294,7 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const int itype = type[i];
+    const Particle &pi = particles[i];
     int *touch = firsttouch[i];
     double *allhistory = firsthistory[i];
     int *jlist = firstneigh[i];
@@ -297,11 +307,12 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       if (factor_lj == 0.0) continue;
 
       double *history = &allhistory[size_history * jj];
-      const double delx = x[i][0] - x[j][0];
-      const double dely = x[i][1] - x[j][1];
-      const double delz = x[i][2] - x[j][2];
+      const Particle &pj = particles[j];
+      const double delx = pi.body.center[0] - pj.body.center[0];
+      const double dely = pi.body.center[1] - pj.body.center[1];
+      const double delz = pi.body.center[2] - pj.body.center[2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      const double radsum = radius[i] + radius[j];
+      const double radsum = pi.radius + pj.radius;
 
       // bounding spheres apart: forget everything about this pair
 
@@ -319,9 +330,8 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
 
       const bool swap = tag[i] > tag[j];
       const int a = swap ? j : i, b = swap ? i : j;
-      const int incontact =
-          pair_contact(a, b, type[a], type[b], bodies[a], bodies[b], omega_space[a], omega_space[b],
-                       history, history_update, info);
+      const int incontact = pair_contact(type[a], type[b], particles[a], particles[b], history,
+                                         history_update, info);
       if (info.solved) {
         stat_solves += 1.0;
         stat_iterations += info.iterations;
@@ -385,15 +395,11 @@ void PairGranularSuperellipsoid::update_rigid_masses()
    mass, a particle of the fix freeze group as infinitely heavy
 ------------------------------------------------------------------------- */
 
-double PairGranularSuperellipsoid::effective_mass(int i, int j) const
+double PairGranularSuperellipsoid::effective_mass(const Particle &pi, const Particle &pj)
 {
-  const auto mass = [this](int k) {
-    return (fix_rigid && mass_rigid[k] > 0.0) ? mass_rigid[k] : atom->rmass[k];
-  };
-  if (atom->mask[j] & freeze_group_bit) return mass(i);
-  if (atom->mask[i] & freeze_group_bit) return mass(j);
-  const double mi = mass(i), mj = mass(j);
-  return mi * mj / (mi + mj);
+  if (pj.frozen) return pi.mass;
+  if (pi.frozen) return pj.mass;
+  return pi.mass * pj.mass / (pi.mass + pj.mass);
 }
 
 /* ----------------------------------------------------------------------
@@ -402,13 +408,12 @@ double PairGranularSuperellipsoid::effective_mass(int i, int j) const
    returns 1 if the particles touch, with forces and torques in info
 ------------------------------------------------------------------------- */
 
-int PairGranularSuperellipsoid::pair_contact(int i, int j, int itype, int jtype,
-                                             const SuperEllipsoid::Body &bi,
-                                             const SuperEllipsoid::Body &bj, const double *wi,
-                                             const double *wj, double *history, bool history_update,
-                                             ContactInfo &info)
+int PairGranularSuperellipsoid::pair_contact(int itype, int jtype, const Particle &pi,
+                                             const Particle &pj, double *history,
+                                             bool history_update, ContactInfo &info)
 {
   using namespace SuperEllipsoid;
+  const Body &bi = pi.body, &bj = pj.body;
 
   info.solved = 0;
   info.plane_rejected = 0;
@@ -482,27 +487,25 @@ int PairGranularSuperellipsoid::pair_contact(int i, int j, int itype, int jtype,
   const Overlap overlap = compute_overlap(bi, bj, sol);
   const ContactCoeffs &coeffs = kernel_coeffs[itype * (atom->ntypes + 1) + jtype];
 
-  const double meff = effective_mass(i, j);
+  const double meff = effective_mass(pi, pj);
 
-  double **v = atom->v;
-  double *radius = atom->radius;
   ContactState state;
   state.normal = sol.normal;
   state.branch_i = sol.point - bi.center;
   state.branch_j = sol.point - bj.center;
   state.delta = overlap.delta;
   state.meff = meff;
-  state.v_i = Vec3(v[i][0], v[i][1], v[i][2]);
-  state.v_j = Vec3(v[j][0], v[j][1], v[j][2]);
-  state.omega_i = Vec3(wi[0], wi[1], wi[2]);
-  state.omega_j = Vec3(wj[0], wj[1], wj[2]);
+  state.v_i = Vec3(pi.v[0], pi.v[1], pi.v[2]);
+  state.v_j = Vec3(pj.v[0], pj.v[1], pj.v[2]);
+  state.omega_i = Vec3(pi.omega[0], pi.omega[1], pi.omega[2]);
+  state.omega_j = Vec3(pj.omega[0], pj.omega[1], pj.omega[2]);
 
   // the contact radius (curvatures at the surface points) only when a model uses it
   state.contact_radius = 0.0;
   if (coeffs.normal == NormalModel::HERTZ || coeffs.damping == DampingModel::VISCOELASTIC)
     state.contact_radius = contact_radius(
-        bi, bj, overlap, gaussian_flag ? CurvatureMode::GAUSSIAN : CurvatureMode::MEAN, radius[i],
-        radius[j]);
+        bi, bj, overlap, gaussian_flag ? CurvatureMode::GAUSSIAN : CurvatureMode::MEAN, pi.radius,
+        pj.radius);
 
   const PairForce pf = pair_force(coeffs, state, tangential, history_update, update->dt);
 
@@ -519,9 +522,20 @@ int PairGranularSuperellipsoid::pair_contact(int i, int j, int itype, int jtype,
   return 1;
 }
 
+void PairGranularSuperellipsoid::fill_particle(int i, const SuperEllipsoid::Shape &shape,
+                                               Particle &p) const
+{
+  const AtomVecEllipsoid::BonusSuper &b = avec->bonus_super[atom->ellipsoid[i]];
+  place_body(b, atom->x[i], shape, p.body);
+  angular_velocity(p.body, atom->angmom[i], b.inertia, p.omega);
+  p.radius = atom->radius[i];
+  p.mass = (fix_rigid && mass_rigid[i] > 0.0) ? mass_rigid[i] : atom->rmass[i];
+  for (int k = 0; k < 3; k++) p.v[k] = atom->v[i][k];
+  p.frozen = (atom->mask[i] & freeze_group_bit) ? 1 : 0;
+}
+
 /* ----------------------------------------------------------------------
-   kernel bodies (shape, centre, rotation) and angular velocities of
-   owned + ghost atoms, once per step
+   the particles of owned + ghost atoms, once per step
 ------------------------------------------------------------------------- */
 
 void PairGranularSuperellipsoid::gather_bodies()
@@ -529,17 +543,14 @@ void PairGranularSuperellipsoid::gather_bodies()
   const int nall = atom->nlocal + atom->nghost;
   if (nall > nmax_body) {
     nmax_body = atom->nmax > nall ? atom->nmax : nall;
-    delete[] bodies;
-    bodies = new SuperEllipsoid::Body[nmax_body];
-    memory->grow(omega_space, nmax_body, 3, "pair:omega_space");
+    delete[] particles;
+    particles = new Particle[nmax_body];
     shape_table->atom_index.resize(nmax_body, -1);
   }
   if ((int) shape_table->shapes.size() > 2 * nall + 16) shape_table->clear();
 
   AtomVecEllipsoid::BonusSuper *bonus = avec->bonus_super;
   int *ellipsoid = atom->ellipsoid;
-  double **x = atom->x;
-  double **angmom = atom->angmom;
 
   // the shape table first: a new shape may move the table, the bodies point into it
   std::vector<int> &index = shape_table->atom_index;
@@ -549,11 +560,7 @@ void PairGranularSuperellipsoid::gather_bodies()
                  atom->tag[i]);
     index[i] = shape_table->find(bonus[ellipsoid[i]], i);
   }
-  for (int i = 0; i < nall; i++) {
-    const AtomVecEllipsoid::BonusSuper &b = bonus[ellipsoid[i]];
-    place_body(b, x[i], shape_table->shapes[index[i]], bodies[i]);
-    angular_velocity(bodies[i], angmom[i], b.inertia, omega_space[i]);
-  }
+  for (int i = 0; i < nall; i++) fill_particle(i, shape_table->shapes[index[i]], particles[i]);
 }
 
 /* ----------------------------------------------------------------------
@@ -1123,20 +1130,17 @@ double PairGranularSuperellipsoid::single(int i, int j, int /*itype*/, int /*jty
       bonus_i.shape[0], bonus_i.shape[1], bonus_i.shape[2], bonus_i.block[0], bonus_i.block[1]);
   const SuperEllipsoid::Shape shape_j = SuperEllipsoid::make_shape(
       bonus_j.shape[0], bonus_j.shape[1], bonus_j.shape[2], bonus_j.block[0], bonus_j.block[1]);
-  SuperEllipsoid::Body body_i, body_j;
-  double omega_i[3], omega_j[3];
-  place_body(bonus_i, atom->x[i], shape_i, body_i);
-  place_body(bonus_j, atom->x[j], shape_j, body_j);
-  angular_velocity(body_i, atom->angmom[i], bonus_i.inertia, omega_i);
-  angular_velocity(body_j, atom->angmom[j], bonus_j.inertia, omega_j);
+  Particle particle_i, particle_j;
+  fill_particle(i, shape_i, particle_i);
+  fill_particle(j, shape_j, particle_j);
 
   // the same pair order as compute()
   const bool swap = atom->tag[i] > atom->tag[j];
   ContactInfo info;
-  const int incontact = swap ? pair_contact(j, i, atom->type[j], atom->type[i], body_j, body_i,
-                                            omega_j, omega_i, history, false, info)
-                             : pair_contact(i, j, atom->type[i], atom->type[j], body_i, body_j,
-                                            omega_i, omega_j, history, false, info);
+  const int incontact = swap ? pair_contact(atom->type[j], atom->type[i], particle_j, particle_i,
+                                            history, false, info)
+                             : pair_contact(atom->type[i], atom->type[j], particle_i, particle_j,
+                                            history, false, info);
   if (!incontact) return 0.0;
 
   fforce = factor_lj * info.fnormal / sqrt(rsq);
@@ -1210,7 +1214,7 @@ double PairGranularSuperellipsoid::memory_usage()
             (6 * sizeof(int) + 7 * sizeof(double) + sizeof(SuperEllipsoid::ContactCoeffs)) +
         4 * ntypes1 * sizeof(double);
   bytes += (double) nmax_rigid * sizeof(double);
-  bytes += (double) nmax_body * (sizeof(SuperEllipsoid::Body) + 3 * sizeof(double) + sizeof(int));
+  bytes += (double) nmax_body * (sizeof(Particle) + sizeof(int));
   bytes += (double) shape_table->shapes.capacity() * sizeof(SuperEllipsoid::Shape);
   bytes += (double) shape_table->index_of.size() *
           (sizeof(std::array<double, 5>) + sizeof(int) + 2 * sizeof(void *)) +

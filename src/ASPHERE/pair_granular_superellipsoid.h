@@ -102,12 +102,13 @@ class PairGranularSuperellipsoid : public Pair {
   double *mass_rigid;
   int nmax_rigid;
 
-  // per-atom data gathered once per step for owned + ghost atoms; the bodies point into
-  // a table of the distinct shapes (one per grain kind: small, stays in cache)
+  // per-atom data gathered once per step for owned + ghost atoms, packed (what the pair loop
+  // reads of a neighbour in a few cache lines); the bodies point into a table of the
+  // distinct shapes (one per grain kind: small, stays in cache)
   int nmax_body;
   struct ShapeTable *shape_table;
-  SuperEllipsoid::Body *bodies;
-  double **omega_space;    // angular velocity from angmom and principal inertia
+  struct Particle;
+  Particle *particles;
 
   // contact solver statistics, accumulated during a run and reported by finish()
   double stat_solves, stat_contacts, stat_iterations, stat_failed, stat_plane;
@@ -122,12 +123,12 @@ class PairGranularSuperellipsoid : public Pair {
     double normal[3], branch_i[3], branch_j[3], delta;
   };
 
-  int pair_contact(int, int, int, int, const SuperEllipsoid::Body &, const SuperEllipsoid::Body &,
-                   const double *, const double *, double *, bool, ContactInfo &);
+  int pair_contact(int, int, const Particle &, const Particle &, double *, bool, ContactInfo &);
   void allocate();
   void gather_bodies();
+  void fill_particle(int, const SuperEllipsoid::Shape &, Particle &) const;
   void update_rigid_masses();
-  double effective_mass(int, int) const;
+  static double effective_mass(const Particle &, const Particle &);
   void check_particles(const char *where);
   void warn_not_converged(int, int);
 };
