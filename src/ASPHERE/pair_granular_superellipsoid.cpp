@@ -314,11 +314,14 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       const double rsq = delx * delx + dely * dely + delz * delz;
       const double radsum = pi.radius + pj.radius;
 
-      // bounding spheres apart: forget everything about this pair
+      // bounding spheres apart: forget everything about this pair (a pair not flagged holds
+      // zeros already: set so by this loop, or by fix neigh/history for a new neighbour)
 
       if (rsq >= radsum * radsum) {
-        touch[jj] = 0;
-        for (int k = 0; k < size_history; k++) history[k] = 0.0;
+        if (touch[jj]) {
+          touch[jj] = 0;
+          for (int k = 0; k < size_history; k++) history[k] = 0.0;
+        }
         continue;
       }
 

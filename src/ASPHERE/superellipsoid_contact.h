@@ -519,11 +519,12 @@ inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, 
   sol.box_separated = false;
   sol.point = it.point;
   sol.nu = it.nu;
-  const double ni = it.e.g_i.norm(), nj = it.e.g_j.norm();
+  const double ni = it.e.g_i.norm();
   if (converged) {
     sol.normal = it.e.g_i / ni;
   } else {
     // best estimate: the bisector of the two outward normals
+    const double nj = it.e.g_j.norm();
     Vec3 n = Vec3::Zero();
     if (ni > 0.0) n += it.e.g_i / ni;
     if (nj > 0.0) n -= it.e.g_j / nj;
@@ -619,7 +620,6 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
     warm.point = guess.point;
     warm.nu = guess.nu;
     detail::evaluate(bi, bj, form, L, warm.point, warm.e, !set.plane_rejection || guess.touching);
-    warm.merit = detail::merit(warm.e, warm.nu);
     if (set.plane_rejection && warm.e.phi_i > 0.0 && warm.e.phi_j > 0.0) {
       const double len = warm.e.g_i.norm();
       if (len > 0.0 && std::isfinite(len) && detail::plane_separates(bi, bj, warm.e.g_i / len)) {
@@ -628,6 +628,7 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
         return sol;
       }
     }
+    warm.merit = detail::merit(warm.e, warm.nu);
   }
   if (set.box_axis && obb_separated(bi, bj, *set.box_axis)) {
     detail::Iterate apart = warm;    // the guess, or the centre midpoint: a finite point
