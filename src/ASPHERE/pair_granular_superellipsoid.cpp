@@ -166,6 +166,7 @@ struct PairGranularSuperellipsoid::Particle {
   double mass;                  // of the rigid body the atom belongs to, if any
   double omega[3];              // space-frame angular velocity from angmom, principal inertia
   double v[3];
+  double chord;                 // of the rotation since the epoch's start (rotation_chord)
   int frozen;                   // in the group of a fix freeze: infinitely heavy
 };
 
@@ -202,7 +203,12 @@ PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
   neighprev = 0;
   nmax_rigid = 0;
   nmax_body = 0;
-  stat_solves = stat_contacts = stat_iterations = stat_failed = stat_plane = 0.0;
+  epoch_ncalls = -1;
+  plane_epoch = 0.0;
+  planes_fresh = 1;
+  quat_ref = nullptr;
+  nmax_ref = 0;
+  stat_solves = stat_contacts = stat_iterations = stat_failed = stat_plane = stat_kept = 0.0;
   nwarnings = 0;
 
   // dummy fix as placeholder for fix neigh/history, which replaces it in init_style(),
@@ -254,6 +260,7 @@ PairGranularSuperellipsoid::~PairGranularSuperellipsoid()
   }
 
   memory->destroy(mass_rigid);
+  memory->destroy(quat_ref);
   delete shape_table;
   delete[] particles;
 }
@@ -291,6 +298,7 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
   double **firsthistory = fix_history->firstvalue;
 
   ContactInfo info;
+  const bool planes = !planes_fresh;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -334,8 +342,9 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       const bool swap = tag[i] > tag[j];
       const int a = swap ? j : i, b = swap ? i : j;
       const int incontact = pair_contact(type[a], type[b], particles[a], particles[b], history,
-                                         history_update, info);
+                                         history_update, planes, info);
       if (info.solved) {
+        stat_kept += info.plane_kept;
         stat_solves += 1.0;
         stat_iterations += info.iterations;
         stat_plane += info.plane_rejected;
@@ -368,6 +377,7 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
         ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fi[0], fi[1], fi[2], delx, dely, delz);
     }
   }
+  if (history_update) planes_fresh = 0;
 }
 
 /* ----------------------------------------------------------------------
@@ -413,16 +423,33 @@ double PairGranularSuperellipsoid::effective_mass(const Particle &pi, const Part
 
 int PairGranularSuperellipsoid::pair_contact(int itype, int jtype, const Particle &pi,
                                              const Particle &pj, double *history,
-                                             bool history_update, ContactInfo &info)
+                                             bool history_update, bool planes, ContactInfo &info)
 {
   using namespace SuperEllipsoid;
   const Body &bi = pi.body, &bj = pj.body;
 
   info.solved = 0;
   info.plane_rejected = 0;
+  info.plane_kept = 0;
   info.converged = 1;
   info.iterations = 0;
   double *tangential = history + HIST_XI;
+
+  // the separating plane found at an earlier step of this epoch, if any: its support bounds
+  // are stored for the orientations at the epoch's start and grow by R c (bound radius R,
+  // chord c of the rotation since that start)
+
+  const double drift_i = bi.shape->bound_radius * pi.chord;
+  const double drift_j = bj.shape->bound_radius * pj.chord;
+  KeptPlane kept;
+  const bool has_plane = planes && history[HIST_EPOCH] == plane_epoch;
+  if (has_plane) {
+    kept.normal = Vec3(history[HIST_PLANE], history[HIST_PLANE + 1], history[HIST_PLANE + 2]);
+    kept.support_i = history[HIST_SUPPORT] + drift_i;
+    kept.support_j = history[HIST_SUPPORT + 1] + drift_j;
+  } else if (history_update) {
+    history[HIST_EPOCH] = 0.0;    // none, or of another epoch (restart file, earlier run)
+  }
 
   // oriented bounding boxes, trying the last separating axis first; not for a pair that
   // touched at the last step (nonzero tangential history): its boxes intersect all but surely.
@@ -461,6 +488,7 @@ int PairGranularSuperellipsoid::pair_contact(int itype, int jtype, const Particl
   SolverSettings settings;
   settings.plane_rejection = true;
   if (defer_box) settings.box_axis = &axis;
+  if (has_plane) settings.kept_plane = &kept;
   const ContactSolution sol = solve_contact(
       bi, bj, geometric_flag ? Formulation::GEOMETRIC : Formulation::MIDWAY, guess, settings);
 
@@ -473,7 +501,17 @@ int PairGranularSuperellipsoid::pair_contact(int itype, int jtype, const Particl
   info.solved = 1;
   info.iterations = sol.iterations;
   info.plane_rejected = sol.plane_rejected;
+  info.plane_kept = sol.plane_kept;
   info.converged = (sol.status != ContactStatus::NOT_CONVERGED);
+
+  // a plane test that separated the pair with its support functions: its plane is kept for
+  // the next steps, the bounds as for the orientations at the epoch's start
+  if (sol.plane_rejected && !sol.plane_kept && history_update) {
+    for (int k = 0; k < 3; k++) history[HIST_PLANE + k] = sol.normal[k];
+    history[HIST_SUPPORT] = sol.plane_support_i + drift_i;
+    history[HIST_SUPPORT + 1] = sol.plane_support_j + drift_j;
+    history[HIST_EPOCH] = plane_epoch;
+  }
 
   // a failed solve is no good start for the next step
   if (history_update) {
@@ -534,6 +572,7 @@ void PairGranularSuperellipsoid::fill_particle(int i, const SuperEllipsoid::Shap
   p.radius = atom->radius[i];
   p.mass = (fix_rigid && mass_rigid[i] > 0.0) ? mass_rigid[i] : atom->rmass[i];
   for (int k = 0; k < 3; k++) p.v[k] = atom->v[i][k];
+  p.chord = 0.0;
   p.frozen = (atom->mask[i] & freeze_group_bit) ? 1 : 0;
 }
 
@@ -564,6 +603,22 @@ void PairGranularSuperellipsoid::gather_bodies()
     index[i] = shape_table->find(bonus[ellipsoid[i]], i);
   }
   for (int i = 0; i < nall; i++) fill_particle(i, shape_table->shapes[index[i]], particles[i]);
+
+  // a new epoch of the separating planes with every build of the neighbor lists
+  if (neighbor->ncalls != epoch_ncalls) {
+    epoch_ncalls = neighbor->ncalls;
+    plane_epoch += 1.0;
+    planes_fresh = 1;
+    if (nmax_ref < nmax_body) {
+      nmax_ref = nmax_body;
+      memory->destroy(quat_ref);
+      memory->create(quat_ref, nmax_ref, 4, "pair:quat_ref");
+    }
+    for (int i = 0; i < nall; i++)
+      for (int k = 0; k < 4; k++) quat_ref[i][k] = bonus[ellipsoid[i]].quat[k];
+  }
+  for (int i = 0; i < nall; i++)
+    particles[i].chord = SuperEllipsoid::rotation_chord(bonus[ellipsoid[i]].quat, quat_ref[i]);
 }
 
 /* ----------------------------------------------------------------------
@@ -833,6 +888,7 @@ void PairGranularSuperellipsoid::init_style()
   check_particles("init");
 
   size_history = bounding_box_flag ? HIST_AXIS + 1 : HIST_AXIS;
+  epoch_ncalls = -1;    // the planes of an earlier run (or a restart file) are not used
 
   // every error before the neighbor request: a request left behind by a failed init
   // would point to this pair style after it is deleted (library use, tests)
@@ -988,16 +1044,19 @@ void PairGranularSuperellipsoid::setup()
 
 void PairGranularSuperellipsoid::finish()
 {
-  double local[5] = {stat_solves, stat_contacts, stat_iterations, stat_failed, stat_plane}, all[5];
-  MPI_Allreduce(local, all, 5, MPI_DOUBLE, MPI_SUM, world);
+  double local[6] = {stat_solves, stat_contacts, stat_iterations, stat_failed, stat_plane,
+                     stat_kept};
+  double all[6];
+  MPI_Allreduce(local, all, 6, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0 && all[0] > 0.0)
     utils::logmesg(lmp,
                    "Pair granular/superellipsoid contact solver: {:.0f} midway solves, {:.0f} "
                    "contacts, {:.3f} mean Newton iterations, {:.0f} not converged; {:.0f} of the "
-                   "solves rejected by a separating plane, {:.3f} iterations per Newton solve\n",
+                   "solves rejected by a separating plane, {:.3f} iterations per Newton solve; "
+                   "{:.0f} of these rejections proven by the plane of an earlier step\n",
                    all[0], all[1], all[2] / all[0], all[3], all[4],
-                   (all[0] > all[4]) ? all[2] / (all[0] - all[4]) : 0.0);
-  stat_solves = stat_contacts = stat_iterations = stat_failed = stat_plane = 0.0;
+                   (all[0] > all[4]) ? all[2] / (all[0] - all[4]) : 0.0, all[5]);
+  stat_solves = stat_contacts = stat_iterations = stat_failed = stat_plane = stat_kept = 0.0;
   nwarnings = 0;
 }
 
@@ -1141,9 +1200,9 @@ double PairGranularSuperellipsoid::single(int i, int j, int /*itype*/, int /*jty
   const bool swap = atom->tag[i] > atom->tag[j];
   ContactInfo info;
   const int incontact = swap ? pair_contact(atom->type[j], atom->type[i], particle_j, particle_i,
-                                            history, false, info)
+                                            history, false, false, info)
                              : pair_contact(atom->type[i], atom->type[j], particle_i, particle_j,
-                                            history, false, info);
+                                            history, false, false, info);
   if (!incontact) return 0.0;
 
   fforce = factor_lj * info.fnormal / sqrt(rsq);
@@ -1218,6 +1277,7 @@ double PairGranularSuperellipsoid::memory_usage()
         4 * ntypes1 * sizeof(double);
   bytes += (double) nmax_rigid * sizeof(double);
   bytes += (double) nmax_body * (sizeof(Particle) + sizeof(int));
+  bytes += (double) nmax_ref * 4 * sizeof(double);
   bytes += (double) shape_table->shapes.capacity() * sizeof(SuperEllipsoid::Shape);
   bytes += (double) shape_table->index_of.size() *
           (sizeof(std::array<double, 5>) + sizeof(int) + 2 * sizeof(void *)) +

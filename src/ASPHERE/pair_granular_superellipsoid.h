@@ -66,9 +66,12 @@ class PairGranularSuperellipsoid : public Pair {
   enum HistoryIndex {
     HIST_XI = 0,       // tangential displacement of the lower-ID particle (3)
     HIST_POINT = 3,    // midway point relative to the centre midpoint (X_i + X_j)/2 (3)
-    HIST_NU = 6,       // Lagrange multiplier nu of the midway solve, 0 = no warm start
-    HIST_AXIS = 7      // last separating axis + 1, 0 = none, BOXES_INTERSECT: the boxes
-                       // intersected at the last test (only with the bounding box test)
+    HIST_NU = 6,         // Lagrange multiplier nu of the midway solve, 0 = no warm start
+    HIST_PLANE = 7,      // unit normal of the last separating plane found (3) ...
+    HIST_SUPPORT = 10,   // ... and bounds of h_i, h_j along it at the epoch's orientations (2)
+    HIST_EPOCH = 12,     // the plane_epoch they belong to, 0 = none
+    HIST_AXIS = 13       // last separating axis + 1, 0 = none, BOXES_INTERSECT: the boxes
+                         // intersected at the last test (only with the bounding box test)
   };
   static constexpr double BOXES_INTERSECT = -1.0;
 
@@ -110,20 +113,32 @@ class PairGranularSuperellipsoid : public Pair {
   struct Particle;
   Particle *particles;
 
+  // separating planes kept in the history (a shortcut of the plane test, same results) hold
+  // within one epoch: from one build of the neighbor lists to the next (atom indices stay),
+  // relative to the orientations at its start (quat_ref, owned + ghost atoms); none is used
+  // before a step that advances the history has overwritten those of earlier epochs
+  bigint epoch_ncalls;    // neighbor->ncalls at the start of the epoch, -1: none yet
+  double plane_epoch;     // its number, counted from 1
+  int planes_fresh;       // 1 until a step that advances the history has run in this epoch
+  double **quat_ref;
+  int nmax_ref;
+
   // contact solver statistics, accumulated during a run and reported by finish()
-  double stat_solves, stat_contacts, stat_iterations, stat_failed, stat_plane;
+  double stat_solves, stat_contacts, stat_iterations, stat_failed, stat_plane, stat_kept;
   int nwarnings;
 
   // result of one exact contact test, plain values (no kernel types in this header)
   struct ContactInfo {
     int solved, converged, iterations;    // midway solve done?, its status, Newton steps
     int plane_rejected;                   // separated by the plane through the warm start
+    int plane_kept;                       // separated by a plane kept from an earlier step
     double force_i[3], torque_i[3], torque_j[3];
     double fnormal;    // normal force magnitude F_n, repulsive > 0
     double normal[3], branch_i[3], branch_j[3], delta;
   };
 
-  int pair_contact(int, int, const Particle &, const Particle &, double *, bool, ContactInfo &);
+  int pair_contact(int, int, const Particle &, const Particle &, double *, bool, bool,
+                   ContactInfo &);
   void allocate();
   void gather_bodies();
   void fill_particle(int, const SuperEllipsoid::Shape &, Particle &) const;

@@ -62,6 +62,10 @@ struct ContactSolution {
   bool touching;              // also decided when NOT_CONVERGED: the point lies inside both bodies
   int iterations;             // Newton iterations, all continuation stages included
   bool plane_rejected;        // SEPARATED by the plane through the warm start (plane_rejection)
+  bool plane_kept;            // ... as proven with SolverSettings::kept_plane (no support functions)
+  // plane_rejected and not plane_kept: upper bounds of h_i, h_j along normal that separated
+  // (n.(X_j - X_i) > h_i + h_j), the KeptPlane of the next steps; 0 otherwise
+  double plane_support_i, plane_support_j;
   bool box_separated;         // SEPARATED by the deferred box test (SolverSettings::box_axis)
   Vec3 point;                 // X0, always finite; the best point found when not converged
   double nu;                  // Lagrange multiplier, g_i + nu g_j = 0 (> 0)
@@ -72,6 +76,14 @@ struct ContactSolution {
   // none) of a touching solution; compute_overlap starts from them (slopes and curvatures are
   // 0 when not converged); all 0 when not touching
   double radial_i, radial_j, slope_i, slope_j, curvature_i, curvature_j;
+};
+
+// a separating plane found at an earlier step (ContactSolution::plane_support_i, _j along its
+// normal), carried to the present: upper bounds of h_i, h_j along the same normal now
+// (rotation_chord() below)
+struct KeptPlane {
+  Vec3 normal;    // unit, from i towards j
+  double support_i, support_j;
 };
 
 struct SolverSettings {
@@ -89,6 +101,12 @@ struct SolverSettings {
   // step): boxes separated give SEPARATED after 0 iterations with box_separated set, the same
   // result as that test made first would give, and no Newton iteration is spent on the pair
   int *box_axis = nullptr;
+  // non-null, with plane_rejection: a plane that separated the pair at an earlier step. Before
+  // the plane test through the guess, body i alone is evaluated there: when the kept plane
+  // proves that this test rejects (the guess outside body j, and the test's plane normal
+  // within a distance of the kept one that the supports cannot bridge), the result is that of
+  // the test, found without body j and the support functions. Results are the same as without
+  const KeptPlane *kept_plane = nullptr;
 };
 
 // !guess.valid: robust start (centre-weighted point, then continuation from spheres).
@@ -99,6 +117,14 @@ ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation form,
                               const ContactGuess &guess);
 ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation form,
                               const ContactGuess &guess, const SolverSettings &settings);
+
+// A support function h(v) = max over the body of x.v (body frame) has Lipschitz constant R,
+// the bound radius: an upper bound s of h along a space-frame direction n at one orientation
+// gives s + R c at another, c = |R1^T n - R0^T n| <= 2 sin(theta/2), the chord of the
+// rotation (angle theta) between the two, rotation_chord() of their unit quaternions
+// (w, x, y, z). Chords of rotations through a third orientation add (triangle inequality),
+// and a direction n' instead of n adds R |n' - n|.
+double rotation_chord(const double q1[4], const double q0[4]);
 
 // true if the plane through guess.point normal to grad F_i there separates the bodies,
 // judged by their exact support functions (so never for touching bodies; 1e-12 relative
@@ -159,8 +185,12 @@ namespace detail {
 
   bool obb_axis_separates(int axis, const Vec3 &a, const Vec3 &b, const Mat3 &c, const Mat3 &absc,
                           const Vec3 &d);
+  void scaled_values(const Body &b, Formulation form, double L, double h, const Vec3 &f, Mat3 *H,
+                     double &phi, Vec3 &g);
   void evaluate(const Body &bi, const Body &bj, Formulation form, double L, const Vec3 &X,
                 PairEval &e, bool hessian);
+  void evaluate_one(const Body &b, Formulation form, double L, const Vec3 &X, double &phi,
+                    Vec3 &g);
   double merit(const PairEval &e, double nu);
   bool converged(const PairEval &e, const Tolerance &tol);
   Mat3 rotate_symmetric(const Mat3 &R, const Mat3 &H, bool block = false);
@@ -179,7 +209,10 @@ namespace detail {
   int automatic_stages(const Shape &si, const Shape &sj);
   bool continuation(const Body &bi, const Body &bj, Formulation form, double L,
                     const SolverSettings &set, Iterate &best, int &iterations);
-  bool plane_separates(const Body &bi, const Body &bj, const Vec3 &n);
+  bool slab_separates(double d, double hi, double hj, double margin = 1e-12);
+  bool plane_separates(const Body &bi, const Body &bj, const Vec3 &n, double *support = nullptr);
+  bool kept_plane_rejects(const Body &bi, const Body &bj, const Vec3 &X, double phi_i,
+                          const Vec3 &g_i, const KeptPlane &kept);
   struct SurfaceSearch;    // distance to a body's surface along a line, one step at a time
   void surface_searches(SurfaceSearch &a, SurfaceSearch &b);
   double inverse_radius(const Vec3 &g, const Mat3 &H, CurvatureMode mode);
@@ -251,37 +284,47 @@ inline bool obb_separated(const Body &bi, const Body &bj, int &axis_cache)
      J = [ H_i + nu H_j   g_j ; (g_i - g_j)^T   0 ]
 ------------------------------------------------------------------------- */
 
-// phi and g are the same with and without the Hessians; out of line (four call sites)
-[[gnu::noinline]] inline void detail::evaluate(const Body &bi, const Body &bj, Formulation form, double L,
-                             const Vec3 &X, PairEval &e, bool hessian)
+// phi, g (space frame) and H (body frame, if not null) of one body in units of L from
+// h = f + 1, grad f and hess f (H holds hess f on entry)
+inline void detail::scaled_values(const Body &b, Formulation form, double L, double h,
+                                  const Vec3 &f, Mat3 *H, double &phi, Vec3 &g)
+{
+  double scale = L;    // d/dy = L d/dX
+  Vec3 grad = f;
+  if (form == Formulation::MIDWAY) {
+    phi = h - 1.0;
+  } else {    // radial_local()
+    const double c = b.shape->avg_radius / L;
+    phi = c * radial_from_shape(*b.shape, h, f, &grad, H);
+    scale *= c;
+  }
+  g = b.rot * (scale * grad);
+  if (H) *H *= scale * L;
+}
+
+// phi and g are the same with and without the Hessians, and the same as evaluate_one() of
+// each body; out of line (four call sites)
+[[gnu::noinline]] inline void detail::evaluate(const Body &bi, const Body &bj, Formulation form,
+                                               double L, const Vec3 &X, PairEval &e, bool hessian)
 {
   const Vec3 xi = bi.rot.transpose() * (X - bi.center);
   const Vec3 xj = bj.rot.transpose() * (X - bj.center);
-  Vec3 gi, gj;
+  Vec3 fi, fj;
   Mat3 *Hi = hessian ? &e.H_i : nullptr, *Hj = hessian ? &e.H_j : nullptr;
-  double si = L, sj = L;    // d/dy = L d/dX
-  double hi, hj;            // f + 1 of both bodies, evaluated together
-  if (form == Formulation::MIDWAY) {
-    shape_plus_one_pair(*bi.shape, xi, &gi, Hi, hi, *bj.shape, xj, &gj, Hj, hj);
-    e.phi_i = hi - 1.0;
-    e.phi_j = hj - 1.0;
-  } else {    // radial_local() of both
-    const double ci = bi.shape->avg_radius / L, cj = bj.shape->avg_radius / L;
-    Vec3 fi, fj;
-    shape_plus_one_pair(*bi.shape, xi, &fi, Hi, hi, *bj.shape, xj, &fj, Hj, hj);
-    e.phi_i = ci * radial_from_shape(*bi.shape, hi, fi, &gi, Hi);
-    e.phi_j = cj * radial_from_shape(*bj.shape, hj, fj, &gj, Hj);
-    si *= ci;
-    sj *= cj;
-  }
-  e.g_i = bi.rot * (si * gi);
-  e.g_j = bj.rot * (sj * gj);
+  double hi, hj;    // f + 1 of both bodies, evaluated together
+  shape_plus_one_pair(*bi.shape, xi, &fi, Hi, hi, *bj.shape, xj, &fj, Hj, hj);
+  scaled_values(bi, form, L, hi, fi, Hi, e.phi_i, e.g_i);
+  scaled_values(bj, form, L, hj, fj, Hj, e.phi_j, e.g_j);
   e.hessian = hessian;
   e.nearby = false;
-  if (hessian) {
-    e.H_i *= si * L;
-    e.H_j *= sj * L;
-  }
+}
+
+inline void detail::evaluate_one(const Body &b, Formulation form, double L, const Vec3 &X,
+                                 double &phi, Vec3 &g)
+{
+  Vec3 f;
+  const double h = shape_plus_one(*b.shape, b.rot.transpose() * (X - b.center), &f, nullptr);
+  scaled_values(b, form, L, h, f, nullptr, phi, g);
 }
 
 inline double detail::merit(const PairEval &e, double nu)
@@ -516,6 +559,8 @@ inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, 
   sol.formulation = form;
   sol.iterations = iterations;
   sol.plane_rejected = false;
+  sol.plane_kept = false;
+  sol.plane_support_i = sol.plane_support_j = 0.0;
   sol.box_separated = false;
   sol.point = it.point;
   sol.nu = it.nu;
@@ -619,12 +664,31 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
   if (warm_start) {
     warm.point = guess.point;
     warm.nu = guess.nu;
-    detail::evaluate(bi, bj, form, L, warm.point, warm.e, !set.plane_rejection || guess.touching);
+    const bool hessian = !set.plane_rejection || guess.touching;
+    if (!hessian && set.kept_plane) {
+      // body i alone first: the kept plane may prove what the plane test below finds
+      detail::evaluate_one(bi, form, L, warm.point, warm.e.phi_i, warm.e.g_i);
+      if (detail::kept_plane_rejects(bi, bj, warm.point, warm.e.phi_i, warm.e.g_i,
+                                     *set.kept_plane)) {
+        warm.e.phi_j = 1.0;    // outside body j, as proven (finish() reads only its sign)
+        ContactSolution sol = detail::finish(bi, bj, L, warm, true, 0, form);
+        sol.plane_rejected = sol.plane_kept = true;
+        return sol;
+      }
+      detail::evaluate_one(bj, form, L, warm.point, warm.e.phi_j, warm.e.g_j);
+      warm.e.hessian = warm.e.nearby = false;
+    } else {
+      detail::evaluate(bi, bj, form, L, warm.point, warm.e, hessian);
+    }
     if (set.plane_rejection && warm.e.phi_i > 0.0 && warm.e.phi_j > 0.0) {
       const double len = warm.e.g_i.norm();
-      if (len > 0.0 && std::isfinite(len) && detail::plane_separates(bi, bj, warm.e.g_i / len)) {
+      double support[2];
+      if (len > 0.0 && std::isfinite(len) &&
+          detail::plane_separates(bi, bj, warm.e.g_i / len, support)) {
         ContactSolution sol = detail::finish(bi, bj, L, warm, true, 0, form);
         sol.plane_rejected = true;
+        sol.plane_support_i = support[0];
+        sol.plane_support_j = support[1];
         return sol;
       }
     }
@@ -671,29 +735,76 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
    the small motion of a step it still is a good one.
 ------------------------------------------------------------------------- */
 
+// d = n.(X_j - X_i) beyond the supports hi + hj, with a margin for round-off
+inline bool detail::slab_separates(double d, double hi, double hj, double margin)
+{
+  return d - hi - hj > margin * (hi + hj + std::fabs(d));
+}
+
 // n: unit normal (space frame) of the plane, pointing from i towards j. First with upper
-// bounds of the support functions (fast cube roots): what they separate the exact ones do
-inline bool detail::plane_separates(const Body &bi, const Body &bj, const Vec3 &n)
+// bounds of the support functions (fast cube roots): what they separate the exact ones do.
+// support (if not null): h_i, h_j that separated
+inline bool detail::plane_separates(const Body &bi, const Body &bj, const Vec3 &n, double *support)
 {
   const Vec3 dir[2] = {bi.rot.transpose() * n, bj.rot.transpose() * n};
   const double d = n.dot(bj.center - bi.center);
-  const auto separates = [d](const double h[2]) {
-    return d - h[0] - h[1] > 1e-12 * (h[0] + h[1] + std::fabs(d));
-  };
   double h[2];    // support functions of both, together when they take the same path
   const Shape *const sp[2] = {bi.shape, bj.shape};
+  bool apart;
   if (bi.shape->kind == bj.shape->kind) {
     support_lanes<2, true>(sp, dir, h);
-    if (separates(h)) return true;
-    support_lanes<2>(sp, dir, h);
+    apart = slab_separates(d, h[0], h[1]);
+    if (!apart) {
+      support_lanes<2>(sp, dir, h);
+      apart = slab_separates(d, h[0], h[1]);
+    }
   } else {
     for (int k = 0; k < 2; ++k) support_lanes<1, true>(sp + k, dir + k, h + k);
-    if (separates(h)) return true;
-    h[0] = support_function(*bi.shape, dir[0]);
-    h[1] = support_function(*bj.shape, dir[1]);
+    apart = slab_separates(d, h[0], h[1]);
+    if (!apart) {
+      h[0] = support_function(*bi.shape, dir[0]);
+      h[1] = support_function(*bj.shape, dir[1]);
+      apart = slab_separates(d, h[0], h[1]);
+    }
   }
-  return separates(h);
+  if (support) {
+    support[0] = h[0];
+    support[1] = h[1];
+  }
+  return apart;
 }
+
+/* ----------------------------------------------------------------------
+   true only if plane_separates() along n = g_i/|g_i| at X (with phi_i, g_i there) is true
+   and phi_j(X) > 0, as the plane test of solve_contact() requires, proven with a kept
+   plane m: X lies beyond the support plane of j along m, and along n the supports are at
+   most those along m plus (R_i + R_j) |n - m|. 1e-10 margins: far above the round-off of
+   the support functions, so that the plane test's own sums agree
+------------------------------------------------------------------------- */
+
+inline bool detail::kept_plane_rejects(const Body &bi, const Body &bj, const Vec3 &X, double phi_i,
+                                       const Vec3 &g_i, const KeptPlane &kept)
+{
+  constexpr double MARGIN = 1e-10;
+  if (!(phi_i > 0.0)) return false;
+  const double len = g_i.norm();
+  if (!(len > 0.0) || !std::isfinite(len)) return false;
+  const Vec3 &m = kept.normal;
+  if (!slab_separates(m.dot(bj.center - X), kept.support_j, 0.0, MARGIN)) return false;
+  const Vec3 n = g_i / len;
+  const double widen = (bi.shape->bound_radius + bj.shape->bound_radius) * (n - m).norm();
+  return slab_separates(n.dot(bj.center - bi.center), kept.support_i + widen, kept.support_j,
+                        MARGIN);
+}
+
+inline double rotation_chord(const double q1[4], const double q0[4])
+{
+  // vector part of q1 q0^*: q0w v1 - q1w v0 - v1 x v0 (its length does not depend on the
+  // order of the product: the cross product is normal to the other two terms)
+  const Vec3 v1(q1[1], q1[2], q1[3]), v0(q0[1], q0[2], q0[3]);
+  return 2.0 * (q0[0] * v1 - q1[0] * v0 - v1.cross(v0)).norm();
+}
+
 inline bool separated_at_guess(const Body &bi, const Body &bj, const ContactGuess &guess)
 {
   if (!guess.valid || !detail::finite(guess.point)) return false;

@@ -27,6 +27,7 @@
 #include "gtest/gtest.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 #include <cmath>
 #include <cstdio>
@@ -402,6 +403,135 @@ TEST(SuperellipsoidContact, deferred_box_test_trajectories)
   EXPECT_FALSE(near.box_separated);
   EXPECT_GT(near.iterations, 0);
   EXPECT_EQ(near.status, ContactStatus::TOUCHING);
+}
+
+// the chord of a rotation bounds how far it moves any direction, and a support function
+// grows by at most bound_radius times the change of its direction (Lipschitz)
+TEST(SuperellipsoidContact, rotation_chord_bounds_support_change)
+{
+  Random rng(18);
+  double worst = 0.0;
+  for (int t = 0; t < 3000; ++t) {
+    const Eigen::Quaterniond q0(Eigen::AngleAxisd(rng.uniform(0.0, 6.3), rng.unit()));
+    const double angle = (t % 3 == 0) ? rng.uniform(0.0, 6.3) : rng.uniform(0.0, 1e-3);
+    const Eigen::Quaterniond q1 = Eigen::Quaterniond(Eigen::AngleAxisd(angle, rng.unit())) * q0;
+    const double a0[4] = {q0.w(), q0.x(), q0.y(), q0.z()};
+    const double a1[4] = {q1.w(), q1.x(), q1.y(), q1.z()};
+    const double minus1[4] = {-a1[0], -a1[1], -a1[2], -a1[3]};    // the same rotation
+    const double chord = rotation_chord(a1, a0);
+    EXPECT_NEAR(chord, 2.0 * std::fabs(std::sin(0.5 * angle)), 1e-12);
+    EXPECT_NEAR(rotation_chord(minus1, a0), chord, 1e-15);
+    EXPECT_NEAR(rotation_chord(a0, a1), chord, 1e-15);
+    const Mat3 R0 = q0.toRotationMatrix(), R1 = q1.toRotationMatrix();
+    // the largest |R1^T n - R0^T n| is the largest singular value of R1 - R0
+    const double largest = Eigen::JacobiSVD<Mat3>(R1 - R0).singularValues()[0];
+    EXPECT_NEAR(largest, chord, 1e-12);
+    const Shape s = rng.shape(2.0, 10.0);
+    for (int k = 0; k < 5; ++k) {
+      const Vec3 n = rng.unit();
+      const double h0 = support_local(s, R0.transpose() * n);
+      const double h1 = support_local(s, R1.transpose() * n);
+      EXPECT_LE((R1.transpose() * n - R0.transpose() * n).norm(), chord * (1.0 + 1e-12) + 1e-15);
+      EXPECT_LE(h1, h0 + s.bound_radius * chord + 1e-14);
+      if (chord > 1e-6) worst = std::max(worst, (h1 - h0) / (s.bound_radius * chord));
+    }
+  }
+  std::printf("[ INFO ] rotation chords: support change / (bound radius x chord) at most %.3f\n",
+              worst);
+}
+
+// the pair style's protocol for separated pairs with kept planes: a plane that separated the
+// pair at an earlier step (its support bounds carried to the orientations at the start of an
+// "epoch", refreshed every 40 steps as the neighbor lists are, by the chords of the rotations
+// since) is handed to the solver, which then proves most plane rejections without body j and
+// the support functions. Every step gives the same solution, bitwise, as without it
+TEST(SuperellipsoidContact, kept_plane_trajectories)
+{
+  Random rng(19);
+  SolverSettings plain;
+  plain.plane_rejection = true;
+  int steps = 0, touching = 0, rejected[2] = {0, 0}, kept[2] = {0, 0};
+  for (int pair = 0; pair < 300; ++pair) {
+    // odd pairs touch at times, turning and breathing fast; even pairs are near misses of a
+    // settled pile: 1e-2 .. 0.1 L apart, moving and turning slowly
+    const int fast = pair % 2;
+    const double rate = fast ? 1.0 : 0.02;
+    const Shape si = (pair % 4) ? rng.shape(2.0, 8.0) : make_shape(0.7, 0.5, 0.4, 4.0, 3.0);
+    const Shape sj = rng.shape(2.0, 8.0);
+    Eigen::Quaterniond qi(Eigen::AngleAxisd(rng.uniform(0.0, 6.3), rng.unit()));
+    Eigen::Quaterniond qj(Eigen::AngleAxisd(rng.uniform(0.0, 6.3), rng.unit()));
+    Body bi = {&si, Vec3::Zero(), qi.toRotationMatrix()};
+    Body bj = {&sj, Vec3::Zero(), qj.toRotationMatrix()};
+    const double L = std::min(si.avg_radius, sj.avg_radius);
+    // j first touching i along e (bisection on the centre distance), then breathing in and
+    // out along e by 0.09 L (fast) while both roll and j slides sideways
+    const Vec3 e = rng.unit(), side = e.cross(rng.unit()).normalized();
+    double lo = 0.0, hi = si.bound_radius + sj.bound_radius;
+    for (int it = 0; it < 30; ++it) {
+      bj.center = 0.5 * (lo + hi) * e;
+      (solve_contact(bi, bj, Formulation::MIDWAY, NEW_CONTACT).touching ? lo : hi) = 0.5 * (lo + hi);
+    }
+    bj.center = (hi + (fast ? 0.0 : rng.uniform(1e-2, 0.1) * L)) * e;
+    const Eigen::Quaterniond wi(Eigen::AngleAxisd(rate * rng.uniform(0.0, 3e-3), rng.unit()));
+    const Eigen::Quaterniond wj(Eigen::AngleAxisd(rate * rng.uniform(0.0, 3e-3), rng.unit()));
+    const double sideways = rate * rng.uniform(-1e-3, 1e-3) * L;
+    ContactSolution a = solve_contact(bi, bj, Formulation::MIDWAY, NEW_CONTACT), b = a;
+    double ref_i[4], ref_j[4];
+    bool has_plane = false;
+    KeptPlane plane, stored;    // stored: bounds at the epoch's orientations
+    for (int step = 0; step < 300; ++step) {
+      qi = (wi * qi).normalized();
+      qj = (wj * qj).normalized();
+      bi.rot = qi.toRotationMatrix();
+      bj.rot = qj.toRotationMatrix();
+      bj.center += (((step / 30) % 2) ? -3e-3 : 3e-3) * rate * L * e + sideways * side;
+      const double now_i[4] = {qi.w(), qi.x(), qi.y(), qi.z()};
+      const double now_j[4] = {qj.w(), qj.x(), qj.y(), qj.z()};
+      if (step % 40 == 0) {    // a new epoch: the planes of the last are forgotten
+        std::copy(now_i, now_i + 4, ref_i);
+        std::copy(now_j, now_j + 4, ref_j);
+        has_plane = false;
+      }
+      const double drift_i = si.bound_radius * rotation_chord(now_i, ref_i);
+      const double drift_j = sj.bound_radius * rotation_chord(now_j, ref_j);
+      const ContactGuess ga = {a.status != ContactStatus::NOT_CONVERGED, a.point, a.nu, a.touching};
+      const ContactGuess gb = {b.status != ContactStatus::NOT_CONVERGED, b.point, b.nu, b.touching};
+      SolverSettings with = plain;
+      if (has_plane) {
+        plane = {stored.normal, stored.support_i + drift_i, stored.support_j + drift_j};
+        with.kept_plane = &plane;
+      }
+      a = solve_contact(bi, bj, Formulation::MIDWAY, ga, plain);
+      b = solve_contact(bi, bj, Formulation::MIDWAY, gb, with);
+      ASSERT_EQ(a.status, b.status) << "pair " << pair << " step " << step;
+      ASSERT_EQ(a.touching, b.touching);
+      EXPECT_EQ(a.point, b.point);
+      EXPECT_EQ(a.nu, b.nu);
+      EXPECT_EQ(a.normal, b.normal);
+      EXPECT_EQ(a.iterations, b.iterations);
+      EXPECT_EQ(a.plane_rejected, b.plane_rejected);
+      EXPECT_FALSE(a.plane_kept);
+      if (b.plane_kept) EXPECT_TRUE(has_plane);
+      if (b.touching) EXPECT_EQ(compute_overlap(bi, bj, a).delta, compute_overlap(bi, bj, b).delta);
+      if (b.plane_rejected && !b.plane_kept) {
+        // as the pair style stores them: bounds for the orientations at the epoch's start
+        stored = {b.normal, b.plane_support_i + drift_i, b.plane_support_j + drift_j};
+        has_plane = true;
+      }
+      ++steps;
+      rejected[fast] += b.plane_rejected;
+      kept[fast] += b.plane_kept;
+      touching += b.touching;
+    }
+  }
+  std::printf("[ INFO ] kept planes on trajectories: %d steps, %d touching, plane rejections "
+              "%d (slow pairs) and %d (fast), %d and %d of them proven by a kept plane; same "
+              "solutions\n",
+              steps, touching, rejected[0], rejected[1], kept[0], kept[1]);
+  EXPECT_GT(touching, steps / 10);
+  EXPECT_GT(rejected[0] + rejected[1], steps / 5);
+  EXPECT_GT(kept[0], rejected[0] * 3 / 4);
+  EXPECT_GT(kept[1], rejected[1] / 10);
 }
 
 TEST(SuperellipsoidContact, rotate_symmetric_block)
