@@ -300,9 +300,14 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
   ContactInfo info;
   const bool planes = !planes_fresh;
 
+  // the bounding-sphere test reads LAMMPS' compact x and radius (copied into the particles:
+  // the same values), the particle only for the pairs it lets through
+  double **const x = atom->x;
+  const double *const radius = atom->radius;
+
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const Particle &pi = particles[i];
+    const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2], radi = radius[i];
     int *touch = firsttouch[i];
     double *allhistory = firsthistory[i];
     int *jlist = firstneigh[i];
@@ -315,12 +320,11 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       if (factor_lj == 0.0) continue;
 
       double *history = &allhistory[size_history * jj];
-      const Particle &pj = particles[j];
-      const double delx = pi.body.center[0] - pj.body.center[0];
-      const double dely = pi.body.center[1] - pj.body.center[1];
-      const double delz = pi.body.center[2] - pj.body.center[2];
+      const double delx = xtmp - x[j][0];
+      const double dely = ytmp - x[j][1];
+      const double delz = ztmp - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      const double radsum = pi.radius + pj.radius;
+      const double radsum = radi + radius[j];
 
       // bounding spheres apart: forget everything about this pair (a pair not flagged holds
       // zeros already: set so by this loop, or by fix neigh/history for a new neighbour)

@@ -200,8 +200,10 @@ namespace detail {
   bool newton(const Body &bi, const Body &bj, Formulation form, double L, double max_step,
               const Tolerance &tol, Iterate &cur, int &iterations);
   bool finite(const Vec3 &v);
+  // normal: g_i / |g_i| at it, if the caller has it already
   ContactSolution finish(const Body &bi, const Body &bj, double L, const Iterate &it,
-                         bool converged, int iterations, Formulation form);
+                         bool converged, int iterations, Formulation form,
+                         const Vec3 *normal = nullptr);
   void radial_at_point(const Body &b, Formulation form, double L, double phi, const Vec3 &g,
                        const Mat3 *H, const Vec3 &n, double &radial, double &slope,
                        double &curvature);
@@ -212,7 +214,7 @@ namespace detail {
   bool slab_separates(double d, double hi, double hj, double margin = 1e-12);
   bool plane_separates(const Body &bi, const Body &bj, const Vec3 &n, double *support = nullptr);
   bool kept_plane_rejects(const Body &bi, const Body &bj, const Vec3 &X, double phi_i,
-                          const Vec3 &g_i, const KeptPlane &kept);
+                          const Vec3 &g_i, const KeptPlane &kept, Vec3 &n);
   struct SurfaceSearch;    // distance to a body's surface along a line, one step at a time
   void surface_searches(SurfaceSearch &a, SurfaceSearch &b);
   double inverse_radius(const Vec3 &g, const Mat3 &H, CurvatureMode mode);
@@ -553,7 +555,8 @@ inline void detail::radial_at_point(const Body &b, Formulation form, double L, d
 }
 
 inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, const Iterate &it,
-                                      bool converged, int iterations, Formulation form)
+                                      bool converged, int iterations, Formulation form,
+                                      const Vec3 *normal)
 {
   ContactSolution sol;
   sol.formulation = form;
@@ -564,12 +567,11 @@ inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, 
   sol.box_separated = false;
   sol.point = it.point;
   sol.nu = it.nu;
-  const double ni = it.e.g_i.norm();
   if (converged) {
-    sol.normal = it.e.g_i / ni;
+    sol.normal = normal ? *normal : Vec3(it.e.g_i / it.e.g_i.norm());
   } else {
     // best estimate: the bisector of the two outward normals
-    const double nj = it.e.g_j.norm();
+    const double ni = it.e.g_i.norm(), nj = it.e.g_j.norm();
     Vec3 n = Vec3::Zero();
     if (ni > 0.0) n += it.e.g_i / ni;
     if (nj > 0.0) n -= it.e.g_j / nj;
@@ -668,10 +670,11 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
     if (!hessian && set.kept_plane) {
       // body i alone first: the kept plane may prove what the plane test below finds
       detail::evaluate_one(bi, form, L, warm.point, warm.e.phi_i, warm.e.g_i);
+      Vec3 n;
       if (detail::kept_plane_rejects(bi, bj, warm.point, warm.e.phi_i, warm.e.g_i,
-                                     *set.kept_plane)) {
+                                     *set.kept_plane, n)) {
         warm.e.phi_j = 1.0;    // outside body j, as proven (finish() reads only its sign)
-        ContactSolution sol = detail::finish(bi, bj, L, warm, true, 0, form);
+        ContactSolution sol = detail::finish(bi, bj, L, warm, true, 0, form, &n);
         sol.plane_rejected = sol.plane_kept = true;
         return sol;
       }
@@ -683,9 +686,9 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
     if (set.plane_rejection && warm.e.phi_i > 0.0 && warm.e.phi_j > 0.0) {
       const double len = warm.e.g_i.norm();
       double support[2];
-      if (len > 0.0 && std::isfinite(len) &&
-          detail::plane_separates(bi, bj, warm.e.g_i / len, support)) {
-        ContactSolution sol = detail::finish(bi, bj, L, warm, true, 0, form);
+      const Vec3 n = warm.e.g_i / len;
+      if (len > 0.0 && std::isfinite(len) && detail::plane_separates(bi, bj, n, support)) {
+        ContactSolution sol = detail::finish(bi, bj, L, warm, true, 0, form, &n);
         sol.plane_rejected = true;
         sol.plane_support_i = support[0];
         sol.plane_support_j = support[1];
@@ -775,7 +778,7 @@ inline bool detail::plane_separates(const Body &bi, const Body &bj, const Vec3 &
 }
 
 /* ----------------------------------------------------------------------
-   true only if plane_separates() along n = g_i/|g_i| at X (with phi_i, g_i there) is true
+   true only if plane_separates() along n = g_i/|g_i| at X (with phi_i, g_i there; n set) is true
    and phi_j(X) > 0, as the plane test of solve_contact() requires, proven with a kept
    plane m: X lies beyond the support plane of j along m, and along n the supports are at
    most those along m plus (R_i + R_j) |n - m|. 1e-10 margins: far above the round-off of
@@ -783,7 +786,7 @@ inline bool detail::plane_separates(const Body &bi, const Body &bj, const Vec3 &
 ------------------------------------------------------------------------- */
 
 inline bool detail::kept_plane_rejects(const Body &bi, const Body &bj, const Vec3 &X, double phi_i,
-                                       const Vec3 &g_i, const KeptPlane &kept)
+                                       const Vec3 &g_i, const KeptPlane &kept, Vec3 &n)
 {
   constexpr double MARGIN = 1e-10;
   if (!(phi_i > 0.0)) return false;
@@ -791,7 +794,7 @@ inline bool detail::kept_plane_rejects(const Body &bi, const Body &bj, const Vec
   if (!(len > 0.0) || !std::isfinite(len)) return false;
   const Vec3 &m = kept.normal;
   if (!slab_separates(m.dot(bj.center - X), kept.support_j, 0.0, MARGIN)) return false;
-  const Vec3 n = g_i / len;
+  n = g_i / len;
   const double widen = (bi.shape->bound_radius + bj.shape->bound_radius) * (n - m).norm();
   return slab_separates(n.dot(bj.center - bi.center), kept.support_i + widen, kept.support_j,
                         MARGIN);

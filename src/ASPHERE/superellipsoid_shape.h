@@ -170,7 +170,7 @@ namespace detail {
   template <int R> double known_root_power(double x, const Exponent &e);
   int blend_variant(const Exponent &xy, const Exponent &z);
   double shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
-  double root_power(double x, const Exponent &e);    // power() for root > 2, not inlined
+  double root_power(double x, const Exponent &e);    // power() for roots 6 and 0, not inlined
   void rotate_derivatives(const Mat3 &rot, const Vec3 &g, const Mat3 &H, Vec3 *grad, Mat3 *hess);
 }    // namespace detail
 
@@ -331,18 +331,8 @@ inline Exponent make_exponent(double e)
 
 [[gnu::noinline]] inline double detail::root_power(double x, const Exponent &e)
 {
-  switch (e.root) {
-    case 3:
-      return ipow(cube_root(x), e.whole);
-    case 4:
-      return ipow(std::sqrt(std::sqrt(x)), e.whole);
-    case 6:
-      return ipow(cube_root(std::sqrt(x)), e.whole);
-    case 8:
-      return ipow(std::sqrt(std::sqrt(std::sqrt(x))), e.whole);
-    default:
-      return std::pow(x, e.value);
-  }
+  if (e.root == 6) return ipow(cube_root(std::sqrt(x)), e.whole);
+  return std::pow(x, e.value);
 }
 
 /* ----------------------------------------------------------------------
