@@ -78,6 +78,9 @@ def parse_log(text):
         solves, contacts, iters, failed, plane, newton = stats[-1]
         result.update(solves=int(solves), contacts=int(contacts), iterations=float(iters),
                       failed=int(failed), plane=int(plane), newton_iterations=float(newton))
+        kept = re.findall(r"(\d+) of these rejections proven by the plane of an earlier step", text)
+        if kept:
+            result["kept"] = int(kept[-1])
     else:    # spheres: c_ncontacts counts each contact twice, averaged over thermo rows
         rows = re.findall(r"^\s*\d+\s+\d+\s+[\d.eE+-]+\s+([\d.eE+-]+)\s+[\d.eE+-]+\s*$", text, re.M)
         if rows:
@@ -172,6 +175,7 @@ def main():
             "newton_iterations": r.get("iterations", float("nan")),
             "plane_rejected_share": r.get("plane", 0) / max(r.get("solves", 1), 1),
             "iterations_per_newton_solve": r.get("newton_iterations", float("nan")),
+            "plane_kept_share": r.get("kept", 0) / max(r.get("plane", 1), 1),
             "not_converged_per_contact_step": r.get("failed", 0) / max(r.get("contacts", 1), 1),
             "sphere_pair_ms_per_step": 1e3 * b["pair"] / b["steps"],
             "ratio_to_spheres": r["pair"] / b["pair"],
@@ -182,7 +186,7 @@ def main():
 
     columns = ["case", "N", "n1", "n2", "ranks", "pair_ms_per_step", "loop_ms_per_step", "contacts",
                "ns_per_contact_step", "ns_per_particle_step", "newton_iterations",
-               "plane_rejected_share", "iterations_per_newton_solve",
+               "plane_rejected_share", "iterations_per_newton_solve", "plane_kept_share",
                "not_converged_per_contact_step", "sphere_pair_ms_per_step", "ratio_to_spheres",
                "speedup_2_ranks"]
     os.makedirs(os.path.dirname(args.csv), exist_ok=True)

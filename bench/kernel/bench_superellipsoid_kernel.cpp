@@ -324,9 +324,35 @@ void bench_solver(const char *name, double n1, double n2, Formulation form, int 
   const double reject = seconds_since(start) * 1e9 / (npairs * nsteps);
   sink = sink + acc + rejected;
 
-  std::printf("%-18s %9.0f %7.1f %11.0f %7.2f %12.0f %8d %9.0f %8.0f %5.0f%%\n", name, cold,
-              cold_it, persistent, warm_it, step, failed, apart_solve, reject,
-              100.0 * rejected / (npairs * nsteps));
+  // the same warm solves as the pair style makes them for a pair separated at its last
+  // step: plane rejection, and the plane that rejected it at the last step kept
+  SolverSettings plane;
+  plane.plane_rejection = true;
+  std::vector<KeptPlane> kept(npairs);
+  std::vector<char> has_kept(npairs);
+  for (int p = 0; p < npairs; ++p) {
+    const ContactSolution sol = solve_contact(pairs[p].bi, apart_j[p], form,
+                                              {true, apart[p].point, apart[p].nu, false}, plane);
+    has_kept[p] = sol.plane_rejected;
+    kept[p] = {sol.normal, sol.plane_support_i, sol.plane_support_j};
+  }
+  int proven = 0;
+  start = Clock::now();
+  for (int r = 0; r < nsteps; ++r)
+    for (int p = 0; p < npairs; ++p) {
+      SolverSettings set = plane;
+      if (has_kept[p]) set.kept_plane = &kept[p];
+      const ContactSolution sol = solve_contact(pairs[p].bi, apart_j[p], form,
+                                                {true, apart[p].point, apart[p].nu, false}, set);
+      proven += sol.plane_kept;
+      acc += sol.nu;
+    }
+  const double kept_solve = seconds_since(start) * 1e9 / (npairs * nsteps);
+  sink = sink + acc + proven;
+
+  std::printf("%-18s %9.0f %7.1f %11.0f %7.2f %12.0f %8d %9.0f %8.0f %5.0f%% %8.0f %5.0f%%\n",
+              name, cold, cold_it, persistent, warm_it, step, failed, apart_solve, reject,
+              100.0 * rejected / (npairs * nsteps), kept_solve, 100.0 * proven / (npairs * nsteps));
 }
 
 }    // namespace
@@ -336,8 +362,8 @@ int main(int argc, char **argv)
   const int npairs = (argc > 1) ? std::atoi(argv[1]) : 400;
   const int nsteps = (argc > 2) ? std::atoi(argv[2]) : 100;
 
-  // the per-atom cache of pair granular/superellipsoid is one Body (plus omega, 3 doubles,
-  // and a shape index); one Shape per distinct grain shape
+  // the per-atom cache of pair granular/superellipsoid is one Particle (a Body and a few
+  // more values) and a shape index; one Shape per distinct grain shape
   std::printf("sizes: Shape %zu B (one per distinct grain shape), Body %zu B (one per owned "
               "or ghost atom)\n\n",
               sizeof(Shape), sizeof(Body));
@@ -348,8 +374,9 @@ int main(int argc, char **argv)
     std::printf("\ncontact solver, %s, %d pairs near contact (overlap ~0.5%% of size), "
                 "%d persistent steps\n",
                 (form == Formulation::MIDWAY) ? "MIDWAY" : "GEOMETRIC", npairs, nsteps);
-    std::printf("%-18s %9s %7s %11s %7s %12s %8s %9s %8s %6s\n", "shape (n1,n2)", "new ns", "iter",
-                "warm ns", "iter", "step ns", "failed", "apart ns", "plane ns", "rej");
+    std::printf("%-18s %9s %7s %11s %7s %12s %8s %9s %8s %6s %8s %6s\n", "shape (n1,n2)", "new ns",
+                "iter", "warm ns", "iter", "step ns", "failed", "apart ns", "plane ns", "rej",
+                "kept ns", "kept");
     bench_solver("ellipsoid (2,2)", 2, 2, form, npairs, nsteps);
     bench_solver("(4,4)", 4, 4, form, npairs, nsteps);
     bench_solver("(3.5,2.5)", 3.5, 2.5, form, npairs, nsteps);
@@ -358,6 +385,8 @@ int main(int argc, char **argv)
   }
   std::printf("\n(step ns = OBB + warm solve + overlap + contact radius + hertz/viscoelastic/"
               "linear_history force;\n apart ns = warm solve of the pair separated by 1e-3 L, "
-              "plane ns = separated_at_guess() from its midway point, rej = share rejected)\n");
+              "plane ns = separated_at_guess() from its midway point, rej = share rejected,\n "
+              "kept ns = the pair style's solve of it with the plane that rejected it kept, kept = "
+              "share proven by that plane)\n");
   return 0;
 }
