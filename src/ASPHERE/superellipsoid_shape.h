@@ -52,7 +52,8 @@ struct Shape {
   double n1, n2;          // blockiness
   ShapeKind kind;         // fast path, chosen once by make_shape()
   int blend;              // instance of blended(): 3 root(pow_xy) + root(pow_z) when both roots
-                          // are 1 or 2 (4, 5, 7, 8), else -1 (detail::blend_variant)
+                          // are 1 or 2 (4, 5, 7, 8), BLEND_4_3 for (n1, n2) = (4, 3) (every
+                          // power fixed), else -1 (detail::blend_variant)
   double avg_radius;      // (a + b + c) / 3, the r of the GEOMETRIC formulation
   double bound_radius;    // radius of a sphere about the centre enclosing the shape
   Vec3 inv_half;          // 1/a, 1/b, 1/c
@@ -146,13 +147,15 @@ namespace detail {
 
   double ellipsoid(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
   template <bool WHOLE> double separable(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
-  // RXY, RZ: the roots of pow_xy, pow_z when known at compile time (1 or 2), 0: any
-  template <int RXY, int RZ>
+  // RXY, RZ: the roots of pow_xy, pow_z when known at compile time (1 or 2), 0: any;
+  // WXY, WZ >= 0: their wholes, RO > 0: root and WO whole of pow_outer, known as well
+  template <int RXY, int RZ, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0>
   double blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
   // lanes: N bodies at once, see blended_lanes()
-  template <int RXY, int RZ, int N>
+  template <int RXY, int RZ, int N, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0>
   void blended_lanes(const Shape *const s[], const Vec3 *const x[], double h[],
                      Vec3 *const grad[], Mat3 *const hess[]);
+  static constexpr int BLEND_4_3 = 10;    // blended<1, 1, 1, 2, 3, 4>: n2 - 2, n1 - 2, n1 / n2
   bool blended_path(const Shape &s);
   // shape_plus_one() of two bodies, interleaved when they take the same blended() instance
   void shape_plus_one_pair(const Shape &si, const Vec3 &xi, Vec3 *gi, Mat3 *Hi, double &hi,
@@ -167,8 +170,8 @@ namespace detail {
   double power_bound(double x, const Exponent &e);    // power() with cbrt_fast()
   double power_bound_error(const Exponent &e);          // its relative error bound
   double support_slack(const Shape &s);
-  template <int R> double known_root_power(double x, const Exponent &e);
-  int blend_variant(const Exponent &xy, const Exponent &z);
+  template <int R, int W = -1> double known_root_power(double x, const Exponent &e);
+  int blend_variant(const Exponent &xy, const Exponent &z, const Exponent &outer);
   double shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
   double root_power(double x, const Exponent &e);    // power() for roots 6 and 0, not inlined
   void rotate_derivatives(const Mat3 &rot, const Vec3 &g, const Mat3 &H, Vec3 *grad, Mat3 *hess);
@@ -381,7 +384,7 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
     s.dual_z_inv = {0, 0, 1.0 / q1};
   }
 
-  s.blend = detail::blend_variant(s.pow_xy, s.pow_z);
+  s.blend = detail::blend_variant(s.pow_xy, s.pow_z, s.pow_outer);
   const bool simple1 = detail::is_half(n1), simple2 = detail::is_half(n2);
   if (n1 == 2.0 && n2 == 2.0)
     s.kind = ShapeKind::ELLIPSOID;
@@ -439,18 +442,24 @@ inline double detail::separable(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 
      d2f/dz2   = n1 (n1 - 1) Pz / c^2
 ------------------------------------------------------------------------- */
 
-// power() with the root known at compile time (R = 1, 2), the same products; R = 0: power()
-template <int R>
+// power() with the root known at compile time (R = 1, 2), the same products; R = 0: power();
+// W >= 0: the whole known too (e.whole = W)
+template <int R, int W>
 [[gnu::always_inline]] inline double detail::known_root_power(double x, const Exponent &e)
 {
-  if (R == 1) return ipow(x, e.whole);
-  if (R == 2) return ipow(std::sqrt(x), e.whole);
+  const int whole = (W >= 0) ? W : e.whole;
+  if (R == 1) return ipow(x, whole);
+  if (R == 2) return ipow(std::sqrt(x), whole);
   return power(x, e);
 }
 
-// the blended() instance for these exponents: 3 RXY + RZ with roots 1 or 2, else -1 (any)
-inline int detail::blend_variant(const Exponent &xy, const Exponent &z)
+// the blended() instance for these exponents: BLEND_4_3, else 3 RXY + RZ with roots 1 or 2,
+// else -1 (any)
+inline int detail::blend_variant(const Exponent &xy, const Exponent &z, const Exponent &outer)
 {
+  if (xy.root == 1 && xy.whole == 1 && z.root == 1 && z.whole == 2 && outer.root == 3 &&
+      outer.whole == 4)
+    return BLEND_4_3;
   const bool known = (xy.root == 1 || xy.root == 2) && (z.root == 1 || z.root == 2);
   return known ? 3 * xy.root + z.root : -1;
 }
@@ -461,7 +470,7 @@ inline int detail::blend_variant(const Exponent &xy, const Exponent &z)
    the processor; lane k computes exactly what blended() computes for body k
 ------------------------------------------------------------------------- */
 
-template <int RXY, int RZ, int N>
+template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO>
 [[gnu::always_inline]] inline void detail::blended_lanes(const Shape *const s[],
                                                          const Vec3 *const x[], double h[],
                                                          Vec3 *const grad[], Mat3 *const hess[])
@@ -473,9 +482,9 @@ template <int RXY, int RZ, int N>
     Z[k] = std::fabs((*x[k])[2]) * s[k]->inv_half[2];
   }
   for (int k = 0; k < N; ++k) {
-    px[k] = known_root_power<RXY>(X[k], s[k]->pow_xy);
-    py[k] = known_root_power<RXY>(Y[k], s[k]->pow_xy);
-    pz[k] = known_root_power<RZ>(Z[k], s[k]->pow_z);
+    px[k] = known_root_power<RXY, WXY>(X[k], s[k]->pow_xy);
+    py[k] = known_root_power<RXY, WXY>(Y[k], s[k]->pow_xy);
+    pz[k] = known_root_power<RZ, WZ>(Z[k], s[k]->pow_z);
     u[k] = px[k] * X[k] * X[k] + py[k] * Y[k] * Y[k];
   }
   // w = u^e and w1 = u^(e-1): with e = m/d (d = 2, 3; m >= d) both powers of the same root
@@ -483,7 +492,11 @@ template <int RXY, int RZ, int N>
   double w1[N];
   for (int k = 0; k < N; ++k) {
     const Exponent &e = s[k]->pow_outer;
-    if ((e.root == 2 || e.root == 3) && e.whole >= e.root) {
+    if (RO > 0) {
+      const double r = (RO == 2) ? std::sqrt(u[k]) : cube_root(u[k]);
+      w[k] = ipow(r, WO);
+      w1[k] = ipow(r, WO - RO);
+    } else if ((e.root == 2 || e.root == 3) && e.whole >= e.root) {
       const double r = (e.root == 2) ? std::sqrt(u[k]) : cube_root(u[k]);
       w[k] = ipow(r, e.whole);
       w1[k] = ipow(r, e.whole - e.root);
@@ -523,7 +536,7 @@ template <int RXY, int RZ, int N>
   }
 }
 
-template <int RXY, int RZ>
+template <int RXY, int RZ, int WXY, int WZ, int RO, int WO>
 inline double detail::blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess)
 {
   const Shape *const sp[1] = {&s};
@@ -531,7 +544,7 @@ inline double detail::blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *h
   Vec3 *const gp[1] = {grad};
   Mat3 *const hp[1] = {hess};
   double h[1];
-  blended_lanes<RXY, RZ, 1>(sp, xp, h, gp, hp);
+  blended_lanes<RXY, RZ, 1, WXY, WZ, RO, WO>(sp, xp, h, gp, hp);
   return h[0];
 }
 
@@ -556,6 +569,8 @@ inline double detail::shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, 
           return blended<2, 1>(s, x, grad, hess);
         case 8:
           return blended<2, 2>(s, x, grad, hess);
+        case BLEND_4_3:
+          return blended<1, 1, 1, 2, 3, 4>(s, x, grad, hess);
         default:
           return blended<0, 0>(s, x, grad, hess);
       }
@@ -589,6 +604,9 @@ inline void detail::shape_plus_one_pair(const Shape &si, const Vec3 &xi, Vec3 *g
         break;
       case 8:
         blended_lanes<2, 2, 2>(sp, xp, h, gp, hp);
+        break;
+      case BLEND_4_3:
+        blended_lanes<1, 1, 2, 1, 2, 3, 4>(sp, xp, h, gp, hp);
         break;
       default:
         blended_lanes<0, 0, 2>(sp, xp, h, gp, hp);

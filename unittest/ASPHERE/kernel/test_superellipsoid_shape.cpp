@@ -274,14 +274,16 @@ TEST(SuperellipsoidShape, fast_paths_equal_general_path)
   std::printf("[ INFO ] max relative difference fast path vs general path %.2e\n", worst);
 }
 
-// the blended() instances with the roots of pow_xy, pow_z fixed at compile time compute
-// the same products as the instance for any root: bitwise equal values and derivatives
+// the blended() instances with the roots of pow_xy, pow_z (for (4,3) every power) fixed at
+// compile time compute the same products as the instance for any root: bitwise equal values
+// and derivatives
 TEST(SuperellipsoidShape, blended_instances_equal_generic_instance)
 {
   const struct {
     double n1, n2;
     int blend;
-  } cases[] = {{4.0, 3.0, 4}, {6.5, 4.0, 5}, {4.0, 2.5, 7}, {3.5, 2.5, 8}, {2.2, 5.3, -1}};
+  } cases[] = {{4.0, 3.0, detail::BLEND_4_3}, {5.0, 3.0, 4}, {6.5, 4.0, 5},
+               {4.0, 2.5, 7}, {3.5, 2.5, 8}, {2.2, 5.3, -1}};
   Random rng(31);
   for (const auto &c : cases) {
     const Shape s = make_shape(0.7, 0.5, 0.4, c.n1, c.n2);
@@ -334,7 +336,7 @@ TEST(SuperellipsoidShape, pair_evaluation_equals_single)
         ASSERT_EQ(h[1], support_function(sj, d[1]));
       }
     }
-  EXPECT_EQ(together, 8);    // (4,3) and (8,3) with each other, the other blended ones with themselves
+  EXPECT_EQ(together, 6);    // each blended one with itself ((4,3) has its own instance)
 }
 
 TEST(SuperellipsoidShape, make_shape_radii)
