@@ -452,6 +452,8 @@ TEST(SuperellipsoidContact, kept_plane_trajectories)
   plain.plane_rejection = true;
   int steps = 0, touching = 0, rejected[2] = {0, 0}, kept[2] = {0, 0};
   for (int pair = 0; pair < 300; ++pair) {
+    // every third pair in the GEOMETRIC formulation
+    const Formulation form = (pair % 3 == 2) ? Formulation::GEOMETRIC : Formulation::MIDWAY;
     // odd pairs touch at times, turning and breathing fast; even pairs are near misses of a
     // settled pile: 1e-2 .. 0.1 L apart, moving and turning slowly
     const int fast = pair % 2;
@@ -475,7 +477,7 @@ TEST(SuperellipsoidContact, kept_plane_trajectories)
     const Eigen::Quaterniond wi(Eigen::AngleAxisd(rate * rng.uniform(0.0, 3e-3), rng.unit()));
     const Eigen::Quaterniond wj(Eigen::AngleAxisd(rate * rng.uniform(0.0, 3e-3), rng.unit()));
     const double sideways = rate * rng.uniform(-1e-3, 1e-3) * L;
-    ContactSolution a = solve_contact(bi, bj, Formulation::MIDWAY, NEW_CONTACT), b = a;
+    ContactSolution a = solve_contact(bi, bj, form, NEW_CONTACT), b = a;
     double ref_i[4], ref_j[4];
     bool has_plane = false;
     KeptPlane plane, stored;    // stored: bounds at the epoch's orientations
@@ -501,8 +503,8 @@ TEST(SuperellipsoidContact, kept_plane_trajectories)
         plane = {stored.normal, stored.support_i + drift_i, stored.support_j + drift_j};
         with.kept_plane = &plane;
       }
-      a = solve_contact(bi, bj, Formulation::MIDWAY, ga, plain);
-      b = solve_contact(bi, bj, Formulation::MIDWAY, gb, with);
+      a = solve_contact(bi, bj, form, ga, plain);
+      b = solve_contact(bi, bj, form, gb, with);
       ASSERT_EQ(a.status, b.status) << "pair " << pair << " step " << step;
       ASSERT_EQ(a.touching, b.touching);
       EXPECT_EQ(a.point, b.point);
