@@ -11,14 +11,14 @@
    See the README file in the top-level LAMMPS directory.
 ------------------------------------------------------------------------- */
 
-#ifdef PAIR_CLASS
+// read twice: for the style's entry in LAMMPS' table of pair styles (style_pair.h defines
+// PAIR_CLASS), and for the class (once)
 // clang-format off
+#if defined(PAIR_CLASS)
 PairStyle(granular/superellipsoid,PairGranularSuperellipsoid);
+#elif !defined(LMP_PAIR_GRANULAR_SUPERELLIPSOID_CLASS_H)
+#define LMP_PAIR_GRANULAR_SUPERELLIPSOID_CLASS_H
 // clang-format on
-#else
-
-#ifndef LMP_PAIR_GRANULAR_SUPERELLIPSOID_H
-#define LMP_PAIR_GRANULAR_SUPERELLIPSOID_H
 
 #include "pair.h"
 
@@ -88,17 +88,21 @@ class PairGranularSuperellipsoid : public Pair {
   int gaussian_flag;        // 1: contact radius from gaussian, 0: from mean curvature
   int geometric_flag;       // 1: midway point of r_i G_i, r_j G_j instead of F_i, F_j
 
-  int size_history;
-  int freeze_group_bit;
-  int neighprev;
-
+  // per type, the largest bounding radius of its dynamic and of its frozen atoms, and the
+  // largest over all types (the cutoffs of init_one)
   double *onerad_dynamic, *onerad_frozen;
   double *maxrad_dynamic, *maxrad_frozen;
 
+  // the history: doubles per neighbor pair, held by a fix neigh/history that replaces a
+  // placeholder fix in init_style(); single() looks a pair up from where it found the last
   class FixDummy *fix_dummy;
   class FixNeighHistory *fix_history;
   char *id_dummy, *id_history;
+  int size_history;
+  int neighprev;
+
   class AtomVecEllipsoid *avec;
+  int freeze_group_bit;    // the group of a fix freeze, if any (frozen atoms)
 
   // rigid body masses for the effective mass, owned + ghost atoms
   class Fix *fix_rigid;
@@ -150,5 +154,4 @@ class PairGranularSuperellipsoid : public Pair {
 
 }    // namespace LAMMPS_NS
 
-#endif
 #endif
