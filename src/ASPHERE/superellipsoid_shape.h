@@ -492,14 +492,11 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO>
   double w1[N];
   for (int k = 0; k < N; ++k) {
     const Exponent &e = s[k]->pow_outer;
-    if (RO > 0) {
-      const double r = (RO == 2) ? std::sqrt(u[k]) : cube_root(u[k]);
-      w[k] = ipow(r, WO);
-      w1[k] = ipow(r, WO - RO);
-    } else if ((e.root == 2 || e.root == 3) && e.whole >= e.root) {
-      const double r = (e.root == 2) ? std::sqrt(u[k]) : cube_root(u[k]);
-      w[k] = ipow(r, e.whole);
-      w1[k] = ipow(r, e.whole - e.root);
+    const int root = (RO > 0) ? RO : e.root, whole = (RO > 0) ? WO : e.whole;
+    if ((root == 2 || root == 3) && whole >= root) {
+      const double r = (root == 2) ? std::sqrt(u[k]) : cube_root(u[k]);
+      w[k] = ipow(r, whole);
+      w1[k] = ipow(r, whole - root);
     } else {
       w[k] = power(u[k], e);
       w1[k] = -1.0;    // w / u, where needed
