@@ -183,8 +183,9 @@ namespace detail {
     bool eager_hessian;    // trial points evaluated with their Hessians
   };
 
-  bool obb_axis_separates(int axis, const Vec3 &a, const Vec3 &b, const Mat3 &c, const Mat3 &absc,
-                          const Vec3 &d);
+  struct ObbFrame;
+  struct ObbTables;
+  template <class T> bool obb_axis_separates(int axis, const Vec3 &a, const Vec3 &b, const T &t);
   void scaled_values(const Body &b, Formulation form, double L, double h, const Vec3 &f, Mat3 *H,
                      double &phi, Vec3 &g);
   void evaluate(const Body &bi, const Body &bj, Formulation form, double L, const Vec3 &X,
@@ -231,46 +232,76 @@ inline bool bounding_spheres_overlap(const Vec3 &xi, double ri, const Vec3 &xj, 
 /* ----------------------------------------------------------------------
    OBB separating axes (Eberly 2008, table 1): 0-2 the face normals A_k of box i,
    3-5 the face normals B_l of box j, 6-14 the edge cross products A_k x B_l
-   (k = (axis-6)/3, l = (axis-6)%3). c = A^T B, d = A^T (X_j - X_i).
+   (k = (axis-6)/3, l = (axis-6)%3). c = A^T B, d = A^T (X_j - X_i). The cached
+   axis is tested with only the entries it needs (ObbFrame), the others with all of
+   them (ObbTables); both compute every entry as the same sum, so the tests agree.
 ------------------------------------------------------------------------- */
 
-inline bool detail::obb_axis_separates(int axis, const Vec3 &a, const Vec3 &b, const Mat3 &c,
-                                       const Mat3 &absc, const Vec3 &d)
+struct detail::ObbFrame {
+  const Mat3 &ri, &rj;
+  Vec3 D;    // X_j - X_i
+  double c(int k, int l) const
+  {
+    return ri(0, k) * rj(0, l) + ri(1, k) * rj(1, l) + ri(2, k) * rj(2, l);
+  }
+  double absc(int k, int l) const { return std::fabs(c(k, l)) + OBB_EPSILON; }
+  double d(int k) const { return ri(0, k) * D[0] + ri(1, k) * D[1] + ri(2, k) * D[2]; }
+};
+
+struct detail::ObbTables {
+  Mat3 cm, absm;
+  Vec3 dv;
+  explicit ObbTables(const ObbFrame &f)
+  {
+    for (int k = 0; k < 3; ++k) {
+      for (int l = 0; l < 3; ++l) {
+        cm(k, l) = f.c(k, l);
+        absm(k, l) = std::fabs(cm(k, l)) + OBB_EPSILON;
+      }
+      dv[k] = f.d(k);
+    }
+  }
+  double c(int k, int l) const { return cm(k, l); }
+  double absc(int k, int l) const { return absm(k, l); }
+  double d(int k) const { return dv[k]; }
+};
+
+template <class T>
+inline bool detail::obb_axis_separates(int axis, const Vec3 &a, const Vec3 &b, const T &t)
 {
   double r0, r1, r;
   if (axis < 3) {
     const int k = axis;
     r0 = a[k];
-    r1 = b.dot(absc.row(k));
-    r = std::fabs(d[k]);
+    r1 = b[0] * t.absc(k, 0) + b[1] * t.absc(k, 1) + b[2] * t.absc(k, 2);
+    r = std::fabs(t.d(k));
   } else if (axis < 6) {
     const int l = axis - 3;
-    r0 = a.dot(absc.col(l));
+    r0 = a[0] * t.absc(0, l) + a[1] * t.absc(1, l) + a[2] * t.absc(2, l);
     r1 = b[l];
-    r = std::fabs(c.col(l).dot(d));
+    r = std::fabs(t.c(0, l) * t.d(0) + t.c(1, l) * t.d(1) + t.c(2, l) * t.d(2));
   } else {
     const int k = (axis - 6) / 3, l = axis - 6 - 3 * k;
     const int k1 = NEXT1[k], k2 = NEXT2[k], l1 = NEXT1[l], l2 = NEXT2[l];
-    r0 = a[k1] * absc(k2, l) + a[k2] * absc(k1, l);
-    r1 = b[l1] * absc(k, l2) + b[l2] * absc(k, l1);
-    r = std::fabs(c(k1, l) * d[k2] - c(k2, l) * d[k1]);
+    r0 = a[k1] * t.absc(k2, l) + a[k2] * t.absc(k1, l);
+    r1 = b[l1] * t.absc(k, l2) + b[l2] * t.absc(k, l1);
+    r = std::fabs(t.c(k1, l) * t.d(k2) - t.c(k2, l) * t.d(k1));
   }
   return r > r0 + r1;
 }
 
 inline bool obb_separated(const Body &bi, const Body &bj, int &axis_cache)
 {
-  const Mat3 c = bi.rot.transpose() * bj.rot;
-  const Mat3 absc = c.cwiseAbs().array() + detail::OBB_EPSILON;
-  const Vec3 d = bi.rot.transpose() * (bj.center - bi.center);
+  const detail::ObbFrame frame = {bi.rot, bj.rot, bj.center - bi.center};
   const Vec3 &a = bi.shape->half, &b = bj.shape->half;
 
   if (axis_cache >= 0 && axis_cache < 15 &&
-      detail::obb_axis_separates(axis_cache, a, b, c, absc, d))
+      detail::obb_axis_separates(axis_cache, a, b, frame))
     return true;
+  const detail::ObbTables tables(frame);
   for (int axis = 0; axis < 15; ++axis) {
     if (axis == axis_cache) continue;
-    if (detail::obb_axis_separates(axis, a, b, c, absc, d)) {
+    if (detail::obb_axis_separates(axis, a, b, tables)) {
       axis_cache = axis;
       return true;
     }
