@@ -891,20 +891,15 @@ void PairGranularSuperellipsoid::init_style()
 
   check_particles("init");
 
-  size_history = bounding_box_flag ? HIST_AXIS + 1 : HIST_AXIS;
+  size_history = HIST_SIZE;
   epoch_ncalls = -1;    // the planes of an earlier run (or a restart file) are not used
 
   // every error before the neighbor request: a request left behind by a failed init
   // would point to this pair style after it is deleted (library use, tests)
 
-  // the history layout is fixed once its fix exists
   if (fix_history) {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->get_fix_by_id(id_history));
     if (!fix_history) error->all(FLERR, "Could not find pair fix neigh history ID");
-    if (fix_history->get_dnum() != size_history)
-      error->all(FLERR,
-                 "Pair style granular/superellipsoid: no_bounding_box cannot be changed "
-                 "after the first run (use pair_style none, then pair_style again)");
   }
 
   // effective mass: the group of a fix freeze counts as infinitely heavy, a rigid body
@@ -1128,22 +1123,35 @@ void PairGranularSuperellipsoid::write_restart_settings(FILE *fp)
   fwrite(&bounding_box_flag, sizeof(int), 1, fp);
   fwrite(&gaussian_flag, sizeof(int), 1, fp);
   fwrite(&geometric_flag, sizeof(int), 1, fp);
+  const int layout = HIST_SIZE;
+  fwrite(&layout, sizeof(int), 1, fp);
 }
 
 /* ---------------------------------------------------------------------- */
 
 void PairGranularSuperellipsoid::read_restart_settings(FILE *fp)
 {
+  int layout = 0;
   if (comm->me == 0) {
     utils::sfread(FLERR, &cutoff_global, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &bounding_box_flag, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &gaussian_flag, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &geometric_flag, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &layout, sizeof(int), 1, fp, nullptr, error);
   }
   MPI_Bcast(&cutoff_global, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&bounding_box_flag, 1, MPI_INT, 0, world);
   MPI_Bcast(&gaussian_flag, 1, MPI_INT, 0, world);
   MPI_Bcast(&geometric_flag, 1, MPI_INT, 0, world);
+  MPI_Bcast(&layout, 1, MPI_INT, 0, world);
+
+  // the contact history that fix neigh/history restores next is read with this layout
+  if (layout != HIST_SIZE)
+    error->all(FLERR,
+               "Pair style granular/superellipsoid: the restart file was written with a "
+               "contact history of {} values per pair by another version of this pair style, "
+               "which uses {}",
+               layout, static_cast<int>(HIST_SIZE));
 }
 
 /* ----------------------------------------------------------------------
@@ -1172,7 +1180,7 @@ double PairGranularSuperellipsoid::single(int i, int j, int /*itype*/, int /*jty
 
   // a copy of this pair's history, so single() never changes the run
 
-  double history[HIST_AXIS + 1] = {0.0};
+  double history[HIST_SIZE] = {0.0};
   if (fix_history && fix_history->firstvalue && list) {
     const int jnum = list->numneigh[i];
     int *jlist = list->firstneigh[i];

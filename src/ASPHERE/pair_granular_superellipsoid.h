@@ -70,8 +70,10 @@ class PairGranularSuperellipsoid : public Pair {
     HIST_PLANE = 7,      // unit normal of the last separating plane found (3) ...
     HIST_SUPPORT = 10,   // ... and bounds of h_i, h_j along it at the epoch's orientations (2)
     HIST_EPOCH = 12,     // the plane_epoch they belong to, 0 = none
-    HIST_AXIS = 13       // last separating axis + 1, 0 = none, BOXES_INTERSECT: the boxes
-                         // intersected at the last test (only with the bounding box test)
+    HIST_AXIS = 13,      // last separating axis + 1, 0 = none, BOXES_INTERSECT: the boxes
+                         // intersected at the last test (read only with the bounding box test)
+    HIST_SIZE = 14       // the same with every setting: a restart file can be continued with
+                         // any, also by a new pair_style command after read_restart
   };
   static constexpr double BOXES_INTERSECT = -1.0;
 
@@ -98,7 +100,7 @@ class PairGranularSuperellipsoid : public Pair {
   class FixDummy *fix_dummy;
   class FixNeighHistory *fix_history;
   char *id_dummy, *id_history;
-  int size_history;
+  int size_history;    // HIST_SIZE
   int neighprev;
 
   class AtomVecEllipsoid *avec;

@@ -18,15 +18,18 @@ target_include_directories(${_exe} PRIVATE ${LAMMPS_STAGE_DIR}/src ${LAMMPS_STAG
 target_link_libraries(${_exe} PRIVATE lammps GTest::GMock GTest::GTest)
 add_mpi_test(NAME PairGranSuperellipsoid:mpi RANKS 4 COMMAND $<TARGET_FILE:${_exe}>)
 
-# write_restart during a run, read_restart in a new process (lmp executable), continue
-foreach(_case "exact;0.0;0.0;1e-12" "damped;30.0;0.5;3e-4")
+# write_restart during a run, read_restart in a new process (lmp executable), continue;
+# "redefined": continued by a new pair_style command with no_bounding_box
+foreach(_case "exact;0.0;0.0;1e-12;none" "damped;30.0;0.5;3e-4;none"
+              "redefined;0.0;0.0;1e-12;no_bounding_box")
   list(GET _case 0 _name)
   list(GET _case 1 _eta)
   list(GET _case 2 _xgt)
   list(GET _case 3 _tol)
+  list(GET _case 4 _redefine)
   add_test(NAME PairGranSuperellipsoid:restart-process-${_name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart/restart_test.sh $<TARGET_FILE:lmp>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/restart ${_eta} ${_xgt} ${_tol})
+                   ${CMAKE_CURRENT_SOURCE_DIR}/restart ${_eta} ${_xgt} ${_tol} ${_redefine})
   set_tests_properties(PairGranSuperellipsoid:restart-process-${_name} PROPERTIES
                        ENVIRONMENT "${LMP_TEST_ENVIRONMENT}")
 endforeach()

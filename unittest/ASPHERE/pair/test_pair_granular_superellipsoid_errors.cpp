@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <mpi.h>
 #include <string>
 
@@ -143,21 +144,47 @@ TEST_F(PairGranSuperellipsoidErrors, mixing)
 
 TEST_F(PairGranSuperellipsoidErrors, history_layout)
 {
+    // the history has the same layout with and without the box test: no_bounding_box may
+    // change between runs of one pair style instance
     coeff_ok(std::string("* * hooke 1000.0 5.0") + TANG);
     BEGIN_HIDE_OUTPUT();
     command("run 0 post no");
     command("pair_style granular/superellipsoid no_bounding_box");
-    END_HIDE_OUTPUT();
-    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid: no_bounding_box cannot be changed "
-                 "after the first run.*",
-                 command("run 0 post no"););
-    // a new pair style instance is fine
-    BEGIN_HIDE_OUTPUT();
-    command("pair_style none");
-    command("pair_style granular/superellipsoid no_bounding_box");
-    command(std::string("pair_coeff * * hooke 1000.0 5.0") + TANG);
     command("run 0 post no");
     END_HIDE_OUTPUT();
+
+    // a restart file of another layout (another version): its position after the style
+    // name, the cutoff and three flags, patched
+    const std::string file = "gse_errors_layout.restart";
+    BEGIN_HIDE_OUTPUT();
+    command("write_restart " + file);
+    END_HIDE_OUTPUT();
+    std::string bytes;
+    {
+        std::ifstream in(file, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::string style("granular/superellipsoid");
+    const auto at = bytes.find(style + '\0');
+    ASSERT_NE(at, std::string::npos);
+    const size_t offset = at + style.size() + 1 + sizeof(double) + 3 * sizeof(int);
+    int layout = 0;
+    std::memcpy(&layout, &bytes[offset], sizeof(int));
+    ASSERT_EQ(layout, 14);
+    layout = 13;
+    std::memcpy(&bytes[offset], &layout, sizeof(int));
+    {
+        std::ofstream out(file, std::ios::binary);
+        out << bytes;
+    }
+    BEGIN_HIDE_OUTPUT();
+    command("clear");
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid: the restart file was written with "
+                 "a contact history of 13 values per pair by another version of this pair "
+                 "style, which uses 14.*",
+                 command("read_restart " + file););
+    std::remove(file.c_str());
 }
 
 TEST_F(PairGranSuperellipsoidErrors, ghost_velocity)
