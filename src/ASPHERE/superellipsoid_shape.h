@@ -264,51 +264,30 @@ namespace detail {
   }
 }    // namespace detail
 
-namespace detail {
-  static constexpr std::uint64_t CBRT_MANTISSA = 0x000FFFFFFFFFFFFFull;
-  static constexpr std::uint64_t CBRT_ONE = 0x3FF0000000000000ull;    // bits of 1.0
-  // the mantissa bits below the table index, and the bit of an interval's centre
-  static constexpr std::uint64_t CBRT_LOW = (1ull << (52 - CBRT_BITS)) - 1;
-  static constexpr std::uint64_t CBRT_HALF = 1ull << (51 - CBRT_BITS);
-
-  // x = 2^(3k+j) m (bits of x): the table entry i, j and the bits of 2^k
-  struct CbrtSplit {
-    unsigned i, j;
-    std::uint64_t scale;
-  };
-  [[gnu::always_inline]] inline CbrtSplit cbrt_split(std::uint64_t bits)
-  {
-    // biased exponent + 2049 = E + 3072 = 3 (k + 1024) + j, for the unbiased exponent E
-    const unsigned eo = static_cast<unsigned>(bits >> 52) + 2049u;
-    const unsigned k = eo / 3u;
-    return {static_cast<unsigned>((bits & CBRT_MANTISSA) >> (52 - CBRT_BITS)), eo - 3u * k,
-            static_cast<std::uint64_t>(k - 1u) << 52};
-  }
-
-  // from m, the centre m_i of its interval, 1/m_i, cbrt(2^j m_i) and 2^k: the cube root of x,
-  // for T = double or a vector of them (lane by lane the same operations)
-  template <class T>
-  [[gnu::always_inline]] inline T cbrt_from_table(T x, T m, T centre, T inv_centre, T root, T scale)
-  {
-    const T s = (m - centre) * inv_centre;    // m - centre exact
-    const T p = s * ((1.0 / 3.0) + s * (-1.0 / 9.0));
-    const T c0 = root * scale;
-    const T c = c0 + c0 * p;
-    return c + (x / (c * c) - c) * (1.0 / 3.0);
-  }
-}    // namespace detail
-
 [[gnu::always_inline]] inline double cube_root(double x)
 {
-  using namespace detail;
+  using detail::CBRT_BITS;
   if (!(x >= 2.2250738585072014e-308 && x <= 1e300)) return std::cbrt(x);
   std::uint64_t bits;
   std::memcpy(&bits, &x, sizeof(bits));
-  const CbrtSplit t = cbrt_split(bits);
-  const std::uint64_t mant = bits & CBRT_MANTISSA;
-  return cbrt_from_table(x, from_bits(mant | CBRT_ONE),
-                         from_bits((mant & ~CBRT_LOW) | CBRT_HALF | CBRT_ONE),
-                         CBRT_TABLE.inv_centre[t.i], CBRT_TABLE.root[t.j][t.i], from_bits(t.scale));
+  // biased exponent + 2049 = E + 3072 = 3 (k + 1024) + j, for the unbiased exponent E
+  const unsigned eo = static_cast<unsigned>(bits >> 52) + 2049u;
+  // eo / 3 by multiplication (exact for every 32-bit eo): compilers may otherwise emit an
+  // integer division (its remainder is j), 15-30 cycles on the cube root's critical path
+  const unsigned k = static_cast<unsigned>((static_cast<std::uint64_t>(eo) * 0xAAAAAAABull) >> 33);
+  const unsigned j = eo - 3u * k;
+  const std::uint64_t mant = bits & 0x000FFFFFFFFFFFFFull;
+  const unsigned i = static_cast<unsigned>(mant >> (52 - CBRT_BITS));
+  const std::uint64_t one = 0x3FF0000000000000ull;
+  const double m = detail::from_bits(mant | one);
+  const double centre = detail::from_bits((mant & ~((1ull << (52 - CBRT_BITS)) - 1)) |
+                                          (1ull << (51 - CBRT_BITS)) | one);
+  const double scale = detail::from_bits(static_cast<std::uint64_t>(k - 1u) << 52);    // 2^k
+  const double s = (m - centre) * detail::CBRT_TABLE.inv_centre[i];    // m - centre exact
+  const double p = s * ((1.0 / 3.0) + s * (-1.0 / 9.0));
+  const double c0 = detail::CBRT_TABLE.root[j][i] * scale;
+  const double c = c0 + c0 * p;
+  return c + (x / (c * c) - c) * (1.0 / 3.0);
 }
 
 /* ----------------------------------------------------------------------
@@ -569,94 +548,6 @@ inline double detail::blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *h
   return h[0];
 }
 
-/* ----------------------------------------------------------------------
-   the (4, 3) pair (blended_lanes<1, 1, 2, 1, 2, 3, 4>) with both lanes in one
-   SSE2 register (GCC vector extensions): lane by lane the same IEEE operations in
-   the same order, so bitwise the same results, in about half the instructions.
-   GRAD: gradients of both bodies, HESS: their Hessians too.
-------------------------------------------------------------------------- */
-
-#if defined(__SSE2__) && defined(__GNUC__)
-#define LMP_SUPERELLIPSOID_LANES_SIMD 1
-namespace detail {
-  typedef double Lanes __attribute__((vector_size(16)));
-  typedef long long LaneMask __attribute__((vector_size(16)));
-  typedef unsigned long long LaneBits __attribute__((vector_size(16)));
-
-  [[gnu::always_inline]] inline Lanes lanes_abs(Lanes v)
-  {
-    return (Lanes) ((LaneBits) v & 0x7FFFFFFFFFFFFFFFull);
-  }
-
-  // cube_root() of both lanes
-  [[gnu::always_inline]] inline Lanes cube_root_lanes(Lanes x)
-  {
-    constexpr double lo = 2.2250738585072014e-308, hi = 1e300;
-    if (!(x[0] >= lo && x[0] <= hi && x[1] >= lo && x[1] <= hi))
-      return Lanes{cube_root(x[0]), cube_root(x[1])};
-    const LaneBits bits = (LaneBits) x;
-    const CbrtSplit t0 = cbrt_split(bits[0]), t1 = cbrt_split(bits[1]);
-    const LaneBits mant = bits & CBRT_MANTISSA;
-    return cbrt_from_table(
-        x, (Lanes) (mant | CBRT_ONE), (Lanes) ((mant & ~CBRT_LOW) | CBRT_HALF | CBRT_ONE),
-        Lanes{CBRT_TABLE.inv_centre[t0.i], CBRT_TABLE.inv_centre[t1.i]},
-        Lanes{CBRT_TABLE.root[t0.j][t0.i], CBRT_TABLE.root[t1.j][t1.i]},
-        (Lanes) (LaneBits{t0.scale, t1.scale}));
-  }
-
-  template <bool GRAD, bool HESS>
-  [[gnu::always_inline]] inline void blended_4_3_simd(const Shape &si, const Vec3 &xi, double &hi,
-                                                      Vec3 *gi, Mat3 *Hi, const Shape &sj,
-                                                      const Vec3 &xj, double &hj, Vec3 *gj,
-                                                      Mat3 *Hj)
-  {
-    const auto both = [](double a, double b) { return Lanes{a, b}; };
-    const Lanes X = lanes_abs(both(xi[0], xj[0])) * both(si.inv_half[0], sj.inv_half[0]);
-    const Lanes Y = lanes_abs(both(xi[1], xj[1])) * both(si.inv_half[1], sj.inv_half[1]);
-    const Lanes Z = lanes_abs(both(xi[2], xj[2])) * both(si.inv_half[2], sj.inv_half[2]);
-    const Lanes pz = Z * Z;    // px = X, py = Y
-    const Lanes u = X * X * X + Y * Y * Y;
-    const Lanes r = cube_root_lanes(u);    // w1 = u^(1/3)
-    const Lanes r2 = r * r;
-    const Lanes h = r2 * r2 + pz * Z * Z;
-    hi = h[0];
-    hj = h[1];
-    if (!GRAD) return;
-
-    const LaneMask on_axis = u <= AXIS_U;
-    const Lanes zero = {0.0, 0.0};
-    const Lanes wu = on_axis ? zero : r;
-    const Lanes w2 = on_axis ? zero : wu / u;
-    const Lanes n1 = both(si.n1, sj.n1), n2 = both(si.n2, sj.n2);
-    const Lanes ex = X * both(xi[0], xj[0]) * both(si.inv_half_sq[0], sj.inv_half_sq[0]);
-    const Lanes ey = Y * both(xi[1], xj[1]) * both(si.inv_half_sq[1], sj.inv_half_sq[1]);
-    const Lanes isq2 = both(si.inv_half_sq[2], sj.inv_half_sq[2]);
-    const Lanes gx = n1 * wu * ex, gy = n1 * wu * ey, gz = n1 * pz * both(xi[2], xj[2]) * isq2;
-    *gi = Vec3(gx[0], gy[0], gz[0]);
-    *gj = Vec3(gx[1], gy[1], gz[1]);
-    if (!HESS) return;
-
-    const Lanes isq0 = both(si.inv_half_sq[0], sj.inv_half_sq[0]);
-    const Lanes isq1 = both(si.inv_half_sq[1], sj.inv_half_sq[1]);
-    const Lanes axis = (n1 == 2.0) ? Lanes{2.0, 2.0} : zero;    // n1 (n1-1) 0^(n1-2)
-    const Lanes cross = n1 * (n1 - n2) * w2;
-    const Lanes Hxx = on_axis ? axis * isq0 : cross * ex * ex + n1 * (n2 - 1.0) * wu * X * isq0;
-    const Lanes Hyy = on_axis ? axis * isq1 : cross * ey * ey + n1 * (n2 - 1.0) * wu * Y * isq1;
-    const Lanes Hxy = on_axis ? zero : cross * ex * ey;
-    const Lanes Hzz = n1 * (n1 - 1.0) * pz * isq2;
-    Mat3 *const H[2] = {Hi, Hj};
-    for (int k = 0; k < 2; ++k) {
-      Mat3 &M = *H[k];
-      M.setZero();
-      M(0, 0) = Hxx[k];
-      M(1, 1) = Hyy[k];
-      M(0, 1) = M(1, 0) = Hxy[k];
-      M(2, 2) = Hzz[k];
-    }
-  }
-}    // namespace detail
-#endif
-
 /* ---------------------------------------------------------------------- */
 
 inline double detail::shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess)
@@ -715,14 +606,6 @@ inline void detail::shape_plus_one_pair(const Shape &si, const Vec3 &xi, Vec3 *g
         blended_lanes<2, 2, 2>(sp, xp, h, gp, hp);
         break;
       case BLEND_4_3:
-#ifdef LMP_SUPERELLIPSOID_LANES_SIMD
-        if (!gi && !gj && !Hi && !Hj)
-          return blended_4_3_simd<false, false>(si, xi, hi, gi, Hi, sj, xj, hj, gj, Hj);
-        if (gi && gj && !Hi && !Hj)
-          return blended_4_3_simd<true, false>(si, xi, hi, gi, Hi, sj, xj, hj, gj, Hj);
-        if (gi && gj && Hi && Hj)
-          return blended_4_3_simd<true, true>(si, xi, hi, gi, Hi, sj, xj, hj, gj, Hj);
-#endif
         blended_lanes<1, 1, 2, 1, 2, 3, 4>(sp, xp, h, gp, hp);
         break;
       default:
