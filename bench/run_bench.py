@@ -11,7 +11,9 @@ table and writes it as CSV. Run by hand (never in CI):
     python3 bench/run_bench.py --memory     # 10 x 10,000 steps of the 1k pile: memory in use
 
 Each timing is repeated --repeat times and the fastest kept (on a shared machine
-the other jobs only ever add time).
+the other jobs only ever add time); one-rank runs take the cores of --cores in
+turn (pinned with taskset), since on a shared VM one core can run much slower
+than the other for minutes at a time.
 """
 
 import argparse
@@ -54,9 +56,13 @@ def superellipsoid_volume(a, b, c, n1, n2):
     return 2.0 * a * b * c * e1 * e2 * beta(e1 / 2.0 + 1.0, e1) * beta(e2 / 2.0, e2 / 2.0)
 
 
-def run_lammps(lmp, ranks, workdir, script, variables, log):
-    cmd = ["mpirun", "--allow-run-as-root", "-np", str(ranks), lmp, "-in",
-           os.path.join(PILE, script), "-log", log, "-screen", "none"]
+def run_lammps(lmp, ranks, workdir, script, variables, log, core=None):
+    """core (one rank only): the CPU to pin the run to, None: mpirun's own binding."""
+    pin = ["taskset", "-c", str(core)] if core is not None else []
+    bind = ["--bind-to", "none"] if core is not None else []
+    cmd = pin + ["mpirun", "--allow-run-as-root"] + bind + ["-np", str(ranks), lmp, "-in",
+                                                          os.path.join(PILE, script), "-log",
+                                                          log, "-screen", "none"]
     for name, value in dict(variables, pile_dir=PILE).items():
         cmd += ["-var", name, str(value)]
     env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_MCA_rmaps_base_oversubscribe="1")
@@ -103,26 +109,27 @@ def pile(args, side, n1, n2, style):
     return workdir
 
 
-def time_once(args, side, n1, n2, options, ranks, source, style):
+def time_once(args, side, n1, n2, options, ranks, source, style, repeat=0):
     workdir = pile(args, side, n1, n2, style)
+    core = args.cores[repeat % len(args.cores)] if ranks == 1 and args.cores else None
     # empty options stay unset: a literal "" would reach pair_style as a keyword
     variables = {"style": style, "source": source, "ntime": args.ntime}
     if options:
         variables["options"] = options
     log = f"log.time-{style}-{ranks}-{source}-{options or 'default'}"
-    return parse_log(run_lammps(args.lmp, ranks, workdir, "in.time", variables, log))
+    return parse_log(run_lammps(args.lmp, ranks, workdir, "in.time", variables, log, core))
 
 
 def time_case(args, side, n1, n2, options, ranks, source):
     """Fastest of --repeat timings of the case and of its sphere baseline, taken in turns
     (the speed of a shared machine drifts: the ratio compares neighbouring runs)."""
     runs, spheres, serial = [], [], []
-    for _ in range(args.repeat):
-        runs.append(time_once(args, side, n1, n2, options, ranks, source, "super"))
+    for k in range(args.repeat):
+        runs.append(time_once(args, side, n1, n2, options, ranks, source, "super", k))
         # the baseline of every shape class: spheres volume-equivalent to the (4,3) grains
-        spheres.append(time_once(args, side, 4.0, 3.0, "", ranks, "restart", "sphere"))
+        spheres.append(time_once(args, side, 4.0, 3.0, "", ranks, "restart", "sphere", k))
         if ranks > 1:    # the same case on one rank, for the speed-up
-            serial.append(time_once(args, side, n1, n2, options, 1, source, "super"))
+            serial.append(time_once(args, side, n1, n2, options, 1, source, "super", k))
     fastest = lambda rs: min(rs, key=lambda r: r["pair"]) if rs else None
     return fastest(runs), fastest(spheres), fastest(serial)
 
@@ -151,10 +158,13 @@ def main():
     parser.add_argument("--cases", nargs="*", default=list(CASES), choices=list(CASES))
     parser.add_argument("--ntime", type=int, default=1000, help="timed steps")
     parser.add_argument("--nsettle", type=int, default=60000, help="maximum settling steps")
-    parser.add_argument("--repeat", type=int, default=3, help="timings per case, fastest kept")
+    parser.add_argument("--repeat", type=int, default=4, help="timings per case, fastest kept")
+    parser.add_argument("--cores", default="0,1",
+                        help="CPUs the one-rank runs take in turn (empty: no pinning)")
     parser.add_argument("--memory", action="store_true", help="memory check instead of timings")
     args = parser.parse_args()
     args.lmp = os.path.abspath(args.lmp)
+    args.cores = [int(c) for c in args.cores.split(",") if c.strip()]
     if args.memory:
         memory_check(args)
         return
