@@ -46,9 +46,9 @@
 #include "superellipsoid_shape.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
-#include <array>
 #include <unordered_map>
 #include <vector>
 
@@ -166,8 +166,8 @@ struct PairGranularSuperellipsoid::Particle {
   double mass;                  // of the rigid body the atom belongs to, if any
   double omega[3];              // space-frame angular velocity from angmom, principal inertia
   double v[3];
-  double chord;                 // of the rotation since the epoch's start (rotation_chord)
-  int frozen;                   // in the group of a fix freeze: infinitely heavy
+  double chord;    // of the rotation since the epoch's start (rotation_chord)
+  int frozen;      // in the group of a fix freeze: infinitely heavy
 };
 
 /* ---------------------------------------------------------------------- */
@@ -919,8 +919,10 @@ void PairGranularSuperellipsoid::init_style()
     }
   }
   if (nfreeze > 1 || nrigid > 1)
-    error->all(FLERR, "Pair style granular/superellipsoid supports one fix freeze and one rigid "
-                      "body fix at most, found {} and {}", nfreeze, nrigid);
+    error->all(FLERR,
+               "Pair style granular/superellipsoid supports one fix freeze and one rigid "
+               "body fix at most, found {} and {}",
+               nfreeze, nrigid);
 
   // half list with the "touch" bit set while the bounding spheres overlap
 
@@ -1043,8 +1045,8 @@ void PairGranularSuperellipsoid::setup()
 
 void PairGranularSuperellipsoid::finish()
 {
-  double local[6] = {stat_solves, stat_contacts, stat_iterations, stat_failed, stat_plane,
-                     stat_kept};
+  double local[6] = {stat_solves, stat_contacts, stat_iterations,
+                     stat_failed, stat_plane,    stat_kept};
   double all[6];
   MPI_Allreduce(local, all, 6, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0 && all[0] > 0.0)
@@ -1076,10 +1078,16 @@ void PairGranularSuperellipsoid::write_restart(FILE *fp)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (!setflag[i][j]) continue;
-      const double record[RESTART_RECORD] = {
-          static_cast<double>(normal_model[i][j]), static_cast<double>(damping_model[i][j]),
-          static_cast<double>(tangential_model[i][j]), static_cast<double>(limit_damping[i][j]),
-          kn[i][j], eta_n0[i][j], kt[i][j], xgammat[i][j], mu[i][j], cutoff_type[i][j]};
+      const double record[RESTART_RECORD] = {static_cast<double>(normal_model[i][j]),
+                                             static_cast<double>(damping_model[i][j]),
+                                             static_cast<double>(tangential_model[i][j]),
+                                             static_cast<double>(limit_damping[i][j]),
+                                             kn[i][j],
+                                             eta_n0[i][j],
+                                             kt[i][j],
+                                             xgammat[i][j],
+                                             mu[i][j],
+                                             cutoff_type[i][j]};
       fwrite(record, sizeof(double), RESTART_RECORD, fp);
     }
   }

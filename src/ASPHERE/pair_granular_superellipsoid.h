@@ -64,16 +64,16 @@ class PairGranularSuperellipsoid : public Pair {
   // per-contact history layout (doubles per neighbor in fix neigh/history), always for the
   // pair ordered by atom ID (lower ID = body i of the kernel), so both copies are equal
   enum HistoryIndex {
-    HIST_XI = 0,       // tangential displacement of the lower-ID particle (3)
-    HIST_POINT = 3,    // midway point relative to the centre midpoint (X_i + X_j)/2 (3)
-    HIST_NU = 6,         // Lagrange multiplier nu of the midway solve, 0 = no warm start
-    HIST_PLANE = 7,      // unit normal of the last separating plane found (3) ...
-    HIST_SUPPORT = 10,   // ... and bounds of h_i, h_j along it at the epoch's orientations (2)
-    HIST_EPOCH = 12,     // the plane_epoch they belong to, 0 = none
-    HIST_AXIS = 13,      // last separating axis + 1, 0 = none, BOXES_INTERSECT: the boxes
-                         // intersected at the last test (read only with the bounding box test)
-    HIST_SIZE = 14       // the same with every setting: a restart file can be continued with
-                         // any, also by a new pair_style command after read_restart
+    HIST_XI = 0,          // tangential displacement of the lower-ID particle (3)
+    HIST_POINT = 3,       // midway point relative to the centre midpoint (X_i + X_j)/2 (3)
+    HIST_NU = 6,          // Lagrange multiplier nu of the midway solve, 0 = no warm start
+    HIST_PLANE = 7,       // unit normal of the last separating plane found (3) ...
+    HIST_SUPPORT = 10,    // ... and bounds of h_i, h_j along it at the epoch's orientations (2)
+    HIST_EPOCH = 12,      // the plane_epoch they belong to, 0 = none
+    HIST_AXIS = 13,       // last separating axis + 1, 0 = none, BOXES_INTERSECT: the boxes
+                          // intersected at the last test (read only with the bounding box test)
+    HIST_SIZE = 14        // the same with every setting: a restart file can be continued with
+                          // any, also by a new pair_style command after read_restart
   };
   static constexpr double BOXES_INTERSECT = -1.0;
 

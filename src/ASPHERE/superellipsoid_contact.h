@@ -59,10 +59,10 @@ struct ContactGuess {
 
 struct ContactSolution {
   ContactStatus status;
-  bool touching;              // also decided when NOT_CONVERGED: the point lies inside both bodies
-  int iterations;             // Newton iterations, all continuation stages included
-  bool plane_rejected;        // SEPARATED by the plane through the warm start (plane_rejection)
-  bool plane_kept;            // ... as proven with SolverSettings::kept_plane (no support functions)
+  bool touching;          // also decided when NOT_CONVERGED: the point lies inside both bodies
+  int iterations;         // Newton iterations, all continuation stages included
+  bool plane_rejected;    // SEPARATED by the plane through the warm start (plane_rejection)
+  bool plane_kept;        // ... as proven with SolverSettings::kept_plane (no support functions)
   // plane_rejected and not plane_kept: upper bounds of h_i, h_j along normal that separated
   // (n.(X_j - X_i) > h_i + h_j), the KeptPlane of the next steps; 0 otherwise
   double plane_support_i, plane_support_j;
@@ -190,8 +190,7 @@ namespace detail {
                      double &phi, Vec3 &g);
   void evaluate(const Body &bi, const Body &bj, Formulation form, double L, const Vec3 &X,
                 PairEval &e, bool hessian);
-  void evaluate_one(const Body &b, Formulation form, double L, const Vec3 &X, double &phi,
-                    Vec3 &g);
+  void evaluate_one(const Body &b, Formulation form, double L, const Vec3 &X, double &phi, Vec3 &g);
   double merit(const PairEval &e, double nu);
   bool converged(const PairEval &e, const Tolerance &tol);
   Mat3 rotate_symmetric(const Mat3 &R, const Mat3 &H, bool block = false);
@@ -295,8 +294,7 @@ inline bool obb_separated(const Body &bi, const Body &bj, int &axis_cache)
   const detail::ObbFrame frame = {bi.rot, bj.rot, bj.center - bi.center};
   const Vec3 &a = bi.shape->half, &b = bj.shape->half;
 
-  if (axis_cache >= 0 && axis_cache < 15 &&
-      detail::obb_axis_separates(axis_cache, a, b, frame))
+  if (axis_cache >= 0 && axis_cache < 15 && detail::obb_axis_separates(axis_cache, a, b, frame))
     return true;
   const detail::ObbTables tables(frame);
   for (int axis = 0; axis < 15; ++axis) {
@@ -702,8 +700,8 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
       // body i alone first: the kept plane may prove what the plane test below finds
       detail::evaluate_one(bi, form, L, warm.point, warm.e.phi_i, warm.e.g_i);
       Vec3 n;
-      if (detail::kept_plane_rejects(bi, bj, warm.point, warm.e.phi_i, warm.e.g_i,
-                                     *set.kept_plane, n)) {
+      if (detail::kept_plane_rejects(bi, bj, warm.point, warm.e.phi_i, warm.e.g_i, *set.kept_plane,
+                                     n)) {
         warm.e.phi_j = 1.0;    // outside body j, as proven (finish() reads only its sign)
         ContactSolution sol = detail::finish(bi, bj, L, warm, true, 0, form, &n);
         sol.plane_rejected = sol.plane_kept = true;
@@ -875,9 +873,10 @@ struct detail::SurfaceSearch {
 
   SurfaceSearch(const Body &b, const Vec3 &point, const Vec3 &dir, double G0, double slope0,
                 double curv0 = 0.0) :
-      s(b.shape), x0(b.rot.transpose() * (point - b.center)), v(b.rot.transpose() * dir),
-      R(b.shape->bound_radius), l(0.0), G(G0), slope(slope0), curv(curv0), lo(0.0),
-      hi(2.0 * R), step(0.0), result(0.0), phase(START), it(0)
+      s(b.shape),
+      x0(b.rot.transpose() * (point - b.center)), v(b.rot.transpose() * dir),
+      R(b.shape->bound_radius), l(0.0), G(G0), slope(slope0), curv(curv0), lo(0.0), hi(2.0 * R),
+      step(0.0), result(0.0), phase(START), it(0)
   {
     if (slope0 > 0.0) choose();
   }

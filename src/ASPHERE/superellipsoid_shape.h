@@ -153,8 +153,8 @@ namespace detail {
   double blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
   // lanes: N bodies at once, see blended_lanes()
   template <int RXY, int RZ, int N, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0>
-  void blended_lanes(const Shape *const s[], const Vec3 *const x[], double h[],
-                     Vec3 *const grad[], Mat3 *const hess[]);
+  void blended_lanes(const Shape *const s[], const Vec3 *const x[], double h[], Vec3 *const grad[],
+                     Mat3 *const hess[]);
   static constexpr int BLEND_4_3 = 10;    // blended<1, 1, 1, 2, 3, 4>: n2 - 2, n1 - 2, n1 / n2
   bool blended_path(const Shape &s);
   // shape_plus_one() of two bodies, interleaved when they take the same blended() instance
@@ -168,7 +168,7 @@ namespace detail {
   // x^(1/3) to a relative error below CBRT_FAST_ERROR, one division, for x in [DBL_MIN, 1e300]
   double cbrt_fast(double x);
   double power_bound(double x, const Exponent &e);    // power() with cbrt_fast()
-  double power_bound_error(const Exponent &e);          // its relative error bound
+  double power_bound_error(const Exponent &e);        // its relative error bound
   double support_slack(const Shape &s);
   template <int R, int W = -1> double known_root_power(double x, const Exponent &e);
   int blend_variant(const Exponent &xy, const Exponent &z, const Exponent &outer);
@@ -231,7 +231,7 @@ namespace detail {
   static constexpr int CBRT_SIZE = 1 << CBRT_BITS;
 
   struct CbrtTable {
-    double root[3][CBRT_SIZE];    // cbrt(2^j m_i), m_i = 1 + (i + 1/2) / CBRT_SIZE
+    double root[3][CBRT_SIZE];       // cbrt(2^j m_i), m_i = 1 + (i + 1/2) / CBRT_SIZE
     double inv_centre[CBRT_SIZE];    // 1 / m_i
   };
 
@@ -517,7 +517,8 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO>
     const double w2 = on_axis ? 0.0 : wu / u[k];
     const double ex = px[k] * xk[0] * sk.inv_half_sq[0];
     const double ey = py[k] * xk[1] * sk.inv_half_sq[1];
-    if (grad[k]) *grad[k] = Vec3(n1 * wu * ex, n1 * wu * ey, n1 * pz[k] * xk[2] * sk.inv_half_sq[2]);
+    if (grad[k])
+      *grad[k] = Vec3(n1 * wu * ex, n1 * wu * ey, n1 * pz[k] * xk[2] * sk.inv_half_sq[2]);
     if (hess[k]) {
       Mat3 &H = *hess[k];
       H.setZero();
@@ -718,8 +719,7 @@ template <int N, bool BOUND>
 inline double detail::power_bound_error(const Exponent &e)
 {
   const double rounding = 1e-15 * (1.0 + std::abs(e.whole));
-  return (e.root == 3 || e.root == 6) ? std::abs(e.whole) * CBRT_FAST_ERROR + rounding
-                                      : rounding;
+  return (e.root == 3 || e.root == 6) ? std::abs(e.whole) * CBRT_FAST_ERROR + rounding : rounding;
 }
 
 // relative error bound of support_lanes<N, true> before its slack: each power adds its own

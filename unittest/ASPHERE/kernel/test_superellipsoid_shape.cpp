@@ -349,10 +349,10 @@ TEST(SuperellipsoidShape, pair_lanes_4_3_bitwise_at_edges)
   const Shape si = make_shape(0.7, 0.5, 0.4, 4.0, 3.0), sj = make_shape(0.6, 0.6, 0.3, 4.0, 3.0);
   ASSERT_EQ(si.blend, detail::BLEND_4_3);
   ASSERT_EQ(sj.blend, detail::BLEND_4_3);
-  const std::vector<Vec3> points = {
-      {0.3, -0.2, 0.1},   {0.0, 0.0, 0.2},     {-0.0, 0.0, -0.3},  {0.0, -0.0, 0.0},
-      {1e-60, 0.0, 0.1},  {-1e-52, 1e-51, 0.2}, {1e120, 0.0, 0.0},  {0.0, -1e110, 1.0},
-      {1e-110, 0.0, 0.0}, {-0.0, 0.25, -0.0},  {2.0, -3.0, 4.0},   {1e-300, 1e-300, 0.0}};
+  const std::vector<Vec3> points = {{0.3, -0.2, 0.1},   {0.0, 0.0, 0.2},    {-0.0, 0.0, -0.3},
+                                    {0.0, -0.0, 0.0},   {1e-60, 0.0, 0.1},  {-1e-52, 1e-51, 0.2},
+                                    {1e120, 0.0, 0.0},  {0.0, -1e110, 1.0}, {1e-110, 0.0, 0.0},
+                                    {-0.0, 0.25, -0.0}, {2.0, -3.0, 4.0},   {1e-300, 1e-300, 0.0}};
   const auto same = [](const double *a, const double *b, int n) {
     return std::memcmp(a, b, n * sizeof(double)) == 0;
   };
@@ -364,7 +364,8 @@ TEST(SuperellipsoidShape, pair_lanes_4_3_bitwise_at_edges)
       const double hi1 = detail::blended<1, 1, 1, 2, 3, 4>(si, xi, &gi1, &Hi1);
       const double hj1 = detail::blended<1, 1, 1, 2, 3, 4>(sj, xj, &gj1, &Hj1);
       detail::shape_plus_one_pair(si, xi, &gi, &Hi, hi, sj, xj, &gj, &Hj, hj);
-      ASSERT_TRUE(same(&hi, &hi1, 1) && same(&hj, &hj1, 1)) << xi.transpose() << " | " << xj.transpose();
+      ASSERT_TRUE(same(&hi, &hi1, 1) && same(&hj, &hj1, 1))
+          << xi.transpose() << " | " << xj.transpose();
       ASSERT_TRUE(same(gi.data(), gi1.data(), 3) && same(gj.data(), gj1.data(), 3));
       ASSERT_TRUE(same(Hi.data(), Hi1.data(), 9) && same(Hj.data(), Hj1.data(), 9))
           << xi.transpose() << " | " << xj.transpose();

@@ -168,7 +168,7 @@ TEST_F(PairGranSuperellipsoidErrors, history_layout)
     const auto at = bytes.find(style + '\0');
     ASSERT_NE(at, std::string::npos);
     const size_t offset = at + style.size() + 1 + sizeof(double) + 3 * sizeof(int);
-    int layout = 0;
+    int layout          = 0;
     std::memcpy(&layout, &bytes[offset], sizeof(int));
     ASSERT_EQ(layout, 14);
     layout = 13;
