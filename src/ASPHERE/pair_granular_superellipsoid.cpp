@@ -198,7 +198,6 @@ PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
   bounding_box_flag = 1;
   gaussian_flag = 0;
   geometric_flag = 0;
-  size_history = 0;
   freeze_group_bit = 0;
   neighprev = 0;
   nmax_rigid = 0;
@@ -319,7 +318,7 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       j &= NEIGHMASK;
       if (factor_lj == 0.0) continue;
 
-      double *history = &allhistory[size_history * jj];
+      double *history = &allhistory[HIST_SIZE * jj];
       const double delx = xtmp - x[j][0];
       const double dely = ytmp - x[j][1];
       const double delz = ztmp - x[j][2];
@@ -332,7 +331,7 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       if (rsq >= radsum * radsum) {
         if (touch[jj]) {
           touch[jj] = 0;
-          for (int k = 0; k < size_history; k++) history[k] = 0.0;
+          for (int k = 0; k < HIST_SIZE; k++) history[k] = 0.0;
         }
         continue;
       }
@@ -891,7 +890,6 @@ void PairGranularSuperellipsoid::init_style()
 
   check_particles("init");
 
-  size_history = HIST_SIZE;
   epoch_ncalls = -1;    // the planes of an earlier run (or a restart file) are not used
 
   // every error before the neighbor request: a request left behind by a failed init
@@ -932,7 +930,8 @@ void PairGranularSuperellipsoid::init_style()
 
   if (fix_history == nullptr) {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(
-        id_dummy, fmt::format("{} all NEIGH_HISTORY {}", id_history, size_history), 1));
+        id_dummy, fmt::format("{} all NEIGH_HISTORY {}", id_history, static_cast<int>(HIST_SIZE)),
+        1));
     fix_history->pair = this;
   }
 
@@ -1198,8 +1197,8 @@ double PairGranularSuperellipsoid::single(int i, int j, int /*itype*/, int /*jty
       if ((jlist[neighprev] & NEIGHMASK) == j) break;
     }
     if (jnum > 0 && (jlist[neighprev] & NEIGHMASK) == j)
-      memcpy(history, &fix_history->firstvalue[i][size_history * neighprev],
-             size_history * sizeof(double));
+      memcpy(history, &fix_history->firstvalue[i][HIST_SIZE * neighprev],
+             HIST_SIZE * sizeof(double));
   }
 
   int *ellipsoid = atom->ellipsoid;
@@ -1280,7 +1279,7 @@ void PairGranularSuperellipsoid::unpack_forward_comm(int n, int first, double *b
 void PairGranularSuperellipsoid::transfer_history(double *source, double *target, int /*itype*/,
                                                   int /*jtype*/)
 {
-  for (int k = 0; k < size_history; k++) target[k] = source[k];
+  for (int k = 0; k < HIST_SIZE; k++) target[k] = source[k];
 }
 
 /* ----------------------------------------------------------------------

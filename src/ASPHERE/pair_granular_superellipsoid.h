@@ -100,7 +100,6 @@ class PairGranularSuperellipsoid : public Pair {
   class FixDummy *fix_dummy;
   class FixNeighHistory *fix_history;
   char *id_dummy, *id_history;
-  int size_history;    // HIST_SIZE
   int neighprev;
 
   class AtomVecEllipsoid *avec;
