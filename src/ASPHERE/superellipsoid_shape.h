@@ -216,22 +216,35 @@ namespace detail {
 }
 
 /* ----------------------------------------------------------------------
-   cube root without libm (glibc's cbrt calls frexp and ldexp, ~15 ns), one
-   division deep: x = 2^(3k+j) m with m in [1, 2) and j in {0, 1, 2}; m lies
-   within 2^-8 (relative) of the centre m_i of its interval of 2^-7, so with
-   s = (m - m_i)/m_i the table value cbrt(2^j m_i) times the quadratic Taylor
-   polynomial of (1 + s)^(1/3) gives cbrt(x) to 4e-9 (error (5/81) s^3); then
-   one Newton correction in the form c + (x/c^2 - c)/3, where the correction is
-   tiny and its own round-off harmless: measured max 0.77 ulp against cbrtl.
-   The table (4 KB) is built at compile time in long double.
+   cube root without libm (glibc's cbrt calls frexp and ldexp, ~15 ns) and
+   without a division: x = 2^(3k+j) y with y = 2^j m, m in [1, 2), j in {0, 1, 2};
+   m lies within 2^-8 (relative) of the centre m_i of its interval of 2^-7, so with
+   s = (m - m_i)/m_i the table value r = cbrt(2^j m_i) (rounded) times 1 + p,
+   p = s/3 - s^2/9 (the quadratic Taylor polynomial of (1 + s)^(1/3) - 1), is
+   cbrt(y) to 4e-9 (error (5/81) s^3). One Newton step on c^3 = y from
+   c = r (1 + p) then gives the root to ~2e-17 (the square of that error):
+     c - (c^3 - y) / (3 c^2),
+     c^3 - y = ((c_i - y) + r^3 - c_i) + c_i [(1 + p)^3 - 1] + (r^3 - c_i) [(1 + p)^3 - 1],
+   c_i = 2^j m_i: c_i - y = -2^j (m - m_i) is exact, r^3 - c_i (~1e-16 c_i, from
+   the table) keeps the residual exact to ~1e-18 y where a rounded c^3 would be off
+   by 1e-16 y, the last term (~4e-19 y) is left out, and (1 + p)^3 - 1 = s - (5/27) s^3
+   + s^5/81 - s^6/729 exactly for this p. The step needs 1/(3 c^2) only to 1e-9
+   (the residual is ~1e-8 y): r/(3 c_i) times the series of (1 + p)^-2 to s^3. The
+   root is summed as r + (r p - correction), its one rounding last: measured max
+   0.59 ulp against cbrtl (the form c + (y/c^2 - c)/3 gave 0.78 ulp, behind a
+   division). The table (7 KB) is built at compile time in long double.
 ------------------------------------------------------------------------- */
 
 namespace detail {
   static constexpr int CBRT_BITS = 7;    // mantissa bits indexing the table
   static constexpr int CBRT_SIZE = 1 << CBRT_BITS;
 
+  struct CbrtEntry {
+    double root;       // cbrt(2^j m_i) rounded, m_i = 1 + (i + 1/2) / CBRT_SIZE
+    double cube_lo;    // root^3 - 2^j m_i
+  };
   struct CbrtTable {
-    double root[3][CBRT_SIZE];       // cbrt(2^j m_i), m_i = 1 + (i + 1/2) / CBRT_SIZE
+    CbrtEntry entry[3][CBRT_SIZE];
     double inv_centre[CBRT_SIZE];    // 1 / m_i
   };
 
@@ -248,8 +261,11 @@ namespace detail {
     for (int i = 0; i < CBRT_SIZE; ++i) {
       const long double centre = 1.0L + (i + 0.5L) / CBRT_SIZE;
       t.inv_centre[i] = static_cast<double>(1.0L / centre);
-      for (int j = 0; j < 3; ++j)
-        t.root[j][i] = static_cast<double>(cbrt_newton(centre * static_cast<long double>(1 << j)));
+      for (int j = 0; j < 3; ++j) {
+        const long double cj = centre * static_cast<long double>(1 << j);
+        const long double r = static_cast<double>(cbrt_newton(cj));
+        t.entry[j][i] = {static_cast<double>(r), static_cast<double>(r * r * r - cj)};
+      }
     }
     return t;
   }
@@ -279,15 +295,26 @@ namespace detail {
   const std::uint64_t mant = bits & 0x000FFFFFFFFFFFFFull;
   const unsigned i = static_cast<unsigned>(mant >> (52 - CBRT_BITS));
   const std::uint64_t one = 0x3FF0000000000000ull;
-  const double m = detail::from_bits(mant | one);
-  const double centre = detail::from_bits((mant & ~((1ull << (52 - CBRT_BITS)) - 1)) |
-                                          (1ull << (51 - CBRT_BITS)) | one);
+  const std::uint64_t centre_bits =
+      (mant & ~((1ull << (52 - CBRT_BITS)) - 1)) | (1ull << (51 - CBRT_BITS)) | one;
+  const double dm = detail::from_bits(mant | one) - detail::from_bits(centre_bits);    // exact
+  const double cj = detail::from_bits(centre_bits + (static_cast<std::uint64_t>(j) << 52));
   const double scale = detail::from_bits(static_cast<std::uint64_t>(k - 1u) << 52);    // 2^k
-  const double s = (m - centre) * detail::CBRT_TABLE.inv_centre[i];    // m - centre exact
+  // 2^k / (3 2^j): 1/(3 c^2) = r/(3 c_i) (1 + p)^-2, scaled ...
+  const double scale_q = detail::from_bits(static_cast<std::uint64_t>(k - 1u - j) << 52) * (1.0 / 3.0);
+  const detail::CbrtEntry &e = detail::CBRT_TABLE.entry[j][i];
+  const double s = dm * detail::CBRT_TABLE.inv_centre[i];
+  const double s2 = s * s;
   const double p = s * ((1.0 / 3.0) + s * (-1.0 / 9.0));
-  const double c0 = detail::CBRT_TABLE.root[j][i] * scale;
-  const double c = c0 + c0 * p;
-  return c + (x / (c * c) - c) * (1.0 / 3.0);
+  // c^3 - y: c_i s - 2^j (m - m_i) cancels to ~1e-19 y
+  const double pow2j = detail::from_bits(one + (static_cast<std::uint64_t>(j) << 52));
+  const double cube = ((cj * s - pow2j * dm) + e.cube_lo) +
+      (cj * (s2 * s)) * ((-5.0 / 27.0) + s2 * ((1.0 / 81.0) + s * (-1.0 / 729.0)));
+  // ... times (1 + p)^-2 = 1 - (2/3) s + (5/9) s^2 - (10/27) s^3 + O(s^4)
+  const double inv3c2 = ((e.root * detail::CBRT_TABLE.inv_centre[i]) * scale_q) *
+      ((1.0 + s * (-2.0 / 3.0)) + s2 * ((5.0 / 9.0) + s * (-10.0 / 27.0)));
+  const double rs = e.root * scale;
+  return rs + (rs * p - cube * inv3c2);
 }
 
 /* ----------------------------------------------------------------------
