@@ -501,9 +501,13 @@ inline bool detail::newton(const Body &bi, const Body &bj, Formulation form, dou
     const Mat3 A = rotate_symmetric(bi.rot, cur.e.H_i, block) +
         cur.nu * rotate_symmetric(bj.rot, cur.e.H_j, block);
     const Vec4 p = newton_step(A, cur.e, cur.nu, lambda);
-    const double py = p.head<3>().norm();
+    // the root of |p|^2 only for a step that may need the clamp (most do not): the same t
+    const double py2 = p.head<3>().squaredNorm();
     double t = 1.0;
-    if (py > max_step) t = max_step / py;
+    if (py2 > 0.99 * max_step * max_step) {
+      const double py = std::sqrt(py2);
+      if (py > max_step) t = max_step / py;
+    }
     if (cur.nu + t * p[3] < 0.1 * cur.nu) t = 0.9 * cur.nu / -p[3];
 
     // directional derivative of |r|^2 along p: 2 r . (J p)

@@ -518,7 +518,10 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO>
     u[k] = px[k] * X[k] * X[k] + py[k] * Y[k] * Y[k];
   }
   // w = u^e and w1 = u^(e-1): with e = m/d (d = 2, 3; m >= d) both powers of the same root
-  // (r^m, r^(m-d)), so that w2 = w1 / u is the only division after the root
+  // (r^m, r^(m-d)), and w2 = w1 (1/u) of the Hessian: no division after the root (1/u is
+  // issued beside it)
+  double inv_u[N];
+  for (int k = 0; k < N; ++k) inv_u[k] = (hess[k] && u[k] > AXIS_U) ? 1.0 / u[k] : 0.0;
   double w1[N];
   for (int k = 0; k < N; ++k) {
     const Exponent &e = s[k]->pow_outer;
@@ -541,7 +544,6 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO>
     const double n1 = sk.n1, n2 = sk.n2;
     const bool on_axis = u[k] <= AXIS_U;
     const double wu = on_axis ? 0.0 : ((w1[k] < 0.0) ? w[k] / u[k] : w1[k]);
-    const double w2 = on_axis ? 0.0 : wu / u[k];
     const double ex = px[k] * xk[0] * sk.inv_half_sq[0];
     const double ey = py[k] * xk[1] * sk.inv_half_sq[1];
     if (grad[k])
@@ -554,7 +556,7 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO>
         H(0, 0) = axis * sk.inv_half_sq[0];
         H(1, 1) = axis * sk.inv_half_sq[1];
       } else {
-        const double cross = n1 * (n1 - n2) * w2;
+        const double cross = n1 * (n1 - n2) * (wu * inv_u[k]);
         H(0, 0) = cross * ex * ex + n1 * (n2 - 1.0) * wu * px[k] * sk.inv_half_sq[0];
         H(1, 1) = cross * ey * ey + n1 * (n2 - 1.0) * wu * py[k] * sk.inv_half_sq[1];
         H(0, 1) = H(1, 0) = cross * ex * ey;
