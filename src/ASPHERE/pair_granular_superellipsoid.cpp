@@ -160,14 +160,16 @@ struct LAMMPS_NS::ShapeTable {
    what the pair loop reads of an owned or ghost atom, packed
 ------------------------------------------------------------------------- */
 
-struct PairGranularSuperellipsoid::Particle {
+struct alignas(64) PairGranularSuperellipsoid::Particle {
+  // the first two cache lines: what every pair test reads
   SuperEllipsoid::Body body;    // shape, centre (= x), rotation
+  double chord;                 // of the rotation since the epoch's start (rotation_chord)
   double radius;                // bounding radius
-  double mass;                  // of the rigid body the atom belongs to, if any
-  double omega[3];              // space-frame angular velocity from angmom, principal inertia
+  // the third: what only a touching pair reads
+  double mass;        // of the rigid body the atom belongs to, if any
+  double omega[3];    // space-frame angular velocity from angmom, principal inertia
   double v[3];
-  double chord;    // of the rotation since the epoch's start (rotation_chord)
-  int frozen;      // in the group of a fix freeze: infinitely heavy
+  int frozen;    // in the group of a fix freeze: infinitely heavy
 };
 
 /* ---------------------------------------------------------------------- */
