@@ -413,7 +413,7 @@ void PairGranularSuperellipsoid::update_rigid_masses()
    mass, a particle of the fix freeze group as infinitely heavy
 ------------------------------------------------------------------------- */
 
-double PairGranularSuperellipsoid::effective_mass(const Particle &pi, const Particle &pj)
+inline double PairGranularSuperellipsoid::effective_mass(const Particle &pi, const Particle &pj)
 {
   if (pj.frozen) return pi.mass;
   if (pi.frozen) return pj.mass;
