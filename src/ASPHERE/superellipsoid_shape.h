@@ -301,7 +301,8 @@ namespace detail {
   const double cj = detail::from_bits(centre_bits + (static_cast<std::uint64_t>(j) << 52));
   const double scale = detail::from_bits(static_cast<std::uint64_t>(k - 1u) << 52);    // 2^k
   // 2^k / (3 2^j): 1/(3 c^2) = r/(3 c_i) (1 + p)^-2, scaled ...
-  const double scale_q = detail::from_bits(static_cast<std::uint64_t>(k - 1u - j) << 52) * (1.0 / 3.0);
+  const double scale_q =
+      detail::from_bits(static_cast<std::uint64_t>(k - 1u - j) << 52) * (1.0 / 3.0);
   const detail::CbrtEntry &e = detail::CBRT_TABLE.entry[j][i];
   const double s = dm * detail::CBRT_TABLE.inv_centre[i];
   const double s2 = s * s;
