@@ -525,17 +525,26 @@ inline bool detail::newton(const Body &bi, const Body &bj, Formulation form, dou
       trial.merit = merit(trial.e, trial.nu);
       accepted = trial.merit <= cur.merit + 1e-4 * t * slope;
     }
-    // a trial without Hessians keeps those of the step's start, as an estimate
-    if (!trial.e.hessian && (accepted || trial.merit < cur.merit)) {
-      trial.e.H_i = cur.e.H_i;
-      trial.e.H_j = cur.e.H_j;
-      trial.e.nearby = true;
+    // the trial taken (accepted, or still better) becomes cur; one without Hessians keeps
+    // those of the step's start (cur's already), as an estimate
+    if (accepted || trial.merit < cur.merit) {
+      if (trial.e.hessian) {
+        cur = trial;
+      } else {
+        cur.point = trial.point;
+        cur.nu = trial.nu;
+        cur.merit = trial.merit;
+        cur.e.phi_i = trial.e.phi_i;
+        cur.e.phi_j = trial.e.phi_j;
+        cur.e.g_i = trial.e.g_i;
+        cur.e.g_j = trial.e.g_j;
+        cur.e.hessian = false;
+        cur.e.nearby = true;
+      }
     }
     if (accepted) {
-      cur = trial;
       lambda = 0.0;
     } else {
-      if (trial.merit < cur.merit) cur = trial;
       lambda = (lambda == 0.0) ? 1e-6 : 100.0 * lambda;
       if (lambda > 1e6) return false;
     }
@@ -569,7 +578,13 @@ inline void detail::radial_at_point(const Body &b, Formulation form, double L, d
   double vHv = 0.0;
   if (H) {
     const Vec3 v = b.rot.transpose() * n;
-    vHv = v.dot(*H * v);
+    const Mat3 &M = *H;
+    // MIDWAY: M(0,2) = M(1,2) = 0 (a Hessian of f), left out of v.(M v) (the same sums)
+    if (form == Formulation::MIDWAY)
+      vHv = v[0] * (M(0, 0) * v[0] + M(0, 1) * v[1]) + v[1] * (M(1, 0) * v[0] + M(1, 1) * v[1]) +
+          v[2] * (M(2, 2) * v[2]);
+    else
+      vHv = v.dot(M * v);
   }
   if (form == Formulation::GEOMETRIC) {
     radial = phi * L / s.avg_radius;

@@ -151,10 +151,15 @@ namespace detail {
   // WXY, WZ >= 0: their wholes, RO > 0: root and WO whole of pow_outer, known as well
   template <int RXY, int RZ, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0>
   double blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
-  // lanes: N bodies at once, see blended_lanes()
-  template <int RXY, int RZ, int N, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0>
+  // lanes: N bodies at once, see blended_lanes(); HESS 1: every hess[k] is given, 0: none is,
+  // -1: each as it comes
+  template <int RXY, int RZ, int N, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0,
+            int HESS = -1>
   void blended_lanes(const Shape *const s[], const Vec3 *const x[], double h[], Vec3 *const grad[],
                      Mat3 *const hess[]);
+  template <int HESS>
+  void blended_pair(int blend, const Shape *const s[], const Vec3 *const x[], double h[],
+                    Vec3 *const grad[], Mat3 *const hess[]);
   static constexpr int BLEND_4_3 = 10;    // blended<1, 1, 1, 2, 3, 4>: n2 - 2, n1 - 2, n1 / n2
   bool blended_path(const Shape &s);
   // shape_plus_one() of two bodies, interleaved when they take the same blended() instance
@@ -501,11 +506,14 @@ inline int detail::blend_variant(const Exponent &xy, const Exponent &z, const Ex
    the processor; lane k computes exactly what blended() computes for body k
 ------------------------------------------------------------------------- */
 
-template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO>
+template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS>
 [[gnu::always_inline]] inline void detail::blended_lanes(const Shape *const s[],
                                                          const Vec3 *const x[], double h[],
                                                          Vec3 *const grad[], Mat3 *const hess[])
 {
+  auto hessian = [hess](int k) {
+    return (HESS < 0) ? hess[k] != nullptr : HESS > 0;
+  };
   double X[N], Y[N], Z[N], px[N], py[N], pz[N], u[N], w[N];
   for (int k = 0; k < N; ++k) {
     X[k] = std::fabs((*x[k])[0]) * s[k]->inv_half[0];
@@ -522,7 +530,7 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO>
   // (r^m, r^(m-d)), and w2 = w1 (1/u) of the Hessian: no division after the root (1/u is
   // issued beside it)
   double inv_u[N];
-  for (int k = 0; k < N; ++k) inv_u[k] = (hess[k] && u[k] > AXIS_U) ? 1.0 / u[k] : 0.0;
+  for (int k = 0; k < N; ++k) inv_u[k] = (hessian(k) && u[k] > AXIS_U) ? 1.0 / u[k] : 0.0;
   double w1[N];
   for (int k = 0; k < N; ++k) {
     const Exponent &e = s[k]->pow_outer;
@@ -538,7 +546,7 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO>
   }
   for (int k = 0; k < N; ++k) {
     h[k] = w[k] + pz[k] * Z[k] * Z[k];
-    if (!grad[k] && !hess[k]) continue;
+    if (!grad[k] && !hessian(k)) continue;
 
     const Shape &sk = *s[k];
     const Vec3 &xk = *x[k];
@@ -549,7 +557,7 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO>
     const double ey = py[k] * xk[1] * sk.inv_half_sq[1];
     if (grad[k])
       *grad[k] = Vec3(n1 * wu * ex, n1 * wu * ey, n1 * pz[k] * xk[2] * sk.inv_half_sq[2]);
-    if (hess[k]) {
+    if (hessian(k)) {
       Mat3 &H = *hess[k];
       H.setZero();
       if (on_axis) {
@@ -613,35 +621,49 @@ inline bool detail::blended_path(const Shape &s)
   return s.kind == ShapeKind::INTEGER || s.kind == ShapeKind::GENERAL;
 }
 
-inline void detail::shape_plus_one_pair(const Shape &si, const Vec3 &xi, Vec3 *gi, Mat3 *Hi,
-                                        double &hi, const Shape &sj, const Vec3 &xj, Vec3 *gj,
-                                        Mat3 *Hj, double &hj)
+template <int HESS>
+[[gnu::always_inline]] inline void detail::blended_pair(int blend, const Shape *const sp[],
+                                                        const Vec3 *const xp[], double h[],
+                                                        Vec3 *const gp[], Mat3 *const hp[])
 {
-  if (blended_path(si) && blended_path(sj) && si.blend == sj.blend) {
+  switch (blend) {
+    case 4:
+      blended_lanes<1, 1, 2, -1, -1, 0, 0, HESS>(sp, xp, h, gp, hp);
+      break;
+    case 5:
+      blended_lanes<1, 2, 2, -1, -1, 0, 0, HESS>(sp, xp, h, gp, hp);
+      break;
+    case 7:
+      blended_lanes<2, 1, 2, -1, -1, 0, 0, HESS>(sp, xp, h, gp, hp);
+      break;
+    case 8:
+      blended_lanes<2, 2, 2, -1, -1, 0, 0, HESS>(sp, xp, h, gp, hp);
+      break;
+    case BLEND_4_3:
+      blended_lanes<1, 1, 2, 1, 2, 3, 4, HESS>(sp, xp, h, gp, hp);
+      break;
+    default:
+      blended_lanes<0, 0, 2, -1, -1, 0, 0, HESS>(sp, xp, h, gp, hp);
+  }
+}
+
+// the Hessians of both or of neither (the solver's, the searches' evaluations): the lanes
+// without a test of them per body (the same values)
+[[gnu::noinline]] inline void detail::shape_plus_one_pair(const Shape &si, const Vec3 &xi, Vec3 *gi,
+                                                          Mat3 *Hi, double &hi, const Shape &sj,
+                                                          const Vec3 &xj, Vec3 *gj, Mat3 *Hj,
+                                                          double &hj)
+{
+  if (blended_path(si) && blended_path(sj) && si.blend == sj.blend && !Hi == !Hj) {
     const Shape *const sp[2] = {&si, &sj};
     const Vec3 *const xp[2] = {&xi, &xj};
     Vec3 *const gp[2] = {gi, gj};
     Mat3 *const hp[2] = {Hi, Hj};
     double h[2];
-    switch (si.blend) {
-      case 4:
-        blended_lanes<1, 1, 2>(sp, xp, h, gp, hp);
-        break;
-      case 5:
-        blended_lanes<1, 2, 2>(sp, xp, h, gp, hp);
-        break;
-      case 7:
-        blended_lanes<2, 1, 2>(sp, xp, h, gp, hp);
-        break;
-      case 8:
-        blended_lanes<2, 2, 2>(sp, xp, h, gp, hp);
-        break;
-      case BLEND_4_3:
-        blended_lanes<1, 1, 2, 1, 2, 3, 4>(sp, xp, h, gp, hp);
-        break;
-      default:
-        blended_lanes<0, 0, 2>(sp, xp, h, gp, hp);
-    }
+    if (Hi)
+      blended_pair<1>(si.blend, sp, xp, h, gp, hp);
+    else
+      blended_pair<0>(si.blend, sp, xp, h, gp, hp);
     hi = h[0];
     hj = h[1];
     return;

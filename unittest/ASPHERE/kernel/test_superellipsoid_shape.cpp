@@ -325,6 +325,11 @@ TEST(SuperellipsoidShape, pair_evaluation_equals_single)
         ASSERT_EQ(hi, detail::shape_plus_one(si, xi, &gi1, &Hi1));
         ASSERT_EQ(hj, detail::shape_plus_one(sj, xj, &gj1, &Hj1));
         ASSERT_TRUE(gi == gi1 && gj == gj1 && Hi == Hi1 && Hj == Hj1);
+        // the Hessian of one body only (not through the lanes)
+        detail::shape_plus_one_pair(si, xi, &gi, nullptr, hi, sj, xj, &gj, &Hj, hj);
+        ASSERT_EQ(hi, detail::shape_plus_one(si, xi, nullptr, nullptr));
+        ASSERT_EQ(hj, detail::shape_plus_one(sj, xj, nullptr, nullptr));
+        ASSERT_TRUE(gi == gi1 && gj == gj1 && Hj == Hj1);
         detail::shape_plus_one_pair(si, xi, &gi, nullptr, hi, sj, xj, nullptr, nullptr, hj);
         ASSERT_EQ(hi, detail::shape_plus_one(si, xi, nullptr, nullptr));
         ASSERT_EQ(hj, detail::shape_plus_one(sj, xj, nullptr, nullptr));
