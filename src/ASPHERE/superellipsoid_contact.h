@@ -204,7 +204,7 @@ namespace detail {
   ContactSolution finish(const Body &bi, const Body &bj, double L, const Iterate &it,
                          bool converged, int iterations, Formulation form,
                          const Vec3 *normal = nullptr);
-  void radial_at_point(const Body &b, Formulation form, double L, double phi, const Vec3 &g,
+  void radial_at_point(const Body &b, Formulation form, double L, double phi, double gnorm,
                        const Mat3 *H, const Vec3 &n, double &radial, double &slope,
                        double &curvature);
   bool better(const Iterate &a, const Iterate &b);
@@ -563,14 +563,14 @@ inline bool detail::better(const Iterate &a, const Iterate &b)
 
 /* ----------------------------------------------------------------------
    G, |grad G| and (H not null, in the body frame) d2G/dl2 along the unit normal n
-   (either sign) at X0 from the solver's scaled values: GEOMETRIC phi = (r/L) G,
+   (either sign) at X0 from the solver's scaled values (gnorm = |g|): GEOMETRIC phi = (r/L) G,
    g = r grad G, H = r L hess G; MIDWAY phi = F, g = L grad f, H = L^2 hess f, and with
    h = f + 1, G = h^(1/n1) - 1, f' = |grad f| (g parallel to n):
      G' = h^(1/n1) / (n1 h) f',  G'' = h^(1/n1) / (n1 h) [ f'' + (1/n1 - 1) f'^2 / h ]
 ------------------------------------------------------------------------- */
 
 inline void detail::radial_at_point(const Body &b, Formulation form, double L, double phi,
-                                    const Vec3 &g, const Mat3 *H, const Vec3 &n, double &radial,
+                                    double gnorm, const Mat3 *H, const Vec3 &n, double &radial,
                                     double &slope, double &curvature)
 {
   const Shape &s = *b.shape;
@@ -588,16 +588,16 @@ inline void detail::radial_at_point(const Body &b, Formulation form, double L, d
   }
   if (form == Formulation::GEOMETRIC) {
     radial = phi * L / s.avg_radius;
-    slope = g.norm() / s.avg_radius;
+    slope = gnorm / s.avg_radius;
     if (H) curvature = vHv / (s.avg_radius * L);
   } else {
     const double h = phi + 1.0, gauge = power(std::max(h, 0.0), s.pow_radial);
     radial = gauge - 1.0;
     slope = 0.0;
     if (h > CENTRE_H) {
-      const double scale = gauge / (s.n1 * h), df = g.norm() / L;
+      const double scale = gauge / (s.n1 * h), df = gnorm / L;
       slope = scale * df;
-      if (H) curvature = scale * (vHv / (L * L) + (1.0 / s.n1 - 1.0) * df * df / h);
+      if (H) curvature = scale * (vHv / (L * L) + (s.pow_radial.value - 1.0) * df * df / h);
     }
   }
 }
@@ -615,11 +615,18 @@ inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, 
   sol.box_separated = false;
   sol.point = it.point;
   sol.nu = it.nu;
+  double gi_norm = -1.0;    // |g_i|, once computed
   if (converged) {
-    sol.normal = normal ? *normal : Vec3(it.e.g_i / it.e.g_i.norm());
+    if (normal) {
+      sol.normal = *normal;
+    } else {
+      gi_norm = it.e.g_i.norm();
+      sol.normal = it.e.g_i / gi_norm;
+    }
   } else {
     // best estimate: the bisector of the two outward normals
     const double ni = it.e.g_i.norm(), nj = it.e.g_j.norm();
+    gi_norm = ni;
     Vec3 n = Vec3::Zero();
     if (ni > 0.0) n += it.e.g_i / ni;
     if (nj > 0.0) n -= it.e.g_j / nj;
@@ -635,9 +642,10 @@ inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, 
   sol.curvature_i = sol.curvature_j = 0.0;
   if (!sol.touching) return sol;
   const bool curv = converged && (it.e.hessian || it.e.nearby);
-  radial_at_point(bi, form, L, it.e.phi_i, it.e.g_i, curv ? &it.e.H_i : nullptr, sol.normal,
+  if (gi_norm < 0.0) gi_norm = it.e.g_i.norm();
+  radial_at_point(bi, form, L, it.e.phi_i, gi_norm, curv ? &it.e.H_i : nullptr, sol.normal,
                   sol.radial_i, sol.slope_i, sol.curvature_i);
-  radial_at_point(bj, form, L, it.e.phi_j, it.e.g_j, curv ? &it.e.H_j : nullptr, sol.normal,
+  radial_at_point(bj, form, L, it.e.phi_j, it.e.g_j.norm(), curv ? &it.e.H_j : nullptr, sol.normal,
                   sol.radial_j, sol.slope_j, sol.curvature_j);
   if (!converged) sol.slope_i = sol.slope_j = 0.0;
   return sol;
