@@ -647,8 +647,8 @@ template <int HESS>
   }
 }
 
-// the Hessians of both or of neither (the solver's, the searches' evaluations): the lanes
-// without a test of them per body (the same values)
+// the Hessians of both bodies or of neither (every solver and search evaluation): the lanes,
+// without a test of them per body; of one body only: each body alone (the same values)
 [[gnu::noinline]] inline void detail::shape_plus_one_pair(const Shape &si, const Vec3 &xi, Vec3 *gi,
                                                           Mat3 *Hi, double &hi, const Shape &sj,
                                                           const Vec3 &xj, Vec3 *gj, Mat3 *Hj,
