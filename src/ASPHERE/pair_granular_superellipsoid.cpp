@@ -489,13 +489,27 @@ int PairGranularSuperellipsoid::pair_contact(int itype, int jtype, const Particl
   guess.touching = touched;
 
   // a pair separated at the last solve is first tested against the plane through the
-  // warm start (exact support functions: never rejects a touching pair)
+  // warm start (exact support functions: never rejects a touching pair). With a kept plane
+  // that test is most often proven here, as solve_contact() would prove it (the same result)
+  const Formulation form = geometric_flag ? Formulation::GEOMETRIC : Formulation::MIDWAY;
+  GuessValues at_guess;
+  if (has_plane && !touched && kept_plane_test(bi, bj, form, guess, kept, at_guess)) {
+    info.solved = 1;
+    info.plane_rejected = info.plane_kept = 1;
+    if (history_update) {
+      const Vec3 rel = guess.point - midpoint;
+      for (int k = 0; k < 3; k++) history[HIST_POINT + k] = rel[k];
+      history[HIST_NU] = guess.nu;
+    }
+    tangential[0] = tangential[1] = tangential[2] = 0.0;
+    return 0;
+  }
   SolverSettings settings;
   settings.plane_rejection = true;
   if (defer_box) settings.box_axis = &axis;
   if (has_plane) settings.kept_plane = &kept;
-  const ContactSolution sol = solve_contact(
-      bi, bj, geometric_flag ? Formulation::GEOMETRIC : Formulation::MIDWAY, guess, settings);
+  if (at_guess.valid) settings.guess_values = &at_guess;
+  const ContactSolution sol = solve_contact(bi, bj, form, guess, settings);
 
   // the deferred box test separated the pair: as if made first (the history point kept)
   if (sol.box_separated) {

@@ -86,6 +86,13 @@ struct KeptPlane {
   double support_i, support_j;
 };
 
+// body i at the warm start of a separated pair, as kept_plane_test() evaluated it there
+struct GuessValues {
+  bool valid = false;    // evaluated: the guess is a warm start (as solve_contact() takes one)
+  double phi_i;          // scaled values of the solver (see detail::PairEval)
+  Vec3 g_i;
+};
+
 struct SolverSettings {
   double angle_tol = 1e-10;    // converged when |g_i x g_j| <= angle_tol |g_i| |g_j| ...
   double value_tol = 1e-10;    // ... and |phi_i - phi_j| <= value_tol (dimensionless)
@@ -107,6 +114,9 @@ struct SolverSettings {
   // within a distance of the kept one that the supports cannot bridge), the result is that of
   // the test, found without body j and the support functions. Results are the same as without
   const KeptPlane *kept_plane = nullptr;
+  // non-null, with plane_rejection, for a separated pair's guess: kept_plane_test() at this
+  // guess found no proof, and these are body i's values there (not evaluated again)
+  const GuessValues *guess_values = nullptr;
 };
 
 // !guess.valid: robust start (centre-weighted point, then continuation from spheres).
@@ -125,6 +135,14 @@ ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation form,
 // (w, x, y, z). Chords of rotations through a third orientation add (triangle inequality),
 // and a direction n' instead of n adds R |n' - n|.
 double rotation_chord(const double q1[4], const double q0[4]);
+
+// the kept-plane proof of solve_contact() (SolverSettings::kept_plane) made before it, for a
+// separated pair's guess (guess.touching false) with plane_rejection: true if solve_contact()
+// would return SEPARATED, plane_rejected and plane_kept, with the guess's point and nu and 0
+// iterations. Else, for a valid warm start, values holds body i there (values.valid) for
+// SolverSettings::guess_values: the same solution as with kept_plane, one evaluation less
+bool kept_plane_test(const Body &bi, const Body &bj, Formulation form, const ContactGuess &guess,
+                     const KeptPlane &kept, GuessValues &values);
 
 // true if the plane through guess.point normal to grad F_i there separates the bodies,
 // judged by their exact support functions (so never for touching bodies; 1e-12 relative
@@ -200,6 +218,7 @@ namespace detail {
   bool newton(const Body &bi, const Body &bj, Formulation form, double L, double max_step,
               const Tolerance &tol, Iterate &cur, int &iterations);
   bool finite(const Vec3 &v);
+  bool warm_start(const ContactGuess &guess);    // a guess solve_contact() starts from
   // normal: g_i / |g_i| at it, if the caller has it already
   ContactSolution finish(const Body &bi, const Body &bj, double L, const Iterate &it,
                          bool converged, int iterations, Formulation form,
@@ -214,7 +233,7 @@ namespace detail {
   bool slab_separates(double d, double hi, double hj, double margin = 1e-12);
   bool plane_separates(const Body &bi, const Body &bj, const Vec3 &n, double *support = nullptr);
   bool kept_plane_rejects(const Body &bi, const Body &bj, const Vec3 &X, double phi_i,
-                          const Vec3 &g_i, const KeptPlane &kept, Vec3 &n);
+                          const Vec3 &g_i, const KeptPlane &kept);
   struct SurfaceSearch;    // distance to a body's surface along a line, one step at a time
   void surface_searches(SurfaceSearch &a, SurfaceSearch &b);
   double inverse_radius(const Vec3 &g, const Mat3 &H, CurvatureMode mode);
@@ -556,6 +575,11 @@ inline bool detail::finite(const Vec3 &v)
   return v.allFinite();
 }
 
+inline bool detail::warm_start(const ContactGuess &guess)
+{
+  return guess.valid && finite(guess.point) && guess.nu > 0.0 && std::isfinite(guess.nu);
+}
+
 inline bool detail::better(const Iterate &a, const Iterate &b)
 {
   return a.merit < b.merit;
@@ -569,9 +593,11 @@ inline bool detail::better(const Iterate &a, const Iterate &b)
      G' = h^(1/n1) / (n1 h) f',  G'' = h^(1/n1) / (n1 h) [ f'' + (1/n1 - 1) f'^2 / h ]
 ------------------------------------------------------------------------- */
 
-inline void detail::radial_at_point(const Body &b, Formulation form, double L, double phi,
-                                    double gnorm, const Mat3 *H, const Vec3 &n, double &radial,
-                                    double &slope, double &curvature)
+[[gnu::always_inline]] inline void detail::radial_at_point(const Body &b, Formulation form,
+                                                           double L, double phi, double gnorm,
+                                                           const Mat3 *H, const Vec3 &n,
+                                                           double &radial, double &slope,
+                                                           double &curvature)
 {
   const Shape &s = *b.shape;
   curvature = 0.0;
@@ -717,23 +743,27 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
 
   detail::Iterate warm;
   warm.merit = HUGE_VAL;
-  const bool warm_start =
-      guess.valid && detail::finite(guess.point) && guess.nu > 0.0 && std::isfinite(guess.nu);
+  const bool warm_start = detail::warm_start(guess);
   if (warm_start) {
     warm.point = guess.point;
     warm.nu = guess.nu;
     const bool hessian = !set.plane_rejection || guess.touching;
-    if (!hessian && set.kept_plane) {
+    if (!hessian && (set.kept_plane || set.guess_values)) {
       // body i alone first: the kept plane may prove what the plane test below finds
-      detail::evaluate_one(bi, form, L, warm.point, warm.e.phi_i, warm.e.g_i);
-      Vec3 n;
-      if (detail::kept_plane_rejects(bi, bj, warm.point, warm.e.phi_i, warm.e.g_i, *set.kept_plane,
-                                     n)) {
+      GuessValues at_guess;
+      if (set.guess_values) {
+        at_guess = *set.guess_values;
+      } else if (kept_plane_test(bi, bj, form, guess, *set.kept_plane, at_guess)) {
+        warm.e.phi_i = at_guess.phi_i;
+        warm.e.g_i = at_guess.g_i;
         warm.e.phi_j = 1.0;    // outside body j, as proven (finish() reads only its sign)
+        const Vec3 n = warm.e.g_i / warm.e.g_i.norm();    // as the plane test below
         ContactSolution sol = detail::finish(bi, bj, L, warm, true, 0, form, &n);
         sol.plane_rejected = sol.plane_kept = true;
         return sol;
       }
+      warm.e.phi_i = at_guess.phi_i;
+      warm.e.g_i = at_guess.g_i;
       detail::evaluate_one(bj, form, L, warm.point, warm.e.phi_j, warm.e.g_j);
       warm.e.hessian = warm.e.nearby = false;
     } else {
@@ -834,15 +864,16 @@ inline bool detail::plane_separates(const Body &bi, const Body &bj, const Vec3 &
 }
 
 /* ----------------------------------------------------------------------
-   true only if plane_separates() along n = g_i/|g_i| at X (with phi_i, g_i there; n set) is true
+   true only if plane_separates() along n = g_i/|g_i| at X (with phi_i, g_i there) is true
    and phi_j(X) > 0, as the plane test of solve_contact() requires, proven with a kept
    plane m: X lies beyond the support plane of j along m, and along n the supports are at
-   most those along m plus (R_i + R_j) |n - m|. 1e-10 margins: far above the round-off of
-   the support functions, so that the plane test's own sums agree
+   most those along m plus (R_i + R_j) |n - m|. The slab test along n is made times |g_i|
+   (the same inequality, no division). 1e-10 margins: far above the round-off of the support
+   functions and of these sums, so that the plane test's own sums agree
 ------------------------------------------------------------------------- */
 
 inline bool detail::kept_plane_rejects(const Body &bi, const Body &bj, const Vec3 &X, double phi_i,
-                                       const Vec3 &g_i, const KeptPlane &kept, Vec3 &n)
+                                       const Vec3 &g_i, const KeptPlane &kept)
 {
   constexpr double MARGIN = 1e-10;
   if (!(phi_i > 0.0)) return false;
@@ -850,10 +881,19 @@ inline bool detail::kept_plane_rejects(const Body &bi, const Body &bj, const Vec
   if (!(len > 0.0) || !std::isfinite(len)) return false;
   const Vec3 &m = kept.normal;
   if (!slab_separates(m.dot(bj.center - X), kept.support_j, 0.0, MARGIN)) return false;
-  n = g_i / len;
-  const double widen = (bi.shape->bound_radius + bj.shape->bound_radius) * (n - m).norm();
-  return slab_separates(n.dot(bj.center - bi.center), kept.support_i + widen, kept.support_j,
-                        MARGIN);
+  const double widen = (bi.shape->bound_radius + bj.shape->bound_radius) * (g_i - len * m).norm();
+  return slab_separates(g_i.dot(bj.center - bi.center), len * kept.support_i + widen,
+                        len * kept.support_j, MARGIN);
+}
+
+inline bool kept_plane_test(const Body &bi, const Body &bj, Formulation form,
+                            const ContactGuess &guess, const KeptPlane &kept, GuessValues &values)
+{
+  values.valid = detail::warm_start(guess);
+  if (!values.valid) return false;
+  const double L = std::min(bi.shape->avg_radius, bj.shape->avg_radius);
+  detail::evaluate_one(bi, form, L, guess.point, values.phi_i, values.g_i);
+  return detail::kept_plane_rejects(bi, bj, guess.point, values.phi_i, values.g_i, kept);
 }
 
 inline double rotation_chord(const double q1[4], const double q0[4])
@@ -913,7 +953,7 @@ struct detail::SurfaceSearch {
 
   // G and dG/dl at l from h = f + 1 and grad f there; within 10% of the surface f itself
   // (same root and sign, f ~ n1 G there): the Newton steps need no root of h
-  void evaluated(double h, const Vec3 &g)
+  [[gnu::always_inline]] void evaluated(double h, const Vec3 &g)
   {
     if (std::fabs(h - 1.0) < 0.1) {
       slope = g.dot(v);

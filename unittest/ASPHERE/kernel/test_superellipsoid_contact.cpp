@@ -444,7 +444,8 @@ TEST(SuperellipsoidContact, rotation_chord_bounds_support_change)
 // pair at an earlier step (its support bounds carried to the orientations at the start of an
 // "epoch", refreshed every 40 steps as the neighbor lists are, by the chords of the rotations
 // since) is handed to the solver, which then proves most plane rejections without body j and
-// the support functions. Every step gives the same solution, bitwise, as without it
+// the support functions. Every step gives the same solution, bitwise, as without it, also
+// when the kept plane is tested first (kept_plane_test(), then the solver, as the pair style)
 TEST(SuperellipsoidContact, kept_plane_trajectories)
 {
   Random rng(19);
@@ -503,8 +504,35 @@ TEST(SuperellipsoidContact, kept_plane_trajectories)
         plane = {stored.normal, stored.support_i + drift_i, stored.support_j + drift_j};
         with.kept_plane = &plane;
       }
+      // the pair style's protocol: kept_plane_test() first, then (no proof) the solver with
+      // body i's values from it
+      bool proven = false;
+      ContactSolution c;
+      if (has_plane) {
+        GuessValues at_guess;
+        proven = kept_plane_test(bi, bj, form, gb, plane, at_guess);
+        if (!proven) {
+          SolverSettings told = with;
+          if (at_guess.valid) told.guess_values = &at_guess;
+          c = solve_contact(bi, bj, form, gb, told);
+        }
+      }
       a = solve_contact(bi, bj, form, ga, plain);
       b = solve_contact(bi, bj, form, gb, with);
+      if (has_plane) {
+        EXPECT_EQ(proven, b.plane_kept) << "pair " << pair << " step " << step;
+        if (!proven) {
+          EXPECT_EQ(c.status, b.status);
+          EXPECT_EQ(c.point, b.point);
+          EXPECT_EQ(c.nu, b.nu);
+          EXPECT_EQ(c.normal, b.normal);
+          EXPECT_EQ(c.iterations, b.iterations);
+          EXPECT_EQ(c.plane_rejected, b.plane_rejected);
+          EXPECT_EQ(c.plane_support_i, b.plane_support_i);
+          EXPECT_EQ(c.plane_support_j, b.plane_support_j);
+          EXPECT_FALSE(c.plane_kept);
+        }
+      }
       ASSERT_EQ(a.status, b.status) << "pair " << pair << " step " << step;
       ASSERT_EQ(a.touching, b.touching);
       EXPECT_EQ(a.point, b.point);
