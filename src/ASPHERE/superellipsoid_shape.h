@@ -221,23 +221,18 @@ namespace detail {
 }
 
 /* ----------------------------------------------------------------------
-   cube root without libm (glibc's cbrt calls frexp and ldexp, ~15 ns) and
-   without a division: x = 2^(3k+j) y with y = 2^j m, m in [1, 2), j in {0, 1, 2};
-   m lies within 2^-8 (relative) of the centre m_i of its interval of 2^-7, so with
-   s = (m - m_i)/m_i the table value r = cbrt(2^j m_i) (rounded) times 1 + p,
-   p = s/3 - s^2/9 (the quadratic Taylor polynomial of (1 + s)^(1/3) - 1), is
-   cbrt(y) to 4e-9 (error (5/81) s^3). One Newton step on c^3 = y from
-   c = r (1 + p) then gives the root to ~2e-17 (the square of that error):
-     c - (c^3 - y) / (3 c^2),
-     c^3 - y = ((c_i - y) + r^3 - c_i) + c_i [(1 + p)^3 - 1] + (r^3 - c_i) [(1 + p)^3 - 1],
-   c_i = 2^j m_i: c_i - y = -2^j (m - m_i) is exact, r^3 - c_i (~1e-16 c_i, from
-   the table) keeps the residual exact to ~1e-18 y where a rounded c^3 would be off
-   by 1e-16 y, the last term (~4e-19 y) is left out, and (1 + p)^3 - 1 = s - (5/27) s^3
-   + s^5/81 - s^6/729 exactly for this p. The step needs 1/(3 c^2) only to 1e-9
-   (the residual is ~1e-8 y): r/(3 c_i) times the series of (1 + p)^-2 to s^3. The
-   root is summed as r + (r p - correction), its one rounding last: measured max
-   0.59 ulp against cbrtl (the form c + (y/c^2 - c)/3 gave 0.78 ulp, behind a
-   division). The table (7 KB) is built at compile time in long double.
+   cube root without libm (glibc's cbrt calls frexp and ldexp, ~15 ns), without a
+   division and with a short dependency chain (it sits on the solver's): x = 2^(3k+j) y
+   with y = 2^j m, m in [1, 2), j in {0, 1, 2}; m lies within 2^-8 (relative) of the
+   centre m_i of its interval of 2^-7, so with s = (m - m_i)/m_i (dm = m - m_i exact)
+     cbrt(y) = r (1 + s)^(1/3),  r = cbrt(2^j m_i) = hi + lo from the table,
+     (1 + s)^(1/3) = 1 + s q(s),  q the Taylor polynomial of degree 5 of
+     ((1 + s)^(1/3) - 1)/s (the first term left out of s q, 374/19683 s^7, is below
+     3e-19 for |s| <= 2^-8),
+   q in Estrin's scheme. The root 2^k (hi + ((hi s) q + lo)) ends in one rounding, the
+   terms before it are good to ~1e-18 (relative): within 0.51 ulp of the exact root
+   (measured 0.50). The table (7 KB: hi, lo for each j and i, 1/m_i) is built at
+   compile time in long double.
 ------------------------------------------------------------------------- */
 
 namespace detail {
@@ -245,8 +240,8 @@ namespace detail {
   static constexpr int CBRT_SIZE = 1 << CBRT_BITS;
 
   struct CbrtEntry {
-    double root;       // cbrt(2^j m_i) rounded, m_i = 1 + (i + 1/2) / CBRT_SIZE
-    double cube_lo;    // root^3 - 2^j m_i
+    double hi;    // cbrt(2^j m_i) rounded, m_i = 1 + (i + 1/2) / CBRT_SIZE
+    double lo;    // cbrt(2^j m_i) - hi, rounded
   };
   struct CbrtTable {
     CbrtEntry entry[3][CBRT_SIZE];
@@ -267,9 +262,9 @@ namespace detail {
       const long double centre = 1.0L + (i + 0.5L) / CBRT_SIZE;
       t.inv_centre[i] = static_cast<double>(1.0L / centre);
       for (int j = 0; j < 3; ++j) {
-        const long double cj = centre * static_cast<long double>(1 << j);
-        const long double r = static_cast<double>(cbrt_newton(cj));
-        t.entry[j][i] = {static_cast<double>(r), static_cast<double>(r * r * r - cj)};
+        const long double r = cbrt_newton(centre * static_cast<long double>(1 << j));
+        const double hi = static_cast<double>(r);
+        t.entry[j][i] = {hi, static_cast<double>(r - hi)};
       }
     }
     return t;
@@ -303,24 +298,14 @@ namespace detail {
   const std::uint64_t centre_bits =
       (mant & ~((1ull << (52 - CBRT_BITS)) - 1)) | (1ull << (51 - CBRT_BITS)) | one;
   const double dm = detail::from_bits(mant | one) - detail::from_bits(centre_bits);    // exact
-  const double cj = detail::from_bits(centre_bits + (static_cast<std::uint64_t>(j) << 52));
   const double scale = detail::from_bits(static_cast<std::uint64_t>(k - 1u) << 52);    // 2^k
-  // 2^k / (3 2^j): 1/(3 c^2) = r/(3 c_i) (1 + p)^-2, scaled ...
-  const double scale_q =
-      detail::from_bits(static_cast<std::uint64_t>(k - 1u - j) << 52) * (1.0 / 3.0);
   const detail::CbrtEntry &e = detail::CBRT_TABLE.entry[j][i];
   const double s = dm * detail::CBRT_TABLE.inv_centre[i];
+  const double hi = e.hi * scale, lo = e.lo * scale;    // exact (powers of 2, no denormals)
   const double s2 = s * s;
-  const double p = s * ((1.0 / 3.0) + s * (-1.0 / 9.0));
-  // c^3 - y: c_i s - 2^j (m - m_i) cancels to ~1e-19 y
-  const double pow2j = detail::from_bits(one + (static_cast<std::uint64_t>(j) << 52));
-  const double cube = ((cj * s - pow2j * dm) + e.cube_lo) +
-      (cj * (s2 * s)) * ((-5.0 / 27.0) + s2 * ((1.0 / 81.0) + s * (-1.0 / 729.0)));
-  // ... times (1 + p)^-2 = 1 - (2/3) s + (5/9) s^2 - (10/27) s^3 + O(s^4)
-  const double inv3c2 = ((e.root * detail::CBRT_TABLE.inv_centre[i]) * scale_q) *
-      ((1.0 + s * (-2.0 / 3.0)) + s2 * ((5.0 / 9.0) + s * (-10.0 / 27.0)));
-  const double rs = e.root * scale;
-  return rs + (rs * p - cube * inv3c2);
+  const double q = ((1.0 / 3.0) + s * (-1.0 / 9.0)) + s2 * ((5.0 / 81.0) + s * (-10.0 / 243.0)) +
+      (s2 * s2) * ((22.0 / 729.0) + s * (-154.0 / 6561.0));
+  return hi + ((hi * s) * q + lo);
 }
 
 /* ----------------------------------------------------------------------

@@ -179,8 +179,8 @@ TEST(SuperellipsoidShape, axis_limits_are_finite)
 }
 
 // the inline cube root of the rational-exponent fast paths: within 1 ulp of the exact root
-// (cbrtl) from 1e-300 to 1e300 (0.75 over the random samples: its Newton step ends in one
-// rounding), and of std::cbrt within 1 ulp plus libm's own error (glibc's
+// (cbrtl) from 1e-300 to 1e300 (0.51 over the random samples: it ends in one rounding, the
+// terms before it good to ~1e-18), and of std::cbrt within 1 ulp plus libm's own error (glibc's
 // cbrt is up to 3.3 ulp off, measured here too); exact special values, and the std::cbrt
 // fallback outside its range (denormals, 0, negative, huge)
 TEST(SuperellipsoidShape, cube_root_matches_libm)
@@ -201,7 +201,7 @@ TEST(SuperellipsoidShape, cube_root_matches_libm)
     worst_libm = std::max(worst_libm, ulps(c, std::cbrt(x)));
     libm_error = std::max(libm_error, ulps(std::cbrt(x), exact));
   }
-  EXPECT_LE(worst_exact, 0.75);
+  EXPECT_LE(worst_exact, 0.51);
   EXPECT_LE(worst_libm, 1.0 + std::max(libm_error, 1.0));
   std::printf("[ INFO ] cube_root: max %.3f ulp from cbrtl, %.3f ulp from std::cbrt "
               "(itself up to %.3f ulp from cbrtl)\n",
