@@ -1019,7 +1019,7 @@ struct detail::SurfaceSearch {
     }
     double newton = (slope > 0.0) ? l - G / slope : hi;
     if (curv > 0.0 && slope > 0.0) {    // G0 + slope l + curv l^2 / 2 = 0, the nearer root
-      newton = l - G / slope * 2.0 / (1.0 + std::sqrt(1.0 - 2.0 * curv * G / (slope * slope)));
+      newton = l - 2.0 * G / (slope + std::sqrt(slope * slope - 2.0 * curv * G));
       curv = 0.0;
     }
     if (std::fabs(newton - l) <= 1e-8 * R && newton > lo && newton <= hi) {
