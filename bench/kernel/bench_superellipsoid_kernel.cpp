@@ -325,7 +325,8 @@ void bench_solver(const char *name, double n1, double n2, Formulation form, int 
   sink = sink + acc + rejected;
 
   // the same warm solves as the pair style makes them for a pair separated at its last
-  // step: plane rejection, and the plane that rejected it at the last step kept
+  // step: plane rejection, and the plane that rejected it at the last step kept (tested
+  // first with kept_plane_test(), the solver only without proof)
   SolverSettings plane;
   plane.plane_rejection = true;
   std::vector<KeptPlane> kept(npairs);
@@ -340,12 +341,17 @@ void bench_solver(const char *name, double n1, double n2, Formulation form, int 
   start = Clock::now();
   for (int r = 0; r < nsteps; ++r)
     for (int p = 0; p < npairs; ++p) {
+      const ContactGuess guess = {true, apart[p].point, apart[p].nu, false};
+      GuessValues at_guess;
+      if (has_kept[p] && kept_plane_test(pairs[p].bi, apart_j[p], form, guess, kept[p], at_guess)) {
+        ++proven;
+        acc += guess.nu;
+        continue;
+      }
       SolverSettings set = plane;
       if (has_kept[p]) set.kept_plane = &kept[p];
-      const ContactSolution sol = solve_contact(pairs[p].bi, apart_j[p], form,
-                                                {true, apart[p].point, apart[p].nu, false}, set);
-      proven += sol.plane_kept;
-      acc += sol.nu;
+      if (at_guess.valid) set.guess_values = &at_guess;
+      acc += solve_contact(pairs[p].bi, apart_j[p], form, guess, set).nu;
     }
   const double kept_solve = seconds_since(start) * 1e9 / (npairs * nsteps);
   sink = sink + acc + proven;
