@@ -45,6 +45,18 @@ bool finite(const ContactSolution &s)
   return s.point.allFinite() && s.normal.allFinite() && std::isfinite(s.nu);
 }
 
+// the same solution, bitwise, and reached the same way
+void expect_same_solution(const ContactSolution &a, const ContactSolution &b)
+{
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.touching, b.touching);
+  EXPECT_EQ(a.point, b.point);
+  EXPECT_EQ(a.nu, b.nu);
+  EXPECT_EQ(a.normal, b.normal);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.plane_rejected, b.plane_rejected);
+}
+
 // ---- support function: h(d) = || ( ||(a d1, b d2)||_m2, c d3 ) ||_m1, 1/m + 1/n = 1
 
 double support_local(const Shape &s, const Vec3 &d)
@@ -522,12 +534,7 @@ TEST(SuperellipsoidContact, kept_plane_trajectories)
       if (has_plane) {
         EXPECT_EQ(proven, b.plane_kept) << "pair " << pair << " step " << step;
         if (!proven) {
-          EXPECT_EQ(c.status, b.status);
-          EXPECT_EQ(c.point, b.point);
-          EXPECT_EQ(c.nu, b.nu);
-          EXPECT_EQ(c.normal, b.normal);
-          EXPECT_EQ(c.iterations, b.iterations);
-          EXPECT_EQ(c.plane_rejected, b.plane_rejected);
+          expect_same_solution(c, b);
           EXPECT_EQ(c.plane_support_i, b.plane_support_i);
           EXPECT_EQ(c.plane_support_j, b.plane_support_j);
           EXPECT_FALSE(c.plane_kept);
@@ -535,11 +542,7 @@ TEST(SuperellipsoidContact, kept_plane_trajectories)
       }
       ASSERT_EQ(a.status, b.status) << "pair " << pair << " step " << step;
       ASSERT_EQ(a.touching, b.touching);
-      EXPECT_EQ(a.point, b.point);
-      EXPECT_EQ(a.nu, b.nu);
-      EXPECT_EQ(a.normal, b.normal);
-      EXPECT_EQ(a.iterations, b.iterations);
-      EXPECT_EQ(a.plane_rejected, b.plane_rejected);
+      expect_same_solution(a, b);
       EXPECT_FALSE(a.plane_kept);
       if (b.plane_kept) EXPECT_TRUE(has_plane);
       if (b.touching) EXPECT_EQ(compute_overlap(bi, bj, a).delta, compute_overlap(bi, bj, b).delta);
