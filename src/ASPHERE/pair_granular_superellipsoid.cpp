@@ -490,7 +490,8 @@ int PairGranularSuperellipsoid::pair_contact(int itype, int jtype, const Particl
 
   // a pair separated at the last solve is first tested against the plane through the
   // warm start (exact support functions: never rejects a touching pair). With a kept plane
-  // that test is most often proven here, as solve_contact() would prove it (the same result)
+  // that test is most often proven here, as solve_contact() would prove it (the same result);
+  // without a proof the solver gets body i's values from it (and needs no kept plane)
   const Formulation form = geometric_flag ? Formulation::GEOMETRIC : Formulation::MIDWAY;
   GuessValues at_guess;
   if (has_plane && !touched && kept_plane_test(bi, bj, form, guess, kept, at_guess)) {
@@ -507,7 +508,6 @@ int PairGranularSuperellipsoid::pair_contact(int itype, int jtype, const Particl
   SolverSettings settings;
   settings.plane_rejection = true;
   if (defer_box) settings.box_axis = &axis;
-  if (has_plane) settings.kept_plane = &kept;
   if (at_guess.valid) settings.guess_values = &at_guess;
   const ContactSolution sol = solve_contact(bi, bj, form, guess, settings);
 

@@ -751,19 +751,20 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
     if (!hessian && (set.kept_plane || set.guess_values)) {
       // body i alone first: the kept plane may prove what the plane test below finds
       GuessValues at_guess;
-      if (set.guess_values) {
+      bool proven = false;
+      if (set.guess_values)
         at_guess = *set.guess_values;
-      } else if (kept_plane_test(bi, bj, form, guess, *set.kept_plane, at_guess)) {
-        warm.e.phi_i = at_guess.phi_i;
-        warm.e.g_i = at_guess.g_i;
+      else
+        proven = kept_plane_test(bi, bj, form, guess, *set.kept_plane, at_guess);
+      warm.e.phi_i = at_guess.phi_i;
+      warm.e.g_i = at_guess.g_i;
+      if (proven) {
         warm.e.phi_j = 1.0;    // outside body j, as proven (finish() reads only its sign)
         const Vec3 n = warm.e.g_i / warm.e.g_i.norm();    // as the plane test below
         ContactSolution sol = detail::finish(bi, bj, L, warm, true, 0, form, &n);
         sol.plane_rejected = sol.plane_kept = true;
         return sol;
       }
-      warm.e.phi_i = at_guess.phi_i;
-      warm.e.g_i = at_guess.g_i;
       detail::evaluate_one(bj, form, L, warm.point, warm.e.phi_j, warm.e.g_j);
       warm.e.hessian = warm.e.nearby = false;
     } else {
