@@ -28,7 +28,9 @@ install_missing() {
 }
 
 configure_and_build() {
-  if [ ! -f "$build/CMakeCache.txt" ]; then
+  # configure unless an earlier configuration finished (a failed one leaves a cache behind
+  # but no build files)
+  if [ ! -f "$build/CMakeCache.txt" ] || { [ ! -f "$build/Makefile" ] && [ ! -f "$build/build.ninja" ]; }; then
     # shellcheck disable=SC2086
     cmake -S "$here" -B "$build" -D CMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-}
   fi

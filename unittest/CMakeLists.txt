@@ -36,6 +36,11 @@ set_tests_properties(Build:StyleRegistered PROPERTIES ENVIRONMENT "${LMP_TEST_EN
 add_test(NAME Build:CleanRoom
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check-clean-room.sh" "${LAMMPS_STAGE_DIR}"
                  "${PROJECT_SOURCE_DIR}/src/ASPHERE")
+# the fetch script's mirror lookup on sample apt configurations (both formats, neither)
+add_test(NAME Build:MirrorLookup
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_find_mirror.sh"
+                 "${PROJECT_SOURCE_DIR}/cmake/fetch-lammps-source.sh")
+set_tests_properties(Build:MirrorLookup PROPERTIES PASS_REGULAR_EXPRESSION "all cases pass")
 add_mpi_test(NAME Build:MPIRanks RANKS 2
              COMMAND $<TARGET_FILE:lmp> -log none -in "${CMAKE_CURRENT_SOURCE_DIR}/in.mpi-ranks")
 set_tests_properties(Build:MPIRanks PROPERTIES PASS_REGULAR_EXPRESSION "1 by 1 by 2 MPI processor grid")
