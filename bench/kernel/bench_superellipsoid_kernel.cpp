@@ -22,7 +22,7 @@
    usage: bench_superellipsoid_kernel [pairs] [steps]
 ------------------------------------------------------------------------- */
 
-#include "granular_superellipsoid_models.h"
+#include "superellipsoid_protocol.h"
 #include "superellipsoid_contact.h"
 
 #include <Eigen/Geometry>
@@ -256,42 +256,27 @@ void bench_solver(const char *name, double n1, double n2, Formulation form, int 
   const double persistent = seconds_since(start) * 1e9 / (npairs * nsteps);
   const double warm_it = static_cast<double>(iterations) / (npairs * nsteps);
 
-  // persistent: the full contact step the pair style performs
-  const ContactCoeffs coeffs = {NormalModel::HERTZ,
-                                1e5,
-                                20.0,
-                                DampingModel::VISCOELASTIC,
-                                TangentialModel::LINEAR_HISTORY,
-                                3e4,
-                                0.5,
-                                0.5,
-                                false};
-  std::vector<double> history(3 * npairs, 0.0);
-  std::vector<int> axis(npairs, -1);
-  warm = prev;
+  // persistent: the contact protocol's step the pair style performs (the geometry; the
+  // forces are LAMMPS' granular sub-models)
+  std::vector<double> cache(PairCache::SIZE * npairs, 0.0);
+  for (int p = 0; p < npairs; ++p) {    // warm started from the new-contact solve
+    const Vec3 rel = prev[p].point - 0.5 * (pairs[p].bi.center + pairs[p].bj.center);
+    for (int k = 0; k < 3; ++k) cache[PairCache::SIZE * p + PairCache::POINT + k] = rel[k];
+    cache[PairCache::SIZE * p + PairCache::NU] = prev[p].nu;
+    cache[PairCache::SIZE * p + PairCache::TOUCH] = 1.0;
+  }
+  PairSettings protocol;
+  protocol.form = form;
   double acc = 0.0;
   start = Clock::now();
   for (int s = 0; s < nsteps; ++s)
     for (int p = 0; p < npairs; ++p) {
       const Body &bi = traj_i[s][p], &bj = traj_j[s][p];
-      if (obb_separated(bi, bj, axis[p])) continue;
-      warm[p] = solve_contact(bi, bj, form, {true, warm[p].point, warm[p].nu});
-      if (!warm[p].touching) continue;
-      const Overlap o = compute_overlap(bi, bj, warm[p]);
-      ContactState st;
-      st.normal = warm[p].normal;
-      st.branch_i = warm[p].point - bi.center;
-      st.branch_j = warm[p].point - bj.center;
-      st.delta = o.delta;
-      st.contact_radius = contact_radius(bi, bj, o, CurvatureMode::MEAN, bi.shape->bound_radius,
-                                         bj.shape->bound_radius);
-      st.meff = 0.5;
-      st.v_i = Vec3(0.01, 0, 0);
-      st.omega_i = Vec3(0, 0.1, 0);
-      st.v_j = Vec3::Zero();
-      st.omega_j = Vec3::Zero();
-      const PairForce f = pair_force(coeffs, st, &history[3 * p], true, 1e-5);
-      acc += f.force_i[0] + f.torque_j[2];
+      const PlacedBody pi = {bi, 0.0, bi.shape->bound_radius};
+      const PlacedBody pj = {bj, 0.0, bj.shape->bound_radius};
+      PairContact c;
+      if (pair_contact_step(pi, pj, &cache[PairCache::SIZE * p], protocol, c))
+        acc += c.delta + c.contact_radius;
     }
   const double step = seconds_since(start) * 1e9 / (npairs * nsteps);
   sink = sink + acc;

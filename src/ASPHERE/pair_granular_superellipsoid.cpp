@@ -15,13 +15,17 @@
 
 /* ----------------------------------------------------------------------
    Granular contact forces and torques between superellipsoids.
-   Thin adapter around the header-only contact kernel (namespace
-   SuperEllipsoid): parse, gather per-atom bodies once per step, loop over
-   neighbours, call the kernel, scatter forces, torques and virial.
+   Thin adapter: parse (into LAMMPS' granular models, GRANULAR package),
+   gather per-atom bodies once per step, loop over neighbours, call the
+   kernel's contact protocol (namespace SuperEllipsoid) for the geometry and
+   the granular model for the forces, scatter forces, torques, heat, virial.
 
-   Conventions (those of the kernel): the normal n points from i towards j,
-   the contact point X0 is the midway point, branch vectors are X0 - X_i and
-   X0 - X_j, the kernel returns the force on i.
+   Conventions: the kernel's normal n points from i towards j, the contact
+   point X0 is the midway point, branch vectors are X0 - X_i and X0 - X_j;
+   LAMMPS' granular models take nx = -n (from j to i) and return the force on i.
+   Every pair is computed with the lower atom ID as body i, so that (i,j) and
+   (j,i) (newton off, other ranks, rebuilt lists) give the same numbers and
+   store the same history.
 ------------------------------------------------------------------------- */
 
 #include "pair_granular_superellipsoid.h"
@@ -29,11 +33,15 @@
 #include "atom.h"
 #include "atom_vec_ellipsoid.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "fix.h"
 #include "fix_dummy.h"
 #include "fix_neigh_history.h"
 #include "force.h"
+#include "gran_sub_mod.h"
+#include "granular_model_superellipsoid.h"
+#include "input.h"
 #include "math_extra.h"
 #include "memory.h"
 #include "modify.h"
@@ -41,8 +49,7 @@
 #include "neighbor.h"
 #include "update.h"
 
-#include "granular_superellipsoid_models.h"
-#include "superellipsoid_contact.h"
+#include "superellipsoid_protocol.h"
 #include "superellipsoid_shape.h"
 
 #include <algorithm>
@@ -53,22 +60,19 @@
 #include <vector>
 
 using namespace LAMMPS_NS;
+using Granular_NS::GranularModelSuperellipsoid;
+using SuperEllipsoid::PairCache;
 
 namespace {
 
 using SuperEllipsoid::Mat3;
 using SuperEllipsoid::Vec3;
 
-enum { HOOKE = 0, HERTZ = 1 };
-enum { MASS_VELOCITY = 0, VISCOELASTIC = 1 };
-enum { NONE = -1, LINEAR_HISTORY = 0, CLASSIC = 1 };
-
-const char *const normal_names[] = {"hooke", "hertz"};
-const char *const damping_names[] = {"mass_velocity", "viscoelastic"};
-const char *const tangential_names[] = {"linear_history", "classic"};
-
 constexpr int MAX_WARNINGS = 10;    // warnings per run and rank about failed solves
-constexpr int SIZE_SVECTOR = 11;
+// single(): the 12 extra values of pair granular, then the contact geometry, then those of
+// the sub-models (heat)
+constexpr int SVECTOR_GRANULAR = 12;
+constexpr int SVECTOR_GEOMETRY = 7;
 
 bool same_shape(const AtomVecEllipsoid::BonusSuper &bonus, const SuperEllipsoid::Shape &shape)
 {
@@ -108,6 +112,14 @@ inline bool bad_particle(const AtomVecEllipsoid::BonusSuper &bonus)
 {
   return !(bonus.shape[0] > 0.0 && bonus.shape[1] > 0.0 && bonus.shape[2] > 0.0 &&
            bonus.block[0] >= 2.0 && bonus.block[1] >= 2.0);
+}
+
+// velocity of a particle's material point at branch vector r: v + omega x r
+inline void point_velocity(const double *v, const double *omega, const double *r, double *out)
+{
+  double w[3];
+  MathExtra::cross3(omega, r, w);
+  MathExtra::add3(v, w, out);
 }
 
 }    // namespace
@@ -161,11 +173,10 @@ struct LAMMPS_NS::ShapeTable {
 ------------------------------------------------------------------------- */
 
 struct alignas(64) PairGranularSuperellipsoid::Particle {
-  // the first two cache lines: what every pair test reads
-  SuperEllipsoid::Body body;    // shape, centre (= x), rotation
-  double chord;                 // of the rotation since the epoch's start (rotation_chord)
-  double radius;                // bounding radius
-  // the third: what only a touching pair reads
+  // the first two cache lines: what every pair test reads (shape, centre (= x), rotation,
+  // rotation chord since the epoch's start, bounding radius)
+  SuperEllipsoid::PlacedBody placed;
+  // then what only a touching pair reads
   double mass;        // of the rigid body the atom belongs to, if any
   double omega[3];    // space-frame angular velocity from angmom, principal inertia
   double v[3];
@@ -175,12 +186,11 @@ struct alignas(64) PairGranularSuperellipsoid::Particle {
 /* ---------------------------------------------------------------------- */
 
 PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
-    Pair(lmp), normal_model(nullptr), damping_model(nullptr), tangential_model(nullptr),
-    limit_damping(nullptr), kn(nullptr), eta_n0(nullptr), kt(nullptr), xgammat(nullptr),
-    mu(nullptr), cutoff_type(nullptr), kernel_coeffs(nullptr), onerad_dynamic(nullptr),
-    onerad_frozen(nullptr), maxrad_dynamic(nullptr), maxrad_frozen(nullptr), fix_dummy(nullptr),
-    fix_history(nullptr), id_dummy(nullptr), id_history(nullptr), avec(nullptr), fix_rigid(nullptr),
-    mass_rigid(nullptr), shape_table(new ShapeTable), particles(nullptr)
+    Pair(lmp), model_index(nullptr), pair_model(nullptr), pair_settings(nullptr),
+    cutoff_type(nullptr), reach(nullptr), onerad_dynamic(nullptr), onerad_frozen(nullptr),
+    maxrad_dynamic(nullptr), maxrad_frozen(nullptr), fix_dummy(nullptr), fix_history(nullptr),
+    id_dummy(nullptr), id_history(nullptr), avec(nullptr), fix_rigid(nullptr), mass_rigid(nullptr),
+    shape_table(new ShapeTable), particles(nullptr), quat_ref(nullptr)
 {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
@@ -190,12 +200,14 @@ PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
   beyond_contact = 0;
   nondefault_history_transfer = 1;
 
-  single_extra = SIZE_SVECTOR;
+  single_extra = SVECTOR_GRANULAR + SVECTOR_GEOMETRY;
   svector = new double[single_extra];
 
   // forward communication of rigid body masses
   comm_forward = 1;
 
+  history_size = PairCache::SIZE;
+  heat_flag = 0;
   cutoff_global = -1.0;
   bounding_box_flag = 1;
   gaussian_flag = 0;
@@ -207,7 +219,6 @@ PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
   epoch_ncalls = -1;
   plane_epoch = 0.0;
   planes_fresh = 1;
-  quat_ref = nullptr;
   nmax_ref = 0;
   stat_solves = stat_contacts = stat_iterations = stat_failed = stat_plane = stat_kept = 0.0;
   nwarnings = 0;
@@ -243,17 +254,13 @@ PairGranularSuperellipsoid::~PairGranularSuperellipsoid()
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
-    memory->destroy(normal_model);
-    memory->destroy(damping_model);
-    memory->destroy(tangential_model);
-    memory->destroy(limit_damping);
-    memory->destroy(kn);
-    memory->destroy(eta_n0);
-    memory->destroy(kt);
-    memory->destroy(xgammat);
-    memory->destroy(mu);
+    memory->destroy(model_index);
+    delete[] pair_model[0];
+    delete[] pair_model;
     memory->destroy(cutoff_type);
-    delete[] kernel_coeffs;
+    memory->destroy(reach);
+    delete[] pair_settings[0];
+    delete[] pair_settings;
     delete[] onerad_dynamic;
     delete[] onerad_frozen;
     delete[] maxrad_dynamic;
@@ -273,13 +280,27 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
 
   const bool history_update = (update->setupflag == 0);
+  for (auto &m : models) m->history_update = history_update;
 
   if (fix_rigid && neighbor->ago == 0) update_rigid_masses();
 
-  // atoms may have arrived since init: check shapes whenever the lists are rebuilt
+  // atoms may have arrived since init: check shapes and sizes whenever the lists are rebuilt
 
-  if (neighbor->ago == 0) check_particles("run");
+  if (neighbor->ago == 0) {
+    check_particles("run");
+    check_sizes("run");
+  }
   gather_bodies();
+
+  // the protocol's settings of this step
+  const int ntypes = atom->ntypes;
+  for (int itype = 1; itype <= ntypes; itype++)
+    for (int jtype = 1; jtype <= ntypes; jtype++) {
+      SuperEllipsoid::PairSettings &set = pair_settings[itype][jtype];
+      set.update = history_update;
+      set.planes = !planes_fresh;
+      set.epoch = plane_epoch;
+    }
 
   // read in the pair loop: the particles (positions, bounding radii, ...), types and IDs (for
   // the pair order); accumulated: forces and torques (on ghosts too with newton pair on)
@@ -288,6 +309,7 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
   const double *const special_lj = force->special_lj;
   double **const f = atom->f;
   double **const torque = atom->torque;
+  double *const heatflow = heat_flag ? atom->heatflow : nullptr;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
 
@@ -298,17 +320,18 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
 
-  ContactInfo info;
-  const bool planes = !planes_fresh;
+  const bool small_box = !image_shifts.empty();
 
   // the bounding-sphere test reads LAMMPS' compact x and radius (copied into the particles:
   // the same values), the particle only for the pairs it lets through
   double **const x = atom->x;
   const double *const radius = atom->radius;
 
+  ContactForces cf;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2], radi = radius[i];
+    const double *const reach_i = reach[type[i]];
     int *touch = firsttouch[i];
     double *allhistory = firsthistory[i];
     int *jlist = firstneigh[i];
@@ -320,12 +343,13 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       j &= NEIGHMASK;
       if (factor_lj == 0.0) continue;
 
-      double *history = &allhistory[HIST_SIZE * jj];
+      double *history = &allhistory[history_size * jj];
       const double delx = xtmp - x[j][0];
       const double dely = ytmp - x[j][1];
       const double delz = ztmp - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      const double radsum = radi + radius[j];
+      double radsum = radi + radius[j];
+      if (beyond_contact) radsum += reach_i[type[j]];
 
       // bounding spheres apart: forget everything about this pair (a pair not flagged holds
       // zeros already: set so by this loop, or by fix neigh/history for a new neighbour)
@@ -333,46 +357,50 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       if (rsq >= radsum * radsum) {
         if (touch[jj]) {
           touch[jj] = 0;
-          for (int k = 0; k < HIST_SIZE; k++) history[k] = 0.0;
+          std::fill(history, history + history_size, 0.0);
         }
         continue;
       }
 
-      // bounding spheres overlap: keep the geometric caches alive
+      // bounding spheres overlap: keep the geometric caches alive, unless an image of the
+      // same pair overlaps too: fix neigh/history, which keys histories by atom ID, would
+      // hand one's history to the other at the next rebuild. Such a pair keeps a history
+      // only while in contact, and in contact through two images at once is an error
       touch[jj] = 1;
+      const double del[3] = {delx, dely, delz};
+      const bool twin = small_box && twin_image(i, j, del, radsum);
 
-      // the kernel sees every pair with the lower atom ID first, so (i,j) and (j,i) (newton
-      // off, other ranks, rebuilt lists) compute the same numbers and store the same history
+      // with newton pair off a pair of an owned atom and a ghost is computed by the owners of
+      // both (the same numbers): the statistics count it where the lower ID is owned
+      const double once = (newton_pair || j < nlocal || tag[i] < tag[j]) ? 1.0 : 0.0;
+      const int incontact =
+          pair_contact(i, j, particles[i], particles[j], history, once, true, cf, nullptr);
+      stat_contacts += once * incontact;
 
-      const bool swap = tag[i] > tag[j];
-      const int a = swap ? j : i, b = swap ? i : j;
-      const int incontact = pair_contact(type[a], type[b], particles[a], particles[b], history,
-                                         history_update, planes, info);
-      if (info.solved) {
-        stat_kept += info.plane_kept;
-        stat_solves += 1.0;
-        stat_iterations += info.iterations;
-        stat_plane += info.plane_rejected;
-        if (!info.converged) {
-          stat_failed += 1.0;
-          warn_not_converged(a, b);
+      if (twin) {
+        if (!incontact) {
+          touch[jj] = 0;
+          std::fill(history, history + history_size, 0.0);
+          continue;
         }
+        check_twin_contact(i, j, del, radsum);
       }
       if (!incontact) continue;
-      stat_contacts += 1.0;
 
       double fi[3], ti[3], tj[3];
       for (int k = 0; k < 3; k++) {
-        fi[k] = factor_lj * (swap ? -info.force_i[k] : info.force_i[k]);
-        ti[k] = factor_lj * (swap ? info.torque_j[k] : info.torque_i[k]);
-        tj[k] = factor_lj * (swap ? info.torque_i[k] : info.torque_j[k]);
+        fi[k] = factor_lj * cf.force_i[k];
+        ti[k] = factor_lj * cf.torque_i[k];
+        tj[k] = factor_lj * cf.torque_j[k];
       }
 
       MathExtra::add3(f[i], fi, f[i]);
       MathExtra::add3(torque[i], ti, torque[i]);
+      if (heatflow) heatflow[i] += factor_lj * cf.heat_i;
       if (newton_pair || j < nlocal) {
         MathExtra::sub3(f[j], fi, f[j]);
         MathExtra::add3(torque[j], tj, torque[j]);
+        if (heatflow) heatflow[j] -= factor_lj * cf.heat_i;
       }
 
       // virial of the centre-of-mass motion: the branch vectors r_cj - r_ci = X_i - X_j,
@@ -409,8 +437,8 @@ void PairGranularSuperellipsoid::update_rigid_masses()
 }
 
 /* ----------------------------------------------------------------------
-   m_eff of a contact (SPEC.md section 3): a rigid body counts with its total
-   mass, a particle of the fix freeze group as infinitely heavy
+   m_eff of a contact: a rigid body counts with its total mass, a particle of
+   the fix freeze group as infinitely heavy (as pair granular)
 ------------------------------------------------------------------------- */
 
 inline double PairGranularSuperellipsoid::effective_mass(const Particle &pi, const Particle &pj)
@@ -421,164 +449,103 @@ inline double PairGranularSuperellipsoid::effective_mass(const Particle &pi, con
 }
 
 /* ----------------------------------------------------------------------
-   exact contact test and forces for a pair whose bounding spheres overlap
-   history: this pair's slot in fix neigh/history (or a copy, for single())
-   returns 1 if the particles touch, with forces and torques in info
+   one pair of owned or ghost atoms i, j whose bounding spheres overlap,
+   computed with the lower atom ID as the kernel's body i: the contact
+   protocol, then the granular model of the type pair.
+   history: this pair's slot (the protocol's cache, then the model's history)
+   or a copy; count: weight of the pair in the solver statistics; live: false
+   for single() and computes (no kept planes, nothing advances).
+   Returns 1 if in contact, with the force on i, the torques on i and j and the
+   heat flow into i in cf, and the geometry in report (if not null)
 ------------------------------------------------------------------------- */
 
-int PairGranularSuperellipsoid::pair_contact(int itype, int jtype, const Particle &pi,
-                                             const Particle &pj, double *history,
-                                             bool history_update, bool planes, ContactInfo &info)
+int PairGranularSuperellipsoid::pair_contact(int i, int j, const Particle &pi, const Particle &pj,
+                                             double *history, double count, bool live,
+                                             ContactForces &cf, ContactReport *report)
 {
-  using namespace SuperEllipsoid;
-  const Body &bi = pi.body, &bj = pj.body;
+  const bool swap = atom->tag[i] > atom->tag[j];
+  const int a = swap ? j : i, b = swap ? i : j;
+  const Particle &pa = swap ? pj : pi, &pb = swap ? pi : pj;
+  const int atype = atom->type[a], btype = atom->type[b];
+  GranularModelSuperellipsoid *const model = pair_model[atype][btype];
 
-  info.solved = 0;
-  info.plane_rejected = 0;
-  info.plane_kept = 0;
-  info.converged = 1;
-  info.iterations = 0;
-  double *tangential = history + HIST_XI;
-
-  // the separating plane found at an earlier step of this epoch, if any: its support bounds
-  // are stored for the orientations at the epoch's start and grow by R c (bound radius R,
-  // chord c of the rotation since that start)
-
-  const double drift_i = bi.shape->bound_radius * pi.chord;
-  const double drift_j = bj.shape->bound_radius * pj.chord;
-  KeptPlane kept;
-  const bool has_plane = planes && history[HIST_EPOCH] == plane_epoch;
-  if (has_plane) {
-    kept.normal = Vec3(history[HIST_PLANE], history[HIST_PLANE + 1], history[HIST_PLANE + 2]);
-    kept.support_i = history[HIST_SUPPORT] + drift_i;
-    kept.support_j = history[HIST_SUPPORT + 1] + drift_j;
-  } else if (history_update) {
-    history[HIST_EPOCH] = 0.0;    // none, or of another epoch (restart file, earlier run)
+  SuperEllipsoid::PairContact c;
+  if (live) {
+    SuperEllipsoid::pair_contact_step(pa.placed, pb.placed, history, pair_settings[atype][btype],
+                                      c);
+  } else {
+    SuperEllipsoid::PairSettings set = pair_settings[atype][btype];
+    set.update = set.planes = false;
+    SuperEllipsoid::pair_contact_step(pa.placed, pb.placed, history, set, c);
   }
-
-  // oriented bounding boxes, trying the last separating axis first; not for a pair that
-  // touched at the last step (nonzero tangential history): its boxes intersect all but surely.
-  // Boxes that intersected at their last test most likely still do: that test (15 axes, all
-  // failing) waits until the plane through the warm start has not separated the pair
-
-  const bool touched = tangential[0] != 0.0 || tangential[1] != 0.0 || tangential[2] != 0.0;
-  int axis = -1;
-  bool defer_box = false;
-  if (bounding_box_flag && !touched) {
-    if (history[HIST_AXIS] == BOXES_INTERSECT) {
-      defer_box = true;
-    } else {
-      axis = static_cast<int>(history[HIST_AXIS]) - 1;
-      const bool separated = obb_separated(bi, bj, axis);
-      if (history_update) history[HIST_AXIS] = separated ? axis + 1 : BOXES_INTERSECT;
-      if (separated) {
-        tangential[0] = tangential[1] = tangential[2] = 0.0;
-        return 0;
-      }
+  if (c.solved && count > 0.0) {
+    stat_solves += count;
+    stat_iterations += count * c.iterations;
+    stat_plane += count * c.plane_rejected;
+    stat_kept += count * c.plane_kept;
+    if (!c.converged) {
+      stat_failed += count;
+      warn_not_converged(a, b);
     }
   }
 
-  // midway point, warm started from the last step (stored relative to the centre midpoint)
+  double *const model_history = history + PairCache::SIZE;
+  const int model_size = history_size - PairCache::SIZE;
+  if (!c.geometry) {
+    std::fill(model_history, model_history + model_size, 0.0);
+    return 0;
+  }
 
-  const Vec3 midpoint = 0.5 * (bi.center + bj.center);
-  ContactGuess guess;
-  guess.valid = history[HIST_NU] > 0.0;
-  guess.point =
-      midpoint + Vec3(history[HIST_POINT], history[HIST_POINT + 1], history[HIST_POINT + 2]);
-  guess.nu = history[HIST_NU];
-  guess.touching = touched;
+  // the model's inputs, in its conventions (nx from b to a)
+  GranularModelSuperellipsoid::Contact k;
+  const Vec3 &ca = pa.placed.body.center, &cb = pb.placed.body.center;
+  for (int d = 0; d < 3; d++) {
+    k.nx[d] = -c.normal[d];
+    k.branch_i[d] = c.point[d] - ca[d];
+    k.branch_j[d] = c.point[d] - cb[d];
+    k.omegai[d] = pa.omega[d];
+    k.omegaj[d] = pb.omega[d];
+  }
+  point_velocity(pa.v, pa.omega, k.branch_i, k.vi);
+  point_velocity(pb.v, pb.omega, k.branch_j, k.vj);
+  k.delta = c.delta;
+  k.curvature_radius = c.curvature_radius;
+  k.contact_radius = c.contact_radius;
+  k.meff = effective_mass(pa, pb);
 
-  // a pair separated at the last solve is first tested against the plane through the
-  // warm start (exact support functions: never rejects a touching pair). With a kept plane
-  // that test is most often proven here, as solve_contact() would prove it (the same result);
-  // without a proof the solver gets body i's values from it (and needs no kept plane)
-  const Formulation form = geometric_flag ? Formulation::GEOMETRIC : Formulation::MIDWAY;
-  GuessValues at_guess;
-  if (has_plane && !touched && kept_plane_test(bi, bj, form, guess, kept, at_guess)) {
-    info.solved = 1;
-    info.plane_rejected = info.plane_kept = 1;
-    if (history_update) {
-      const Vec3 rel = guess.point - midpoint;
-      for (int k = 0; k < 3; k++) history[HIST_POINT + k] = rel[k];
-      history[HIST_NU] = guess.nu;
+  // separated but in reach of a model acting beyond contact: its own rule
+  if (!c.touching) {
+    if (!model->in_contact(k, c.was_touching)) {
+      std::fill(model_history, model_history + model_size, 0.0);
+      return 0;
     }
-    tangential[0] = tangential[1] = tangential[2] = 0.0;
-    return 0;
-  }
-  SolverSettings settings;
-  settings.plane_rejection = true;
-  if (defer_box) settings.box_axis = &axis;
-  if (at_guess.valid) settings.guess_values = &at_guess;
-  const ContactSolution sol = solve_contact(bi, bj, form, guess, settings);
-
-  // the deferred box test separated the pair: as if made first (the history point kept)
-  if (sol.box_separated) {
-    if (history_update) history[HIST_AXIS] = axis + 1;
-    tangential[0] = tangential[1] = tangential[2] = 0.0;
-    return 0;
-  }
-  info.solved = 1;
-  info.iterations = sol.iterations;
-  info.plane_rejected = sol.plane_rejected;
-  info.plane_kept = sol.plane_kept;
-  info.converged = (sol.status != ContactStatus::NOT_CONVERGED);
-
-  // a plane test that separated the pair with its support functions: its plane is kept for
-  // the next steps, the bounds as for the orientations at the epoch's start
-  if (sol.plane_rejected && !sol.plane_kept && history_update) {
-    for (int k = 0; k < 3; k++) history[HIST_PLANE + k] = sol.normal[k];
-    history[HIST_SUPPORT] = sol.plane_support_i + drift_i;
-    history[HIST_SUPPORT + 1] = sol.plane_support_j + drift_j;
-    history[HIST_EPOCH] = plane_epoch;
+    history[PairCache::TOUCH] = 1.0;
   }
 
-  // a failed solve is no good start for the next step
-  if (history_update) {
-    const Vec3 rel = sol.point - midpoint;
-    for (int k = 0; k < 3; k++) history[HIST_POINT + k] = info.converged ? rel[k] : 0.0;
-    history[HIST_NU] = info.converged ? sol.nu : 0.0;
+  if (heat_flag) {
+    model->Ti = atom->temperature[a];
+    model->Tj = atom->temperature[b];
   }
+  model->compute(k, model_history);
 
-  if (!sol.touching) {
-    tangential[0] = tangential[1] = tangential[2] = 0.0;
-    return 0;
+  // back to the order i, j
+  const double sign = swap ? -1.0 : 1.0;
+  for (int d = 0; d < 3; d++) {
+    cf.force_i[d] = sign * model->forces[d];
+    cf.torque_i[d] = swap ? model->torquesj[d] : model->torquesi[d];
+    cf.torque_j[d] = swap ? model->torquesi[d] : model->torquesj[d];
   }
+  cf.heat_i = heat_flag ? sign * model->dq : 0.0;
 
-  const Overlap overlap = compute_overlap(bi, bj, sol);
-  const ContactCoeffs &coeffs = kernel_coeffs[itype * (atom->ntypes + 1) + jtype];
-
-  const double meff = effective_mass(pi, pj);
-
-  ContactState state;
-  state.normal = sol.normal;
-  state.branch_i = sol.point - bi.center;
-  state.branch_j = sol.point - bj.center;
-  state.delta = overlap.delta;
-  state.meff = meff;
-  state.v_i = Vec3(pi.v[0], pi.v[1], pi.v[2]);
-  state.v_j = Vec3(pj.v[0], pj.v[1], pj.v[2]);
-  state.omega_i = Vec3(pi.omega[0], pi.omega[1], pi.omega[2]);
-  state.omega_j = Vec3(pj.omega[0], pj.omega[1], pj.omega[2]);
-
-  // the contact radius (curvatures at the surface points) only when a model uses it
-  state.contact_radius = 0.0;
-  if (coeffs.normal == NormalModel::HERTZ || coeffs.damping == DampingModel::VISCOELASTIC)
-    state.contact_radius = contact_radius(
-        bi, bj, overlap, gaussian_flag ? CurvatureMode::GAUSSIAN : CurvatureMode::MEAN, pi.radius,
-        pj.radius);
-
-  const PairForce pf = pair_force(coeffs, state, tangential, history_update, update->dt);
-
-  for (int k = 0; k < 3; k++) {
-    info.force_i[k] = pf.force_i[k];
-    info.torque_i[k] = pf.torque_i[k];
-    info.torque_j[k] = pf.torque_j[k];
-    info.normal[k] = sol.normal[k];
-    info.branch_i[k] = state.branch_i[k];
-    info.branch_j[k] = state.branch_j[k];
+  if (report) {
+    for (int d = 0; d < 3; d++) {
+      report->normal[d] = sign * c.normal[d];
+      report->point[d] = c.point[d];
+      report->force[d] = cf.force_i[d];
+    }
+    report->delta = c.delta;
+    report->fnormal = model->Fntot;
   }
-  info.fnormal = pf.fnormal;
-  info.delta = overlap.delta;
   return 1;
 }
 
@@ -586,12 +553,12 @@ void PairGranularSuperellipsoid::fill_particle(int i, const SuperEllipsoid::Shap
                                                Particle &p) const
 {
   const AtomVecEllipsoid::BonusSuper &b = avec->bonus_super[atom->ellipsoid[i]];
-  place_body(b, atom->x[i], shape, p.body);
-  angular_velocity(p.body, atom->angmom[i], b.inertia, p.omega);
-  p.radius = atom->radius[i];
+  place_body(b, atom->x[i], shape, p.placed.body);
+  angular_velocity(p.placed.body, atom->angmom[i], b.inertia, p.omega);
+  p.placed.radius = atom->radius[i];
+  p.placed.chord = 0.0;
   p.mass = (fix_rigid && mass_rigid[i] > 0.0) ? mass_rigid[i] : atom->rmass[i];
   for (int k = 0; k < 3; k++) p.v[k] = atom->v[i][k];
-  p.chord = 0.0;
   p.frozen = (atom->mask[i] & freeze_group_bit) ? 1 : 0;
 }
 
@@ -637,7 +604,8 @@ void PairGranularSuperellipsoid::gather_bodies()
       for (int k = 0; k < 4; k++) quat_ref[i][k] = bonus[ellipsoid[i]].quat[k];
   }
   for (int i = 0; i < nall; i++)
-    particles[i].chord = SuperEllipsoid::rotation_chord(bonus[ellipsoid[i]].quat, quat_ref[i]);
+    particles[i].placed.chord =
+        SuperEllipsoid::rotation_chord(bonus[ellipsoid[i]].quat, quat_ref[i]);
 }
 
 /* ----------------------------------------------------------------------
@@ -705,6 +673,58 @@ void PairGranularSuperellipsoid::warn_not_converged(int i, int j)
 }
 
 /* ----------------------------------------------------------------------
+   true if the bounding spheres of i and j (centre distance del = x_i - x_j,
+   radius sum radsum, overlapping) also overlap through another periodic image,
+   or if j is an image of i itself (only when image_shifts is not empty)
+------------------------------------------------------------------------- */
+
+bool PairGranularSuperellipsoid::twin_image(int i, int j, const double *del, double radsum) const
+{
+  if (atom->tag[i] == atom->tag[j]) return true;
+  for (const auto &s : image_shifts) {
+    const double d[3] = {del[0] + s[0], del[1] + s[1], del[2] + s[2]};
+    if (MathExtra::lensq3(d) < radsum * radsum) return true;
+  }
+  return false;
+}
+
+/* ----------------------------------------------------------------------
+   i and j are in contact and have a twin image (twin_image()): an error if
+   j is an image of i, or if the twin images are in contact as well
+------------------------------------------------------------------------- */
+
+void PairGranularSuperellipsoid::check_twin_contact(int i, int j, const double *del, double radsum)
+{
+  const tagint *tag = atom->tag;
+  if (tag[i] == tag[j])
+    error->one(FLERR,
+               "Pair style granular/superellipsoid: atom {} touches its own periodic image "
+               "(bounding radius {:.8g}): the periodic box is too small for this particle; use "
+               "a box wider than its bounding diameter {:.8g} along the periodic directions, or "
+               "a non-periodic boundary",
+               tag[i], atom->radius[i], 2.0 * atom->radius[i]);
+
+  // the other images of j whose bounding spheres overlap i's: in contact too?
+  const Particle &pi = particles[i];
+  for (const auto &s : image_shifts) {
+    const double d[3] = {del[0] + s[0], del[1] + s[1], del[2] + s[2]};
+    if (MathExtra::lensq3(d) >= radsum * radsum) continue;
+    Particle pj = particles[j];
+    for (int k = 0; k < 3; k++) pj.placed.body.center[k] -= s[k];
+    std::vector<double> scratch(history_size, 0.0);
+    ContactForces cf;
+    if (pair_contact(i, j, pi, pj, scratch.data(), 0.0, false, cf, nullptr))
+      error->one(FLERR,
+                 "Pair style granular/superellipsoid: atoms {} and {} touch directly and through "
+                 "a periodic image at once (periodic shift {:.8g} {:.8g} {:.8g}): the periodic box "
+                 "is too small for these particles, their contact histories cannot be kept "
+                 "apart; use a box wider than twice the sum of their bounding radii ({:.8g}) "
+                 "along the periodic directions, or a non-periodic boundary",
+                 tag[i], tag[j], s[0], s[1], s[2], 2.0 * radsum);
+  }
+}
+
+/* ----------------------------------------------------------------------
    allocate all arrays
 ------------------------------------------------------------------------- */
 
@@ -719,22 +739,24 @@ void PairGranularSuperellipsoid::allocate()
   std::fill(&setflag[0][0], &setflag[0][0] + rows * rows, 0);
   memory->create(cutsq, rows, rows, "pair:cutsq");
   memory->create(cutoff_type, rows, rows, "pair:cutoff_type");
-  memory->create(normal_model, rows, rows, "pair:normal_model");
-  memory->create(kn, rows, rows, "pair:kn");
-  memory->create(eta_n0, rows, rows, "pair:eta_n0");
-  memory->create(damping_model, rows, rows, "pair:damping_model");
-  memory->create(limit_damping, rows, rows, "pair:limit_damping");
-  memory->create(tangential_model, rows, rows, "pair:tangential_model");
-  memory->create(kt, rows, rows, "pair:kt");
-  memory->create(xgammat, rows, rows, "pair:xgammat");
-  memory->create(mu, rows, rows, "pair:mu");
-  kernel_coeffs = new SuperEllipsoid::ContactCoeffs[rows * rows];
+  memory->create(model_index, rows, rows, "pair:model_index");
+  std::fill(&model_index[0][0], &model_index[0][0] + rows * rows, -1);
+  pair_model = new GranularModelSuperellipsoid **[rows];
+  pair_model[0] = new GranularModelSuperellipsoid *[rows * rows]();
+  for (int i = 1; i < rows; i++) pair_model[i] = pair_model[0] + i * rows;
+  memory->create(reach, rows, rows, "pair:reach");
+  std::fill(&reach[0][0], &reach[0][0] + rows * rows, 0.0);
+  pair_settings = new SuperEllipsoid::PairSettings *[rows];
+  pair_settings[0] = new SuperEllipsoid::PairSettings[rows * rows];
+  for (int i = 1; i < rows; i++) pair_settings[i] = pair_settings[0] + i * rows;
 
   // per type largest bounding radii, for the automatic cutoff
   onerad_dynamic = new double[rows];
   onerad_frozen = new double[rows];
   maxrad_dynamic = new double[rows];
   maxrad_frozen = new double[rows];
+  std::fill(maxrad_dynamic, maxrad_dynamic + rows, 0.0);
+  std::fill(maxrad_frozen, maxrad_frozen + rows, 0.0);
 }
 
 /* ----------------------------------------------------------------------
@@ -771,9 +793,9 @@ void PairGranularSuperellipsoid::settings(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff I J hooke|hertz kn eta_n0 tangential linear_history|classic kt x_gamma_t mu
-              [damping mass_velocity|viscoelastic] [limit_damping] [cutoff value]
-   keywords in any order after the normal model
+   pair_coeff I J normal_model args [tangential ...] [damping ...] [rolling ...]
+              [twisting ...] [heat ...] [limit_damping] [cutoff value]:
+   the syntax of pair granular (GranularModelSuperellipsoid::parse())
 ------------------------------------------------------------------------- */
 
 void PairGranularSuperellipsoid::coeff(int narg, char **arg)
@@ -785,103 +807,66 @@ void PairGranularSuperellipsoid::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
-  auto nonnegative = [&](const char *str, const char *name) {
-    const double value = utils::numeric(FLERR, str, false, lmp);
-    if (value < 0.0)
-      error->all(FLERR, "Pair_coeff granular/superellipsoid {} must be >= 0, not {}", name, str);
-    return value;
-  };
-
-  int normal_one;
-  if (strcmp(arg[2], "hooke") == 0)
-    normal_one = HOOKE;
-  else if (strcmp(arg[2], "hertz") == 0)
-    normal_one = HERTZ;
-  else
-    error->all(FLERR,
-               "Unknown pair_coeff granular/superellipsoid normal model {}: expected "
-               "hooke or hertz",
-               arg[2]);
-  if (narg < 5) utils::missing_cmd_args(FLERR, fmt::format("pair_coeff {}", arg[2]), error);
-  const double kn_one = nonnegative(arg[3], "kn");
-  const double eta_n0_one = nonnegative(arg[4], "eta_n0");
-
-  int damping_one = VISCOELASTIC;
-  int tangential_one = NONE;
-  int limit_one = 0;
-  double kt_one = 0.0, xgammat_one = 0.0, mu_one = 0.0;
+  auto model = std::make_unique<GranularModelSuperellipsoid>(lmp);
   double cutoff_one = -1.0;
+  const int iarg = model->parse(arg, 2, narg, "pair_coeff granular/superellipsoid", &cutoff_one);
+  if (iarg < narg)
+    error->all(FLERR, "Unknown pair_coeff granular/superellipsoid keyword: {}", arg[iarg]);
+  models.push_back(std::move(model));
 
-  int iarg = 5;
-  while (iarg < narg) {
-    if (strcmp(arg[iarg], "tangential") == 0) {
-      if (iarg + 5 > narg) utils::missing_cmd_args(FLERR, "pair_coeff tangential", error);
-      if (strcmp(arg[iarg + 1], "linear_history") == 0)
-        tangential_one = LINEAR_HISTORY;
-      else if (strcmp(arg[iarg + 1], "classic") == 0)
-        tangential_one = CLASSIC;
-      else
-        error->all(FLERR,
-                   "Unknown pair_coeff granular/superellipsoid tangential model {}: "
-                   "expected linear_history or classic",
-                   arg[iarg + 1]);
-      kt_one = nonnegative(arg[iarg + 2], "kt");
-      xgammat_one = nonnegative(arg[iarg + 3], "x_gamma_t");
-      mu_one = nonnegative(arg[iarg + 4], "mu");
-      iarg += 5;
-    } else if (strcmp(arg[iarg], "damping") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff damping", error);
-      if (strcmp(arg[iarg + 1], "mass_velocity") == 0)
-        damping_one = MASS_VELOCITY;
-      else if (strcmp(arg[iarg + 1], "viscoelastic") == 0)
-        damping_one = VISCOELASTIC;
-      else
-        error->all(FLERR,
-                   "Unknown pair_coeff granular/superellipsoid damping model {}: "
-                   "expected mass_velocity or viscoelastic",
-                   arg[iarg + 1]);
-      iarg += 2;
-    } else if (strcmp(arg[iarg], "limit_damping") == 0) {
-      limit_one = 1;
-      iarg += 1;
-    } else if (strcmp(arg[iarg], "cutoff") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff cutoff", error);
-      cutoff_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (cutoff_one <= 0.0)
-        error->all(FLERR, "Pair_coeff granular/superellipsoid cutoff must be > 0, not {}",
-                   arg[iarg + 1]);
-      iarg += 2;
-    } else {
-      error->all(FLERR, "Unknown pair_coeff granular/superellipsoid keyword: {}", arg[iarg]);
-    }
-  }
-
-  if (tangential_one == NONE)
-    error->all(FLERR,
-               "Pair_coeff granular/superellipsoid {} {} requires a tangential model: "
-               "add 'tangential linear_history kt x_gamma_t mu'",
-               arg[0], arg[1]);
-  if (kt_one == 0.0 && mu_one > 0.0)
-    error->all(FLERR, "Pair_coeff granular/superellipsoid: kt must be > 0 when mu > 0");
-
-  // every type pair i <= j of the two ranges takes these model forms and coefficients
+  // every type pair i <= j of the two ranges takes this model
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
     for (int j = std::max(jlo, i); j <= jhi; j++, count++) {
       setflag[i][j] = 1;
+      model_index[i][j] = static_cast<int>(models.size()) - 1;
       cutoff_type[i][j] = cutoff_type[j][i] = cutoff_one;
-      normal_model[i][j] = normal_one;
-      kn[i][j] = kn_one;
-      eta_n0[i][j] = eta_n0_one;
-      damping_model[i][j] = damping_one;
-      limit_damping[i][j] = limit_one;
-      tangential_model[i][j] = tangential_one;
-      kt[i][j] = kt_one;
-      xgammat[i][j] = xgammat_one;
-      mu[i][j] = mu_one;
     }
-
   if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients" + utils::errorurl(21));
+  prune_models();
+}
+
+/* ----------------------------------------------------------------------
+   delete the models no type pair set by pair_coeff refers to (pair_coeff given
+   again, mixed models of an earlier init, which init_one() mixes anew)
+------------------------------------------------------------------------- */
+
+void PairGranularSuperellipsoid::prune_models()
+{
+  const int ntypes = atom->ntypes;
+  std::vector<int> renumber(models.size(), -1);
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++)
+      if (setflag[i][j] && model_index[i][j] >= 0) renumber[model_index[i][j]] = 0;
+  int kept = 0;
+  for (size_t m = 0; m < models.size(); m++)
+    if (renumber[m] == 0) {
+      renumber[m] = kept;
+      if (static_cast<int>(m) != kept) models[kept] = std::move(models[m]);
+      kept++;
+    }
+  models.resize(kept);
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = 1; j <= ntypes; j++) {
+      model_index[i][j] = (i <= j && setflag[i][j]) ? renumber[model_index[i][j]] : -1;
+      pair_model[i][j] = nullptr;
+    }
+}
+
+/* ----------------------------------------------------------------------
+   the sub-model names of the model of type pair i,i, for messages
+------------------------------------------------------------------------- */
+
+std::string PairGranularSuperellipsoid::model_forms(int i) const
+{
+  using namespace Granular_NS;
+  const auto &m = models[model_index[i][i]];
+  std::string forms;
+  for (int k : {NORMAL, DAMPING, TANGENTIAL, ROLLING, TWISTING, HEAT}) {
+    const std::string &name = m->sub_models[k]->name;
+    if (k <= TANGENTIAL || name != "none") forms += (forms.empty() ? "" : " ") + name;
+  }
+  return forms;
 }
 
 /* ----------------------------------------------------------------------
@@ -890,6 +875,14 @@ void PairGranularSuperellipsoid::coeff(int narg, char **arg)
 
 void PairGranularSuperellipsoid::init_style()
 {
+  // pair_write (Pair::write_file(), not virtual) initialises the pair style, then tabulates
+  // single() over distances: meaningless here, refused before it writes a table of zeros
+  if (input->command && strcmp(input->command, "pair_write") == 0)
+    error->all(FLERR,
+               "Pair style granular/superellipsoid does not support pair_write: its forces "
+               "depend on the shapes, orientations and contact history of two particles, not "
+               "on their distance alone");
+
   avec = dynamic_cast<AtomVecEllipsoid *>(atom->style_match("ellipsoid"));
   if (!avec || !atom->superellipsoid_flag)
     error->all(FLERR,
@@ -903,6 +896,47 @@ void PairGranularSuperellipsoid::init_style()
     error->all(FLERR,
                "Pair style granular/superellipsoid requires ghost atoms store velocity: "
                "use comm_modify vel yes");
+
+  // what the models need: heat, beyond contact; the history of each sub-model kind at the
+  // same offset in every model (the largest of its kind), after the protocol's cache
+
+  prune_models();
+  heat_flag = 0;
+  beyond_contact = 0;
+  int extra_svector = 0;
+  int size_max[Granular_NS::NSUBMODELS] = {0};
+  for (const auto &m : models) {
+    if (m->sub_models[Granular_NS::HEAT]->name != "none") heat_flag = 1;
+    if (m->acts_beyond_contact()) beyond_contact = 1;
+    extra_svector = std::max(extra_svector, m->nsvector);
+    for (int k = 0; k < Granular_NS::NSUBMODELS; k++)
+      size_max[k] = std::max(size_max[k], m->sub_models[k]->size_history);
+  }
+  if (heat_flag && (!atom->temperature_flag || !atom->heatflow_flag))
+    error->all(FLERR,
+               "Pair style granular/superellipsoid: heat conduction needs the per-atom "
+               "temperature and heatflow properties (fix property/atom temperature heatflow, "
+               "with fix heat/flow to integrate them)");
+  int new_size = PairCache::SIZE;
+  for (int k = 0; k < Granular_NS::NSUBMODELS; k++) new_size += size_max[k];
+  if (fix_history && new_size != history_size)
+    error->all(FLERR,
+               "Pair style granular/superellipsoid: the models of pair_coeff need a contact "
+               "history of {} values per pair, the one of the earlier runs has {}; define the "
+               "pair style anew (pair_style command) to change them",
+               new_size, history_size);
+  history_size = new_size;
+  for (auto &m : models) {
+    int offset = 0;
+    for (int k = 0; k < Granular_NS::NSUBMODELS; k++) {
+      m->sub_models[k]->history_index = offset;
+      offset += size_max[k];
+    }
+  }
+
+  single_extra = SVECTOR_GRANULAR + SVECTOR_GEOMETRY + extra_svector;
+  delete[] svector;
+  svector = new double[single_extra];
 
   check_particles("init");
 
@@ -938,21 +972,35 @@ void PairGranularSuperellipsoid::init_style()
                "body fix at most, found {} and {}",
                nfreeze, nrigid);
 
-  // half list with the "touch" bit set while the bounding spheres overlap
+  // half list; the "touch" bit set while the bounding spheres overlap, or (models acting
+  // beyond contact) for every neighbour, as pair granular
 
-  neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_HISTORY);
+  int request = NeighConst::REQ_HISTORY;
+  if (!beyond_contact) request |= NeighConst::REQ_SIZE;
+  neighbor->add_request(this, request);
 
   // fix neigh/history replaces the dummy fix on the first init, keeping its position
 
   if (fix_history == nullptr) {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(
-        id_dummy, fmt::format("{} all NEIGH_HISTORY {}", id_history, static_cast<int>(HIST_SIZE)),
-        1));
+        id_dummy, fmt::format("{} all NEIGH_HISTORY {}", id_history, history_size), 1));
     fix_history->pair = this;
   }
 
-  // largest bounding radius per type, dynamic and frozen, for the automatic cutoff
+  // largest bounding radius per type, dynamic and frozen, for the automatic cutoff and
+  // the checks of the cutoffs (init_one()) and of the box (check_sizes())
 
+  largest_radii();
+  check_sizes("init");
+}
+
+/* ----------------------------------------------------------------------
+   largest bounding radius of the dynamic and of the frozen particles of each
+   type, over all ranks (0: none)
+------------------------------------------------------------------------- */
+
+void PairGranularSuperellipsoid::largest_radii()
+{
   const int ntypes = atom->ntypes;
   std::fill(onerad_dynamic, onerad_dynamic + ntypes + 1, 0.0);
   std::fill(onerad_frozen, onerad_frozen + ntypes + 1, 0.0);
@@ -961,88 +1009,171 @@ void PairGranularSuperellipsoid::init_style()
     double &largest = (frozen ? onerad_frozen : onerad_dynamic)[atom->type[k]];
     largest = std::max(largest, atom->radius[k]);
   }
-  MPI_Allreduce(&onerad_dynamic[1], &maxrad_dynamic[1], atom->ntypes, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(&onerad_frozen[1], &maxrad_frozen[1], atom->ntypes, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(&onerad_dynamic[1], &maxrad_dynamic[1], ntypes, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(&onerad_frozen[1], &maxrad_frozen[1], ntypes, MPI_DOUBLE, MPI_MAX, world);
 }
 
 /* ----------------------------------------------------------------------
-   init for one type pair i,j and corresponding j,i: mixing, cutoff
+   the largest centre distance at which particles of types i and j can touch:
+   the sum of their largest bounding radii (a dynamic particle with a dynamic or
+   frozen one; frozen pairs never interact), plus the reach of a model acting
+   beyond contact; 0 if no such pair is present
+------------------------------------------------------------------------- */
+
+double PairGranularSuperellipsoid::contact_distance(int i, int j) const
+{
+  double d = 0.0;
+  if (maxrad_dynamic[i] > 0.0 && maxrad_dynamic[j] > 0.0) d = maxrad_dynamic[i] + maxrad_dynamic[j];
+  if (maxrad_dynamic[i] > 0.0 && maxrad_frozen[j] > 0.0)
+    d = std::max(d, maxrad_dynamic[i] + maxrad_frozen[j]);
+  if (maxrad_frozen[i] > 0.0 && maxrad_dynamic[j] > 0.0)
+    d = std::max(d, maxrad_frozen[i] + maxrad_dynamic[j]);
+  return (d > 0.0) ? d + reach[i][j] : 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   the particles present must fit the cutoffs and the periodic box (collective):
+   - a cutoff below the contact distance of a type pair would let particles pass
+     through each other (the neighbor list misses touching pairs): an error;
+   - in a periodic box narrower than twice the largest contact distance a particle
+     could touch its own image, or another particle directly and through an image
+     at once, whose contact histories fix neigh/history cannot tell apart (it keys
+     them by atom ID): the lattice shifts for which that is possible are kept, and
+     compute() tests the pairs whose bounding spheres overlap against them
+     (twin_image(), check_twin_contact())
+   called at init (the cutoffs are checked by init_one() then) and whenever the
+   neighbor lists are rebuilt (particles may have arrived, the box may have changed)
+------------------------------------------------------------------------- */
+
+void PairGranularSuperellipsoid::check_sizes(const char *where)
+{
+  const bool run = strcmp(where, "run") == 0;
+  if (run) largest_radii();
+
+  const int ntypes = atom->ntypes;
+  double largest = 0.0;
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) {
+      const double d = contact_distance(i, j);
+      largest = std::max(largest, d);
+      if (run && d > 0.0 && cutsq[i][j] < d * d) check_cutoff(i, j, sqrt(cutsq[i][j]));
+    }
+
+  // shifts c0 a + c1 b + c2 c (box vectors, c_k in {-1, 0, 1}, 0 along non-periodic
+  // directions) shorter than twice the largest contact distance
+  image_shifts.clear();
+  const double *h = domain->h;
+  const double box[3][3] = {{h[0], 0.0, 0.0}, {h[5], h[1], 0.0}, {h[4], h[3], h[2]}};
+  const int *periodic = domain->periodicity;
+  const int dims = domain->dimension;
+  for (int c0 = -1; c0 <= 1; c0++)
+    for (int c1 = -1; c1 <= 1; c1++)
+      for (int c2 = -1; c2 <= 1; c2++) {
+        const int c[3] = {c0, c1, c2};
+        bool ok = c0 || c1 || c2;
+        for (int k = 0; k < 3; k++)
+          if (c[k] && (!periodic[k] || k >= dims)) ok = false;
+        if (!ok) continue;
+        std::array<double, 3> shift = {0.0, 0.0, 0.0};
+        for (int k = 0; k < 3; k++)
+          for (int m = 0; m < 3; m++) shift[m] += c[k] * box[k][m];
+        if (MathExtra::lensq3(shift.data()) < 4.0 * largest * largest)
+          image_shifts.push_back(shift);
+      }
+}
+
+/* ----------------------------------------------------------------------
+   error if the cutoff of types i, j is below their contact distance
+------------------------------------------------------------------------- */
+
+void PairGranularSuperellipsoid::check_cutoff(int i, int j, double cutoff) const
+{
+  const double d = contact_distance(i, j);
+  if (cutoff >= d) return;
+  error->all(FLERR,
+             "Pair style granular/superellipsoid: the cutoff {:.8g} of atom types {} and {} is "
+             "smaller than the sum {:.8g} of the largest bounding radii of their particles, so "
+             "touching pairs would be missed and pass through each other; use a cutoff of at "
+             "least {:.8g} (pair_style or pair_coeff cutoff), or none to have it set from the "
+             "particles",
+             cutoff, i, j, d, d);
+}
+
+/* ----------------------------------------------------------------------
+   init for one type pair i,j and corresponding j,i: mixing, protocol
+   settings, reach beyond contact, cutoff
 ------------------------------------------------------------------------- */
 
 double PairGranularSuperellipsoid::init_one(int i, int j)
 {
   if (setflag[i][j] == 0) {
-    if (normal_model[i][i] != normal_model[j][j] || damping_model[i][i] != damping_model[j][j] ||
-        tangential_model[i][i] != tangential_model[j][j] ||
-        limit_damping[i][i] != limit_damping[j][j])
+    // mixed by LAMMPS' rules (GranularModel::mix_coeffs(): the same sub-models, geometric
+    // means of most coefficients, limit_damping if either has it)
+    auto mixed = std::make_unique<GranularModelSuperellipsoid>(lmp);
+    GranularModelSuperellipsoid *mi = models[model_index[i][i]].get();
+    GranularModelSuperellipsoid *mj = models[model_index[j][j]].get();
+    if (mixed->mix_coeffs(mi, mj) != -1)
       error->all(FLERR,
                  "Pair granular/superellipsoid: types {} and {} use different model forms "
-                 "({} {} {}{} vs {} {} {}{}), cannot mix; set pair_coeff {} {} explicitly",
-                 i, j, normal_names[normal_model[i][i]], damping_names[damping_model[i][i]],
-                 tangential_names[tangential_model[i][i]],
-                 limit_damping[i][i] ? " limit_damping" : "", normal_names[normal_model[j][j]],
-                 damping_names[damping_model[j][j]], tangential_names[tangential_model[j][j]],
-                 limit_damping[j][j] ? " limit_damping" : "", i, j);
-
-    // geometric mean of every coefficient
-    normal_model[i][j] = normal_model[i][i];
-    damping_model[i][j] = damping_model[i][i];
-    tangential_model[i][j] = tangential_model[i][i];
-    limit_damping[i][j] = limit_damping[i][i];
-    kn[i][j] = sqrt(kn[i][i] * kn[j][j]);
-    eta_n0[i][j] = sqrt(eta_n0[i][i] * eta_n0[j][j]);
-    kt[i][j] = sqrt(kt[i][i] * kt[j][j]);
-    xgammat[i][j] = sqrt(xgammat[i][i] * xgammat[j][j]);
-    mu[i][j] = sqrt(mu[i][i] * mu[j][j]);
+                 "({} vs {}), cannot mix; set pair_coeff {} {} explicitly",
+                 i, j, model_forms(i), model_forms(j), i, j);
+    mixed->init();
+    mixed->init_superellipsoid();
+    for (int k = 0; k < Granular_NS::NSUBMODELS; k++)
+      mixed->sub_models[k]->history_index = mi->sub_models[k]->history_index;
+    models.push_back(std::move(mixed));
+    model_index[i][j] = static_cast<int>(models.size()) - 1;
     cutoff_type[i][j] = cutoff_type[j][i] = MAX(cutoff_type[i][i], cutoff_type[j][j]);
   }
 
-  normal_model[j][i] = normal_model[i][j];
-  damping_model[j][i] = damping_model[i][j];
-  tangential_model[j][i] = tangential_model[i][j];
-  limit_damping[j][i] = limit_damping[i][j];
-  kn[j][i] = kn[i][j];
-  eta_n0[j][i] = eta_n0[i][j];
-  kt[j][i] = kt[i][j];
-  xgammat[j][i] = xgammat[i][j];
-  mu[j][i] = mu[i][j];
+  GranularModelSuperellipsoid *model = models[model_index[i][j]].get();
+  if (heat_flag && model->sub_models[Granular_NS::HEAT]->name == "none")
+    error->all(FLERR,
+               "Pair granular/superellipsoid: heat conduction needs a heat model for every pair "
+               "of types: none for types {} and {}",
+               i, j);
+  model->dt = update->dt;
+  pair_model[i][j] = pair_model[j][i] = model;
 
-  SuperEllipsoid::ContactCoeffs c;
-  c.normal = (normal_model[i][j] == HERTZ) ? SuperEllipsoid::NormalModel::HERTZ
-                                           : SuperEllipsoid::NormalModel::HOOKE;
-  c.kn = kn[i][j];
-  c.eta_n0 = eta_n0[i][j];
-  c.damping = (damping_model[i][j] == MASS_VELOCITY) ? SuperEllipsoid::DampingModel::MASS_VELOCITY
-                                                     : SuperEllipsoid::DampingModel::VISCOELASTIC;
-  c.tangential = (tangential_model[i][j] == CLASSIC)
-      ? SuperEllipsoid::TangentialModel::CLASSIC
-      : SuperEllipsoid::TangentialModel::LINEAR_HISTORY;
-  c.kt = kt[i][j];
-  c.xgammat = xgammat[i][j];
-  c.mu = mu[i][j];
-  c.limit_damping = limit_damping[i][j] != 0;
-  const int n = atom->ntypes + 1;
-  kernel_coeffs[i * n + j] = kernel_coeffs[j * n + i] = c;
+  SuperEllipsoid::PairSettings set;
+  set.form = geometric_flag ? SuperEllipsoid::Formulation::GEOMETRIC
+                            : SuperEllipsoid::Formulation::MIDWAY;
+  set.curvature = gaussian_flag ? SuperEllipsoid::CurvatureMode::GAUSSIAN
+                                : SuperEllipsoid::CurvatureMode::MEAN;
+  set.bounding_box = bounding_box_flag != 0;
+  set.curvature_needed = model->needs_curvature();
+  set.beyond_contact = model->acts_beyond_contact();
+  pair_settings[i][j] = pair_settings[j][i] = set;
+
+  // the largest gap in contact (models acting beyond contact): the pull-off distance for the
+  // largest curvature radius, which is capped at the smaller bounding radius
+  double largest = 0.0;
+  for (int k = 1; k <= atom->ntypes; k++)
+    largest = std::max(largest, std::max(maxrad_dynamic[k], maxrad_frozen[k]));
+  auto largest_of = [&](int t) {
+    const double r = std::max(maxrad_dynamic[t], maxrad_frozen[t]);
+    return (r > 0.0) ? r : largest;
+  };
+  reach[i][j] = reach[j][i] = model->reach(std::min(largest_of(i), largest_of(j)));
 
   // cutoff: per pair, else global, else from the bounding radii (as pair style granular)
 
   double cutoff = 0.0;
   if (cutoff_type[i][j] > 0.0) {
     cutoff = cutoff_type[i][j];
+    check_cutoff(i, j, cutoff);
   } else if (cutoff_global > 0.0) {
     cutoff = cutoff_global;
-  } else if ((maxrad_dynamic[i] > 0.0 && maxrad_dynamic[j] > 0.0) ||
-             (maxrad_dynamic[i] > 0.0 && maxrad_frozen[j] > 0.0) ||
-             (maxrad_frozen[i] > 0.0 && maxrad_dynamic[j] > 0.0)) {
-    cutoff = maxrad_dynamic[i] + maxrad_dynamic[j];
-    cutoff = MAX(cutoff, maxrad_dynamic[i] + maxrad_frozen[j]);
-    cutoff = MAX(cutoff, maxrad_frozen[i] + maxrad_dynamic[j]);
+    check_cutoff(i, j, cutoff);
+  } else if (contact_distance(i, j) > 0.0) {
+    cutoff = contact_distance(i, j);
   } else {
     // no particle of type i or j yet: do not shrink the neighbor bins
     for (int k = 1; k <= atom->ntypes; k++) {
       cutoff = MAX(cutoff, 2.0 * maxrad_dynamic[k]);
       cutoff = MAX(cutoff, 2.0 * maxrad_frozen[k]);
     }
+    cutoff += reach[i][j];
   }
   return cutoff;
 }
@@ -1052,6 +1183,13 @@ double PairGranularSuperellipsoid::init_one(int i, int j)
 void PairGranularSuperellipsoid::setup()
 {
   nwarnings = 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularSuperellipsoid::reset_dt()
+{
+  for (auto &m : models) m->dt = update->dt;
 }
 
 /* ----------------------------------------------------------------------
@@ -1077,35 +1215,33 @@ void PairGranularSuperellipsoid::finish()
 }
 
 /* ----------------------------------------------------------------------
-   restart files hold, for each type pair i <= j, the setflag and, if set, one
-   record of RESTART_RECORD doubles: the four model forms, then the coefficients.
-   rank 0 writes; rank 0 reads and broadcasts the records in the same order
+   restart files: the settings, then the granular models of the type pairs
+   set by pair_coeff (GranularModel's own records), then for each type pair
+   i <= j its setflag and, if set, its cutoff and model number. rank 0 writes;
+   every rank reads, rank 0 from the file, in the same order
 ------------------------------------------------------------------------- */
-
-namespace {
-constexpr int RESTART_RECORD = 10;
-}
 
 void PairGranularSuperellipsoid::write_restart(FILE *fp)
 {
   write_restart_settings(fp);
-  for (int i = 1; i <= atom->ntypes; i++) {
-    for (int j = i; j <= atom->ntypes; j++) {
+  // the models of the type pairs set by pair_coeff (the others are mixed again on reading)
+  const int ntypes = atom->ntypes;
+  std::vector<int> written(models.size(), -1);
+  int nwritten = 0;
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++)
+      if (setflag[i][j] && written[model_index[i][j]] < 0) written[model_index[i][j]] = nwritten++;
+  fwrite(&nwritten, sizeof(int), 1, fp);
+  for (int n = 0; n < nwritten; n++)
+    for (size_t k = 0; k < models.size(); k++)
+      if (written[k] == n) models[k]->write_restart(fp);
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (!setflag[i][j]) continue;
-      const double record[RESTART_RECORD] = {static_cast<double>(normal_model[i][j]),
-                                             static_cast<double>(damping_model[i][j]),
-                                             static_cast<double>(tangential_model[i][j]),
-                                             static_cast<double>(limit_damping[i][j]),
-                                             kn[i][j],
-                                             eta_n0[i][j],
-                                             kt[i][j],
-                                             xgammat[i][j],
-                                             mu[i][j],
-                                             cutoff_type[i][j]};
-      fwrite(record, sizeof(double), RESTART_RECORD, fp);
+      fwrite(&cutoff_type[i][j], sizeof(double), 1, fp);
+      fwrite(&written[model_index[i][j]], sizeof(int), 1, fp);
     }
-  }
 }
 
 void PairGranularSuperellipsoid::read_restart(FILE *fp)
@@ -1114,30 +1250,35 @@ void PairGranularSuperellipsoid::read_restart(FILE *fp)
   allocate();
 
   const int me = comm->me;
-  for (int i = 1; i <= atom->ntypes; i++) {
+  int nread = 0;
+  if (me == 0) utils::sfread(FLERR, &nread, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&nread, 1, MPI_INT, 0, world);
+  models.clear();
+  for (int m = 0; m < nread; m++) {
+    auto model = std::make_unique<GranularModelSuperellipsoid>(lmp);
+    model->read_restart(fp);
+    model->init();
+    model->init_superellipsoid();
+    models.push_back(std::move(model));
+  }
+  for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
       if (!setflag[i][j]) continue;
-      double record[RESTART_RECORD];
-      if (me == 0) utils::sfread(FLERR, record, sizeof(double), RESTART_RECORD, fp, nullptr, error);
-      MPI_Bcast(record, RESTART_RECORD, MPI_DOUBLE, 0, world);
-      normal_model[i][j] = static_cast<int>(record[0]);
-      damping_model[i][j] = static_cast<int>(record[1]);
-      tangential_model[i][j] = static_cast<int>(record[2]);
-      limit_damping[i][j] = static_cast<int>(record[3]);
-      kn[i][j] = record[4];
-      eta_n0[i][j] = record[5];
-      kt[i][j] = record[6];
-      xgammat[i][j] = record[7];
-      mu[i][j] = record[8];
-      cutoff_type[i][j] = cutoff_type[j][i] = record[9];
+      if (me == 0) {
+        utils::sfread(FLERR, &cutoff_type[i][j], sizeof(double), 1, fp, nullptr, error);
+        utils::sfread(FLERR, &model_index[i][j], sizeof(int), 1, fp, nullptr, error);
+      }
+      MPI_Bcast(&cutoff_type[i][j], 1, MPI_DOUBLE, 0, world);
+      MPI_Bcast(&model_index[i][j], 1, MPI_INT, 0, world);
+      cutoff_type[j][i] = cutoff_type[i][j];
     }
-  }
 }
 
 /* ----------------------------------------------------------------------
-   global settings, including the global cutoff
+   global settings, including the global cutoff, and the layout of the
+   protocol's cache (the version of the contact history)
 ------------------------------------------------------------------------- */
 
 void PairGranularSuperellipsoid::write_restart_settings(FILE *fp)
@@ -1146,7 +1287,7 @@ void PairGranularSuperellipsoid::write_restart_settings(FILE *fp)
   fwrite(&bounding_box_flag, sizeof(int), 1, fp);
   fwrite(&gaussian_flag, sizeof(int), 1, fp);
   fwrite(&geometric_flag, sizeof(int), 1, fp);
-  const int layout = HIST_SIZE;
+  const int layout = PairCache::SIZE;
   fwrite(&layout, sizeof(int), 1, fp);
 }
 
@@ -1169,60 +1310,65 @@ void PairGranularSuperellipsoid::read_restart_settings(FILE *fp)
   MPI_Bcast(&layout, 1, MPI_INT, 0, world);
 
   // the contact history that fix neigh/history restores next is read with this layout
-  if (layout != HIST_SIZE)
+  if (layout != PairCache::SIZE)
     error->all(FLERR,
-               "Pair style granular/superellipsoid: the restart file was written with a "
-               "contact history of {} values per pair by another version of this pair style, "
-               "which uses {}",
-               layout, static_cast<int>(HIST_SIZE));
+               "Pair style granular/superellipsoid: the restart file was written by another "
+               "version of this pair style, with a contact cache of {} values per pair; this "
+               "version uses {}",
+               layout, static_cast<int>(PairCache::SIZE));
 }
 
 /* ----------------------------------------------------------------------
-   energy is 0 (dissipative); fforce = F_n / r with F_n the normal force
-   magnitude, repulsive > 0, as pair style granular does (so fforce * r is the
-   normal force, which for aspherical particles acts along n, not along r)
-   svector: 0-2 tangential force on i, 3 its magnitude, 4-6 normal n (i -> j),
-            7 overlap delta, 8-10 branch vector X0 - X_i
-   history is read, never written
+   the history of pair i, j in fix neigh/history, copied into history (zeros
+   if none): single() and contact() never change the run
 ------------------------------------------------------------------------- */
 
-double PairGranularSuperellipsoid::single(int i, int j, int /*itype*/, int /*jtype*/, double rsq,
-                                          double /*factor_coul*/, double factor_lj, double &fforce)
+void PairGranularSuperellipsoid::copy_history(int i, int j, double *history)
 {
-  fforce = 0.0;
-  for (int m = 0; m < single_extra; m++) svector[m] = 0.0;
-  if (factor_lj == 0.0) return 0.0;
+  std::fill(history, history + history_size, 0.0);
+  if (!fix_history || !fix_history->firstvalue || !list) return;
+  // in the list of i (from where the last was found) or, both owned, of j
+  const int nlocal = atom->nlocal;
+  for (const auto &owner : {std::make_pair(i, j), std::make_pair(j, i)}) {
+    if (owner.first >= nlocal) continue;
+    const int jnum = list->numneigh[owner.first];
+    const int *jlist = list->firstneigh[owner.first];
+    for (int jj = 0; jj < jnum; jj++) {
+      if (++neighprev >= jnum) neighprev = 0;
+      if ((jlist[neighprev] & NEIGHMASK) == owner.second) {
+        const double *values = &fix_history->firstvalue[owner.first][history_size * neighprev];
+        std::copy(values, values + history_size, history);
+        return;
+      }
+    }
+  }
+}
 
+/* ----------------------------------------------------------------------
+   the contact of atoms i and j as compute() would find it now, from the current
+   positions, orientations and velocities and a copy of the pair's history
+------------------------------------------------------------------------- */
+
+bool PairGranularSuperellipsoid::contact(int i, int j, ContactReport &report)
+{
   const int nall = atom->nlocal + atom->nghost;
   if ((i >= nall) || (j >= nall))
-    error->one(FLERR, "Not enough atoms for pair granular/superellipsoid single function");
-
-  double *radius = atom->radius;
-  const double radsum = radius[i] + radius[j];
-  if (rsq >= radsum * radsum) return 0.0;
-
-  // a copy of this pair's history, so single() never changes the run
-
-  double history[HIST_SIZE] = {0.0};
-  if (fix_history && fix_history->firstvalue && list) {
-    const int jnum = list->numneigh[i];
-    int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < jnum; jj++) {
-      neighprev++;
-      if (neighprev >= jnum) neighprev = 0;
-      if ((jlist[neighprev] & NEIGHMASK) == j) break;
-    }
-    if (jnum > 0 && (jlist[neighprev] & NEIGHMASK) == j)
-      memcpy(history, &fix_history->firstvalue[i][HIST_SIZE * neighprev],
-             HIST_SIZE * sizeof(double));
-  }
-
+    error->one(FLERR, "Not enough atoms for pair granular/superellipsoid contact");
   int *ellipsoid = atom->ellipsoid;
   if (!avec || ellipsoid[i] < 0 || ellipsoid[j] < 0)
-    error->one(FLERR, "Pair granular/superellipsoid single function requires superellipsoids");
+    error->one(FLERR, "Pair granular/superellipsoid contacts require superellipsoids");
+
+  double radsum = atom->radius[i] + atom->radius[j];
+  if (beyond_contact) radsum += reach[atom->type[i]][atom->type[j]];
+  double del[3];
+  MathExtra::sub3(atom->x[i], atom->x[j], del);
+  if (MathExtra::lensq3(del) >= radsum * radsum) return false;
+
+  std::vector<double> history(history_size);
+  copy_history(i, j, history.data());
+
   const AtomVecEllipsoid::BonusSuper &bonus_i = avec->bonus_super[ellipsoid[i]];
   const AtomVecEllipsoid::BonusSuper &bonus_j = avec->bonus_super[ellipsoid[j]];
-
   const SuperEllipsoid::Shape shape_i = SuperEllipsoid::make_shape(
       bonus_i.shape[0], bonus_i.shape[1], bonus_i.shape[2], bonus_i.block[0], bonus_i.block[1]);
   const SuperEllipsoid::Shape shape_j = SuperEllipsoid::make_shape(
@@ -1231,36 +1377,54 @@ double PairGranularSuperellipsoid::single(int i, int j, int /*itype*/, int /*jty
   fill_particle(i, shape_i, particle_i);
   fill_particle(j, shape_j, particle_j);
 
-  // the same pair order as compute()
-  const bool swap = atom->tag[i] > atom->tag[j];
-  ContactInfo info;
-  const int incontact = swap ? pair_contact(atom->type[j], atom->type[i], particle_j, particle_i,
-                                            history, false, false, info)
-                             : pair_contact(atom->type[i], atom->type[j], particle_i, particle_j,
-                                            history, false, false, info);
-  if (!incontact) return 0.0;
+  pair_model[atom->type[i]][atom->type[j]]->history_update = 0;
+  ContactForces cf;
+  return pair_contact(i, j, particle_i, particle_j, history.data(), 0.0, false, cf, &report);
+}
 
-  fforce = factor_lj * info.fnormal / sqrt(rsq);
+/* ----------------------------------------------------------------------
+   energy is 0 (dissipative); fforce = F_n / r with F_n the normal force
+   magnitude, repulsive > 0, as pair style granular does (so fforce * r is the
+   normal force, which for aspherical particles acts along n, not along r)
+   svector: 0-11 those of pair granular: 0-2 tangential force on i, 3 its
+            magnitude, 4-6 rolling force, 7 its magnitude, 8 twisting torque,
+            9-11 x_i - x_j; then 12-14 normal n (i -> j), 15 overlap delta,
+            16-18 branch vector X0 - X_i; then the sub-models' own (heat flow)
+   history is read, never written
+------------------------------------------------------------------------- */
 
-  // normal from i to j, force on i, and its tangential part F_i + F_n n
-  const double sign = swap ? -1.0 : 1.0;
-  double normal[3], ft[3];
+double PairGranularSuperellipsoid::single(int i, int j, int itype, int jtype, double rsq,
+                                          double /*factor_coul*/, double factor_lj, double &fforce)
+{
+  fforce = 0.0;
+  for (int m = 0; m < single_extra; m++) svector[m] = 0.0;
+  if (factor_lj == 0.0) return 0.0;
+
+  GranularModelSuperellipsoid *model = pair_model[itype][jtype];
+  model->calculate_svector = 1;
+  ContactReport report;
+  const bool touching = contact(i, j, report);
+  model->calculate_svector = 0;
+  if (!touching) return 0.0;
+
+  fforce = factor_lj * report.fnormal / sqrt(rsq);
+
+  // the model's tangential force is on the lower ID, its rolling force and twisting torque
+  // the same for both (their torques change sign with the normal)
+  const double sign = (atom->tag[i] > atom->tag[j]) ? -1.0 : 1.0;
   for (int k = 0; k < 3; k++) {
-    normal[k] = sign * info.normal[k];
-    ft[k] = factor_lj * (sign * info.force_i[k] + info.fnormal * normal[k]);
+    svector[k] = factor_lj * sign * model->fs[k];
+    svector[4 + k] = factor_lj * model->fr[k];
+    svector[9 + k] = atom->x[i][k] - atom->x[j][k];
+    svector[12 + k] = report.normal[k];
+    svector[16 + k] = report.point[k] - atom->x[i][k];
   }
-  const double *branch = swap ? info.branch_j : info.branch_i;
-  svector[0] = ft[0];
-  svector[1] = ft[1];
-  svector[2] = ft[2];
-  svector[3] = MathExtra::len3(ft);
-  svector[4] = normal[0];
-  svector[5] = normal[1];
-  svector[6] = normal[2];
-  svector[7] = info.delta;
-  svector[8] = branch[0];
-  svector[9] = branch[1];
-  svector[10] = branch[2];
+  svector[3] = MathExtra::len3(&svector[0]);
+  svector[7] = MathExtra::len3(&svector[4]);
+  svector[8] = factor_lj * model->magtortwist;
+  svector[15] = report.delta;
+  for (int n = 0; n < model->nsvector; n++)
+    svector[SVECTOR_GRANULAR + SVECTOR_GEOMETRY + n] = model->svector[n];
   return 0.0;
 }
 
@@ -1285,17 +1449,16 @@ void PairGranularSuperellipsoid::unpack_forward_comm(int n, int first, double *b
 
 /* ----------------------------------------------------------------------
    history of pair (j,i) from that of (i,j), for fix neigh/history:
-   compute() stores every history in the order of the lower atom ID first
-   (tangential displacement of that particle, its multiplier nu and separating
-   axis numbering) and the midway point relative to the centre midpoint, which
-   is the same for both, so the partner copy is the same values, not the
-   negated ones fix neigh/history would store by default
+   compute() stores every history for the pair ordered by atom ID (the cache
+   relative to the centre midpoint, the models' history of the lower ID), the
+   same for both, so the partner copy is the same values, not the negated ones
+   fix neigh/history would store by default
 ------------------------------------------------------------------------- */
 
 void PairGranularSuperellipsoid::transfer_history(double *source, double *target, int /*itype*/,
                                                   int /*jtype*/)
 {
-  for (int k = 0; k < HIST_SIZE; k++) target[k] = source[k];
+  std::copy(source, source + history_size, target);
 }
 
 /* ----------------------------------------------------------------------
@@ -1308,8 +1471,10 @@ double PairGranularSuperellipsoid::memory_usage()
   const double ntypes1 = atom->ntypes + 1.0;
   if (allocated)
     bytes += ntypes1 * ntypes1 *
-            (6 * sizeof(int) + 7 * sizeof(double) + sizeof(SuperEllipsoid::ContactCoeffs)) +
+            (2 * sizeof(int) + 3 * sizeof(double) + sizeof(void *) +
+             sizeof(SuperEllipsoid::PairSettings)) +
         4 * ntypes1 * sizeof(double);
+  bytes += (double) models.size() * sizeof(GranularModelSuperellipsoid);
   bytes += (double) nmax_rigid * sizeof(double);
   bytes += (double) nmax_body * (sizeof(Particle) + sizeof(int));
   bytes += (double) nmax_ref * 4 * sizeof(double);

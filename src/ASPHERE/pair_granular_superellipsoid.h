@@ -22,14 +22,21 @@ PairStyle(granular/superellipsoid,PairGranularSuperellipsoid);
 
 #include "pair.h"
 
-// the contact kernel (header-only, namespace SuperEllipsoid) is only used in the .cpp file
+#include <array>
+#include <memory>
+#include <vector>
+
+// the contact kernel (header-only, namespace SuperEllipsoid) and the granular model are only
+// used in the .cpp file
 namespace SuperEllipsoid {
 struct Shape;
-struct Body;
-struct ContactCoeffs;
+struct PairSettings;
 }    // namespace SuperEllipsoid
 
 namespace LAMMPS_NS {
+namespace Granular_NS {
+  class GranularModelSuperellipsoid;
+}
 
 class PairGranularSuperellipsoid : public Pair {
  public:
@@ -49,6 +56,7 @@ class PairGranularSuperellipsoid : public Pair {
   double init_one(int, int) override;
   void setup() override;
   void finish() override;
+  void reset_dt() override;
 
   // forces
   void compute(int, int) override;
@@ -61,28 +69,28 @@ class PairGranularSuperellipsoid : public Pair {
 
   double memory_usage() override;
 
-  // per-contact history layout (doubles per neighbor in fix neigh/history), always for the
-  // pair ordered by atom ID (lower ID = body i of the kernel), so both copies are equal
-  enum HistoryIndex {
-    HIST_XI = 0,          // tangential displacement of the lower-ID particle (3)
-    HIST_POINT = 3,       // midway point relative to the centre midpoint (X_i + X_j)/2 (3)
-    HIST_NU = 6,          // Lagrange multiplier nu of the midway solve, 0 = no warm start
-    HIST_PLANE = 7,       // unit normal of the last separating plane found (3) ...
-    HIST_SUPPORT = 10,    // ... and bounds of h_i, h_j along it at the epoch's orientations (2)
-    HIST_EPOCH = 12,      // the plane_epoch they belong to, 0 = none
-    HIST_AXIS = 13,       // last separating axis + 1, 0 = none, BOXES_INTERSECT: the boxes
-                          // intersected at the last test (read only with the bounding box test)
-    HIST_SIZE = 14        // the same with every setting: a restart file can be continued with
-                          // any, also by a new pair_style command after read_restart
+  // the contact of owned or ghost atoms i, j as compute() finds it now (history read, never
+  // written), for computes of contacts and fabric: false if they do not touch
+  struct ContactReport {
+    double normal[3];    // unit, from i to j
+    double point[3];     // contact point X0
+    double delta;        // overlap
+    double force[3];     // on i (its normal part -fnormal n)
+    double fnormal;      // normal force magnitude, repulsive > 0
   };
-  static constexpr double BOXES_INTERSECT = -1.0;
+  bool contact(int i, int j, ContactReport &report);
 
  protected:
-  // per type pair coefficients, as given by pair_coeff or mixed in init_one
-  int **normal_model, **damping_model, **tangential_model, **limit_damping;
-  double **kn, **eta_n0, **kt, **xgammat, **mu;
+  // per type pair: its granular model (owned by models; set by pair_coeff, mixed in init_one),
+  // the cutoff given with it, the protocol's settings and the reach beyond contact
+  std::vector<std::unique_ptr<Granular_NS::GranularModelSuperellipsoid>> models;
+  int **model_index;
+  Granular_NS::GranularModelSuperellipsoid ***pair_model;
+  SuperEllipsoid::PairSettings **pair_settings;
   double **cutoff_type;
-  SuperEllipsoid::ContactCoeffs *kernel_coeffs;    // (ntypes+1)^2 copy for the kernel
+  double **reach;
+  int history_size;    // doubles per neighbor pair: the kernel's PairCache, then the models'
+  int heat_flag;       // some model has a heat sub-model
 
   // global settings
   double cutoff_global;
@@ -132,25 +140,33 @@ class PairGranularSuperellipsoid : public Pair {
   double stat_solves, stat_contacts, stat_iterations, stat_failed, stat_plane, stat_kept;
   int nwarnings;
 
-  // result of one exact contact test, plain values (no kernel types in this header)
-  struct ContactInfo {
-    int solved, converged, iterations;    // midway solve done?, its status, Newton steps
-    int plane_rejected;                   // separated by the plane through the warm start
-    int plane_kept;                       // separated by a plane kept from an earlier step
+  // lattice shifts through which two particles could overlap twice (check_sizes())
+  std::vector<std::array<double, 3>> image_shifts;
+
+  // forces and torques of one contact, for the pair in the order it was given
+  struct ContactForces {
     double force_i[3], torque_i[3], torque_j[3];
-    double fnormal;    // normal force magnitude F_n, repulsive > 0
-    double normal[3], branch_i[3], branch_j[3], delta;
+    double heat_i;    // heat flow into i
   };
 
-  int pair_contact(int, int, const Particle &, const Particle &, double *, bool, bool,
-                   ContactInfo &);
+  int pair_contact(int, int, const Particle &, const Particle &, double *, double, bool,
+                   ContactForces &, ContactReport *);
+  void copy_history(int, int, double *);
   void allocate();
   void gather_bodies();
   void fill_particle(int, const SuperEllipsoid::Shape &, Particle &) const;
   void update_rigid_masses();
   static double effective_mass(const Particle &, const Particle &);
   void check_particles(const char *where);
+  void largest_radii();
+  double contact_distance(int, int) const;
+  void check_sizes(const char *where);
+  void check_cutoff(int, int, double) const;
+  bool twin_image(int, int, const double *, double) const;
+  void check_twin_contact(int, int, const double *, double);
   void warn_not_converged(int, int);
+  void prune_models();
+  std::string model_forms(int) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -237,6 +237,8 @@ namespace detail {
   struct SurfaceSearch;    // distance to a body's surface along a line, one step at a time
   void surface_searches(SurfaceSearch &a, SurfaceSearch &b);
   double inverse_radius(const Vec3 &g, const Mat3 &H, CurvatureMode mode);
+  double curvature_sum(const Body &bi, const Body &bj, const Overlap &o, CurvatureMode mode);
+  double capped_contact_radius(double delta, double ksum, double rmin);
 }    // namespace detail
 
 /* ---------------------------------------------------------------------- */
@@ -1078,20 +1080,33 @@ inline double detail::inverse_radius(const Vec3 &g, const Mat3 &H, CurvatureMode
   return std::sqrt(std::max(gaussian_curvature(g, H), 0.0));
 }
 
-inline double contact_radius(const Body &bi, const Body &bj, const Overlap &o, CurvatureMode mode,
-                             double ri, double rj)
+// k_i + k_j at the surface points of an overlap (k = |K_M| or sqrt(K_G), CurvatureMode)
+inline double detail::curvature_sum(const Body &bi, const Body &bj, const Overlap &o,
+                                    CurvatureMode mode)
 {
-  const double rmin = std::min(ri, rj);
   Vec3 gi, gj;
   Mat3 Hi, Hj;
   double hi, hj;
   detail::shape_plus_one_pair(*bi.shape, bi.rot.transpose() * (o.surface_i - bi.center), &gi, &Hi,
                               hi, *bj.shape, bj.rot.transpose() * (o.surface_j - bj.center), &gj,
                               &Hj, hj);
-  const double ksum = detail::inverse_radius(gi, Hi, mode) + detail::inverse_radius(gj, Hj, mode);
-  if (!(ksum > 0.0) || !std::isfinite(ksum)) return rmin;
-  const double a = std::sqrt(std::max(o.delta, 0.0) / ksum);
+  return detail::inverse_radius(gi, Hi, mode) + detail::inverse_radius(gj, Hj, mode);
+}
+
+// sqrt(delta / ksum) capped to rmin and floored at 1e-4 rmin (ksum > 0, finite)
+inline double detail::capped_contact_radius(double delta, double ksum, double rmin)
+{
+  const double a = std::sqrt(std::max(delta, 0.0) / ksum);
   return std::max(std::min(a, rmin), 1e-4 * rmin);
+}
+
+inline double contact_radius(const Body &bi, const Body &bj, const Overlap &o, CurvatureMode mode,
+                             double ri, double rj)
+{
+  const double rmin = std::min(ri, rj);
+  const double ksum = detail::curvature_sum(bi, bj, o, mode);
+  if (!(ksum > 0.0) || !std::isfinite(ksum)) return rmin;
+  return detail::capped_contact_radius(o.delta, ksum, rmin);
 }
 
 }    // namespace SuperEllipsoid

@@ -1,5 +1,5 @@
 # -*- CMake -*- file for the standalone tests of the superellipsoid contact kernel
-# (src/ASPHERE/superellipsoid_*.h, granular_superellipsoid_models.h): header only,
+# (src/ASPHERE/superellipsoid_*.h): header only,
 # they need Eigen3 and GoogleTest, for which the parent project ran find_package()
 
 if(TARGET GTest::gtest_main)
@@ -21,7 +21,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT CMAKE_BUILD_TYPE MATCHES "R
   set(KERNEL_TEST_OPTIMIZE TRUE)
 endif()
 
-foreach(_kernel_test superellipsoid_shape superellipsoid_contact granular_superellipsoid_models)
+foreach(_kernel_test superellipsoid_shape superellipsoid_contact superellipsoid_protocol)
   add_executable(test_${_kernel_test} test_${_kernel_test}.cpp)
   target_include_directories(test_${_kernel_test} PRIVATE ${KERNEL_SOURCE_DIR})
   target_link_libraries(test_${_kernel_test} PRIVATE ${KERNEL_GTEST_MAIN} Eigen3::Eigen)
@@ -32,4 +32,4 @@ endforeach()
 
 add_test(NAME Kernel:SuperellipsoidShape COMMAND test_superellipsoid_shape)
 add_test(NAME Kernel:SuperellipsoidContact COMMAND test_superellipsoid_contact)
-add_test(NAME Kernel:GranularSuperellipsoidModels COMMAND test_granular_superellipsoid_models)
+add_test(NAME Kernel:SuperellipsoidProtocol COMMAND test_superellipsoid_protocol)

@@ -13,6 +13,7 @@
 
 // Every error of pair_style granular/superellipsoid, triggered and its message checked.
 
+#include "atom.h"
 #include "info.h"
 #include "input.h"
 #include "lammps.h"
@@ -81,9 +82,10 @@ TEST_F(PairGranSuperellipsoidErrors, coeff)
     TEST_FAILURE(".*ERROR: Illegal pair_coeff granular/superellipsoid command: missing argument.*",
                  command("pair_coeff * *"););
     TEST_FAILURE(".*ERROR: Unknown pair_coeff granular/superellipsoid normal model foo: "
-                 "expected hooke or hertz.*",
+                 "expected hooke, hertz, hertz/material, dmt, jkr.*",
                  command("pair_coeff * * foo 1.0 1.0"););
-    TEST_FAILURE(".*ERROR: Illegal pair_coeff hooke command: missing argument.*",
+    TEST_FAILURE(".*ERROR: Illegal pair_coeff granular/superellipsoid hooke command: missing "
+                 "argument.*",
                  command("pair_coeff * * hooke 1000.0"););
     TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid kn must be >= 0, not -1.*",
                  command(std::string("pair_coeff * * hooke -1 1.0") + TANG););
@@ -92,9 +94,12 @@ TEST_F(PairGranSuperellipsoidErrors, coeff)
     TEST_FAILURE(".*ERROR: Expected floating point parameter instead of 'xx'.*",
                  command(std::string("pair_coeff * * hooke xx 1.0") + TANG););
     TEST_FAILURE(".*ERROR: Unknown pair_coeff granular/superellipsoid tangential model foo: "
-                 "expected linear_history or classic.*",
+                 "expected linear_nohistory, linear_history, linear_history_classic, "
+                 "mindlin_classic, mindlin, mindlin/force, mindlin_rescale, "
+                 "mindlin_rescale/force.*",
                  command("pair_coeff * * hooke 1.0 1.0 tangential foo 1 1 1"););
-    TEST_FAILURE(".*ERROR: Illegal pair_coeff tangential command: missing argument.*",
+    TEST_FAILURE(".*ERROR: Illegal pair_coeff granular/superellipsoid linear_history command: "
+                 "missing argument.*",
                  command("pair_coeff * * hooke 1.0 1.0 tangential linear_history 1 1"););
     TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid kt must be >= 0, not -5.*",
                  command("pair_coeff * * hooke 1.0 1.0 tangential linear_history -5 1 1"););
@@ -105,17 +110,19 @@ TEST_F(PairGranSuperellipsoidErrors, coeff)
     TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid: kt must be > 0 when mu > 0.*",
                  command("pair_coeff * * hooke 1.0 1.0 tangential linear_history 0 1 0.5"););
     TEST_FAILURE(".*ERROR: Unknown pair_coeff granular/superellipsoid damping model foo: "
-                 "expected mass_velocity or viscoelastic.*",
+                 "expected velocity, mass_velocity, viscoelastic, tsuji, coeff_restitution.*",
                  command(std::string("pair_coeff * * hooke 1.0 1.0 damping foo") + TANG););
-    TEST_FAILURE(".*ERROR: Illegal pair_coeff damping command: missing argument.*",
+    TEST_FAILURE(".*ERROR: Illegal pair_coeff granular/superellipsoid damping command: missing "
+                 "argument.*",
                  command(std::string("pair_coeff * * hooke 1.0 1.0") + TANG + " damping"););
-    TEST_FAILURE(".*ERROR: Illegal pair_coeff cutoff command: missing argument.*",
+    TEST_FAILURE(".*ERROR: Illegal pair_coeff granular/superellipsoid cutoff command: missing "
+                 "argument.*",
                  command(std::string("pair_coeff * * hooke 1.0 1.0") + TANG + " cutoff"););
     TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid cutoff must be > 0, not 0.*",
                  command(std::string("pair_coeff * * hooke 1.0 1.0") + TANG + " cutoff 0"););
-    TEST_FAILURE(".*ERROR: Unknown pair_coeff granular/superellipsoid keyword: rolling.*",
-                 command(std::string("pair_coeff * * hooke 1.0 1.0") + TANG + " rolling sds"););
-    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid 1 2 requires a tangential model.*",
+    TEST_FAILURE(".*ERROR: Unknown pair_coeff granular/superellipsoid keyword: rollin.*",
+                 command(std::string("pair_coeff * * hooke 1.0 1.0") + TANG + " rollin sds"););
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid requires a tangential model.*",
                  command("pair_coeff 1 2 hooke 1.0 1.0 damping mass_velocity"););
     TEST_FAILURE(".*ERROR: Numeric index 3 is out of bounds \\(1-2\\).*",
                  command(std::string("pair_coeff 3 3 hooke 1.0 1.0") + TANG););
@@ -123,6 +130,47 @@ TEST_F(PairGranSuperellipsoidErrors, coeff)
     coeff_ok("* * hooke 1.0 1.0 limit_damping cutoff 2.5 damping mass_velocity tangential "
              "classic 1.0 0.5 0.2");
     coeff_ok("* * hertz 1.0 1.0 damping viscoelastic tangential linear_history 1.0 0.5 0.2");
+    coeff_ok("* * hertz/material 1e5 0.5 0.3 tangential mindlin NULL 1.0 0.4 rolling sds 100 10 "
+             "0.1 twisting marshall damping tsuji");
+}
+
+// the models of pair granular that cannot be computed for superellipsoids, and ranges
+// LAMMPS' own sub-models do not check
+TEST_F(PairGranSuperellipsoidErrors, models_refused)
+{
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid: the normal model mdr is not "
+                 "supported for superellipsoids: its geometry \\(growing apparent radius, "
+                 "intersection volumes\\) is defined for spheres.*",
+                 command("pair_coeff * * mdr 1e5 0.3 1e3 0.1 0.5 0.5" + std::string(TANG)););
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid: synchronized_verlet is not "
+                 "supported for superellipsoids.*",
+                 command(std::string("pair_coeff * * hooke 1.0 1.0") + TANG +
+                         " synchronized_verlet"););
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid hertz/material poisson must be > "
+                 "-1 and <= 0.5, not 0.7.*",
+                 command(std::string("pair_coeff * * hertz/material 1e5 0.3 0.7") + TANG););
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid: with damping coeff_restitution "
+                 "the normal model's damping coefficient is the coefficient of restitution, it "
+                 "must be in \\(0, 1\\], not 1.5.*",
+                 command(std::string("pair_coeff * * hertz 1e5 1.5 damping coeff_restitution") +
+                         TANG););
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid: k_roll must be > 0 when mu_roll "
+                 "> 0.*",
+                 command(std::string("pair_coeff * * hooke 1.0 1.0") + TANG +
+                         " rolling sds 0 1 0.1"););
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid mu_roll must be >= 0, not -0.1.*",
+                 command(std::string("pair_coeff * * hooke 1.0 1.0") + TANG +
+                         " rolling sds 1 1 -0.1"););
+}
+
+// heat conduction needs the per-atom temperature and heat flow
+TEST_F(PairGranSuperellipsoidErrors, heat_needs_temperature)
+{
+    coeff_ok(std::string("* * hooke 1000.0 5.0") + TANG + " heat radius 1.0");
+    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid: heat conduction needs the per-atom "
+                 "temperature and heatflow properties \\(fix property/atom temperature "
+                 "heatflow.*",
+                 command("run 0 post no"););
 }
 
 TEST_F(PairGranSuperellipsoidErrors, mixing)
@@ -153,8 +201,8 @@ TEST_F(PairGranSuperellipsoidErrors, history_layout)
     command("run 0 post no");
     END_HIDE_OUTPUT();
 
-    // a restart file of another layout (another version): its position after the style
-    // name, the cutoff and three flags, patched
+    // a restart file of another layout (another version): the size of the contact protocol's
+    // cache, after the style name, the cutoff and three flags, patched
     const std::string file = "gse_errors_layout.restart";
     BEGIN_HIDE_OUTPUT();
     command("write_restart " + file);
@@ -170,7 +218,7 @@ TEST_F(PairGranSuperellipsoidErrors, history_layout)
     const size_t offset = at + style.size() + 1 + sizeof(double) + 3 * sizeof(int);
     int layout          = 0;
     std::memcpy(&layout, &bytes[offset], sizeof(int));
-    ASSERT_EQ(layout, 14);
+    ASSERT_EQ(layout, 12);
     layout = 13;
     std::memcpy(&bytes[offset], &layout, sizeof(int));
     {
@@ -180,9 +228,9 @@ TEST_F(PairGranSuperellipsoidErrors, history_layout)
     BEGIN_HIDE_OUTPUT();
     command("clear");
     END_HIDE_OUTPUT();
-    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid: the restart file was written with "
-                 "a contact history of 13 values per pair by another version of this pair "
-                 "style, which uses 14.*",
+    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid: the restart file was written by "
+                 "another version of this pair style, with a contact cache of 13 values per "
+                 "pair; this version uses 12.*",
                  command("read_restart " + file););
     std::remove(file.c_str());
 }
@@ -251,6 +299,104 @@ TEST_F(PairGranSuperellipsoidErrors, arriving_later)
                  "superellipsoid with positive shape and blockiness n1, n2 >= 2 \\(run\\): 1 "
                  "particle\\(s\\) violate it, first atom ID 3.*",
                  command("run 10 post no"););
+}
+
+// issue 15, defect 2: a cutoff below the sum of the bounding radii let particles pass through
+// each other without a message (kinetic energy 1.0 -> 2.7)
+TEST_F(PairGranSuperellipsoidErrors, cutoff_too_small)
+{
+    BEGIN_HIDE_OUTPUT();
+    command("pair_style granular/superellipsoid 0.5");
+    command(std::string("pair_coeff * * hooke 1000.0 5.0") + TANG);
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid: the cutoff 0.5 of atom types 1 and "
+                 "1 is smaller than the sum [0-9.]+ of the largest bounding radii of their "
+                 "particles, so touching pairs would be missed and pass through each other; use "
+                 "a cutoff of at least [0-9.]+ \\(pair_style or pair_coeff cutoff\\).*",
+                 command("run 0 post no"););
+    BEGIN_HIDE_OUTPUT();
+    command("pair_style granular/superellipsoid");
+    command(std::string("pair_coeff * * hooke 1000.0 5.0") + TANG);
+    command(std::string("pair_coeff 1 2 hooke 1000.0 5.0") + TANG + " cutoff 0.2");
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid: the cutoff 0.2 of atom types 1 and "
+                 "2 is smaller than the sum.*",
+                 command("run 0 post no"););
+    // exactly the sum of the bounding radii is enough
+    BEGIN_HIDE_OUTPUT();
+    command(fmt::format("pair_style granular/superellipsoid {:.17g}", 2.0 * lmp->atom->radius[0]));
+    command(std::string("pair_coeff * * hooke 1000.0 5.0") + TANG);
+    command("run 0 post no");
+    END_HIDE_OUTPUT();
+}
+
+// issue 15, defect 3: particles touching their own periodic images gained energy (0.5 J ->
+// 1448 J), and pairs touching directly and through an image mixed their histories (fix
+// neigh/history keys histories by atom ID): both refused where they happen
+TEST_F(PairGranSuperellipsoidErrors, box_too_small)
+{
+    coeff_ok(std::string("* * hooke 1000.0 5.0") + TANG);
+    // the atoms 0.8 apart along x (half axes 0.5 along x) touch directly and, in a box 1.6
+    // wide, through an image
+    BEGIN_HIDE_OUTPUT();
+    command("change_box all x final 0 1.6 units box");
+    command("set atom 1 x 0.4");
+    command("set atom 2 x 1.2");
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR on proc 0: Pair style granular/superellipsoid: atoms 1 and 2 touch "
+                 "directly and through a periodic image at once \\(periodic shift -?1.6 0 0\\): "
+                 "the periodic box is too small for these particles.*",
+                 command("run 0 post no"););
+    // not periodic along x: fine
+    BEGIN_HIDE_OUTPUT();
+    command("change_box all boundary f p p");
+    command("run 0 post no");
+    END_HIDE_OUTPUT();
+    // bounding spheres overlapping through the image, the particles not touching: fine
+    BEGIN_HIDE_OUTPUT();
+    command("change_box all boundary p p p");
+    command("set atom 1 x 0.55");
+    command("set atom 2 x 1.05");
+    command("change_box all x final 0 1.55 units box");
+    command("run 0 post no");
+    END_HIDE_OUTPUT();
+    // a single particle in a box narrower than its width touches its own image
+    BEGIN_HIDE_OUTPUT();
+    command("delete_atoms group all");
+    command("create_atoms 1 single 1.0 0.3 1.0");
+    command("set group all shape 1.0 0.8 0.6");
+    command("set group all block 3.0 2.5");
+    command("set group all mass 1.0");
+    command("change_box all x final 0 6 y final 0 0.7 units box");
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR on proc 0: Pair style granular/superellipsoid: atom [0-9]+ touches its own "
+                 "periodic image \\(bounding radius [0-9.]+\\): the periodic box is too small "
+                 "for this particle.*",
+                 command("run 0 post no"););
+}
+
+// the box shrinking during a run is caught when the neighbor lists are rebuilt
+TEST_F(PairGranSuperellipsoidErrors, box_shrinks_in_run)
+{
+    coeff_ok(std::string("* * hooke 1000.0 5.0") + TANG);
+    BEGIN_HIDE_OUTPUT();
+    command("fix 1 all nve/asphere");
+    command("fix 2 all deform 1 y final 0 0.7 units box");
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR on proc 0: Pair style granular/superellipsoid: atom [12] touches its "
+                 "own periodic image.*",
+                 command("run 1000 post no"););
+}
+
+// issue 15, defect 4: pair_write wrote a table of zeros
+TEST_F(PairGranSuperellipsoidErrors, pair_write)
+{
+    coeff_ok(std::string("* * hooke 1000.0 5.0") + TANG);
+    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid does not support pair_write: its "
+                 "forces depend on the shapes, orientations and contact history of two "
+                 "particles, not on their distance alone.*",
+                 command("pair_write 1 1 100 r 0.1 1.0 pair_gse_write.table GSE"););
+    std::remove("pair_gse_write.table");
 }
 
 TEST_F(PairGranSuperellipsoidErrors, atom_style)

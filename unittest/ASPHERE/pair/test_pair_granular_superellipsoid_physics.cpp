@@ -749,6 +749,40 @@ TEST(PairGranSuperellipsoid, virial_periodic_image)
     EXPECT_GT(P0[0] + P0[1] + P0[2], 0.0);
 }
 
+// issue 15, defect 5: with newton off a pair across a periodic boundary was counted twice in
+// the solver statistics (computed by the owners of both atoms), even on one rank
+TEST(PairGranSuperellipsoid, statistics_count_image_pairs_once)
+{
+    if (!have_styles()) GTEST_SKIP();
+    auto statistics = [](const char *newton, double shift) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                  "comm_modify vel yes", std::string("newton ") + newton,
+                  "region box block 0 6 0 6 0 6", "create_box 1 box",
+                  fmt::format("create_atoms 1 single {} 3.0 3.0 units box", 2.6 + shift),
+                  fmt::format("create_atoms 1 single {} 3.3 3.1 units box", fmod(3.8 + shift, 6.0)),
+                  "set group all shape 1.6 1.0 0.8", "set group all block 3.0 2.5",
+                  "set atom 1 quat 0 0 1 30", "set atom 2 quat 1 0 1 -20", "set group all mass 1.0",
+                  "velocity all set 0 0 0", "pair_style granular/superellipsoid",
+                  std::string("pair_coeff * * ") + COEFF_HOOKE, "fix 1 all nve/asphere",
+                  "timestep 0.0001"});
+        const std::string out = run_capture(lmp, {"run 20 post no"});
+        destroy(lmp);
+        std::smatch m;
+        const std::regex line("([0-9]+) midway solves, ([0-9]+) contacts");
+        EXPECT_TRUE(std::regex_search(out, m, line)) << out;
+        return std::make_pair(std::stod(m[1]), std::stod(m[2]));
+    };
+    // 21 force computations (setup + 20 steps) of one touching pair
+    for (double shift : {0.0, 2.7}) {
+        for (const char *newton : {"on", "off"}) {
+            const auto stats = statistics(newton, shift);
+            EXPECT_EQ(stats.second, 21.0) << "newton " << newton << " shift " << shift;
+            EXPECT_EQ(stats.first, 21.0) << "newton " << newton << " shift " << shift;
+        }
+    }
+}
+
 // --------------------------------------------------------------------------
 // single() through compute pair/local: normal force and diagnostics
 // --------------------------------------------------------------------------
@@ -767,16 +801,20 @@ TEST(PairGranSuperellipsoid, single_pair_local)
               // no damping: pair/local calls single() with v(t), compute() used v(t - dt/2)
               "pair_coeff * * hooke 5000.0 0.0 tangential linear_history 2000.0 0.0 0.5",
               "fix 1 all nve/asphere", "timestep 0.0001",
-              "compute pl all pair/local force p1 p2 p3 p4 p5 p6 p7 p8 p9 p10 p11",
+              // p1-p12 as pair granular (p1-3 tangential force on I), p13-15 the normal,
+              // p16 the overlap, p17-19 the branch vector of I
+              "compute pl all pair/local force p1 p2 p3 p4 p5 p6 p7 p8 p9 p10 p11 p12 p13 p14 "
+              "p15 p16 p17 p18 p19",
               "compute sum all reduce sum c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5] c_pl[6] "
-              "c_pl[7] c_pl[8] c_pl[9] c_pl[10] c_pl[11] c_pl[12] inputs local",
+              "c_pl[7] c_pl[8] c_pl[9] c_pl[10] c_pl[11] c_pl[12] c_pl[13] c_pl[14] c_pl[15] "
+              "c_pl[16] c_pl[17] c_pl[18] c_pl[19] c_pl[20] inputs local",
               "thermo_style custom step c_sum[1]", "run 20 post no"});
     auto *c = lmp->modify->get_compute_by_id("sum");
     c->compute_vector();
     const double *s   = c->vector;
     const int i       = lmp->atom->map(1);
     const double *f   = lmp->atom->f[i];
-    const double n[3] = {s[5], s[6], s[7]};
+    const double n[3] = {s[13], s[14], s[15]};
     // F_i = -F_n n + F_t  =>  F_n = -F_i . n, F_t = F_i + F_n n
     const double fn = -(f[0] * n[0] + f[1] * n[1] + f[2] * n[2]);
     ASSERT_GT(fn, 1.0);
@@ -784,7 +822,16 @@ TEST(PairGranSuperellipsoid, single_pair_local)
     EXPECT_NEAR(sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), 1.0, 1e-12);
     for (int k = 0; k < 3; k++)
         EXPECT_NEAR(s[1 + k], f[k] + fn * n[k], 1.0e-10 * fn);
-    EXPECT_GT(s[8], 0.0); // overlap
+    EXPECT_GT(s[16], 0.0); // overlap
+    // the tangential force's magnitude, x_I - x_J and the contact point X_I + branch, which
+    // lies between the centres
+    EXPECT_NEAR(s[4], sqrt(s[1] * s[1] + s[2] * s[2] + s[3] * s[3]), 1e-12 * fn);
+    const int j = lmp->atom->map(2);
+    for (int k = 0; k < 3; k++)
+        EXPECT_NEAR(s[10 + k], lmp->atom->x[i][k] - lmp->atom->x[j][k], 1e-14);
+    const double point_x = lmp->atom->x[i][0] + s[17];
+    EXPECT_GT(point_x, std::min(lmp->atom->x[i][0], lmp->atom->x[j][0]));
+    EXPECT_LT(point_x, std::max(lmp->atom->x[i][0], lmp->atom->x[j][0]));
     destroy(lmp);
 }
 
@@ -885,6 +932,10 @@ TEST(PairGranSuperellipsoid, history_lifecycle)
               "timestep 0.0001", "run 0 post no"});
     auto *fix = dynamic_cast<LAMMPS_NS::FixNeighHistory *>(
         lmp->modify->get_fix_by_id("NEIGH_HISTORY_GRANSE0"));
+    // the history layout: the contact protocol's cache (the warm start's multiplier nu at 3, the
+    // contact flag at 11), then linear_history's tangential displacement
+    constexpr int NU = 3, TOUCH = 11, XI = 12, HIST = 15;
+    ASSERT_EQ(fix->get_dnum(), HIST);
     ASSERT_NE(fix, nullptr);
     auto slot = [&]() -> std::pair<int, const double *> {
         const int i = lmp->atom->map(1) < lmp->atom->map(2) ? lmp->atom->map(1) : lmp->atom->map(2);
@@ -892,7 +943,7 @@ TEST(PairGranSuperellipsoid, history_lifecycle)
         auto *list  = lmp->force->pair->list;
         for (int jj = 0; jj < list->numneigh[i]; jj++)
             if ((list->firstneigh[i][jj] & NEIGHMASK) == j)
-                return {fix->firstflag[i][jj], &fix->firstvalue[i][8 * jj]};
+                return {fix->firstflag[i][jj], &fix->firstvalue[i][HIST * jj]};
         return {-1, nullptr};
     };
     // in contact, setup only: touch set, no displacement accumulated yet
@@ -900,25 +951,25 @@ TEST(PairGranSuperellipsoid, history_lifecycle)
     ASSERT_NE(h.second, nullptr);
     EXPECT_EQ(h.first, 1);
     for (int k = 0; k < 3; k++)
-        EXPECT_EQ(h.second[k], 0.0);
-    EXPECT_EQ(h.second[6], 0.0); // no warm start stored by setup
+        EXPECT_EQ(h.second[XI + k], 0.0);
+    EXPECT_EQ(h.second[NU], 0.0); // no warm start stored by setup
 
     // no time integration: particles keep their place while history accumulates v_t dt
     run(lmp, {"run 10 post no"});
     h = slot();
     const double xi =
-        sqrt(h.second[0] * h.second[0] + h.second[1] * h.second[1] + h.second[2] * h.second[2]);
+        sqrt(h.second[XI] * h.second[XI] + h.second[XI + 1] * h.second[XI + 1] +
+             h.second[XI + 2] * h.second[XI + 2]);
     // |v_t| dt per step (below the Coulomb limit); n is nearly normal to v = 0.5 x
     EXPECT_NEAR(xi, 10 * 0.0001 * 0.5, 1e-7);
     EXPECT_LE(xi, 10 * 0.0001 * 0.5);
-    EXPECT_GT(h.second[6], 0.0); // nu of the last solve
-    const double saved[8] = {h.second[0], h.second[1], h.second[2], h.second[3],
-                             h.second[4], h.second[5], h.second[6], h.second[7]};
+    EXPECT_GT(h.second[NU], 0.0); // nu of the last solve
+    const std::vector<double> saved(h.second, h.second + HIST);
 
     // run 0 does not advance it
     run(lmp, {"run 0 post no"});
     h = slot();
-    for (int k = 0; k < 8; k++)
+    for (int k = 0; k < HIST; k++)
         EXPECT_EQ(h.second[k], saved[k]) << k;
 
     // apart, bounding spheres still overlapping: displacement forgotten, caches kept
@@ -927,8 +978,9 @@ TEST(PairGranSuperellipsoid, history_lifecycle)
     h = slot();
     EXPECT_EQ(h.first, 1);
     for (int k = 0; k < 3; k++)
-        EXPECT_EQ(h.second[k], 0.0);
-    EXPECT_GT(h.second[6], 0.0);
+        EXPECT_EQ(h.second[XI + k], 0.0);
+    EXPECT_GT(h.second[NU], 0.0);
+    EXPECT_EQ(h.second[TOUCH], 0.0);
 
     // bounding spheres apart: everything forgotten
     lmp->atom->x[lmp->atom->map(2)][1] = 2.05;
@@ -936,7 +988,7 @@ TEST(PairGranSuperellipsoid, history_lifecycle)
     h = slot();
     ASSERT_NE(h.second, nullptr); // still in the neighbor list (within the skin)
     EXPECT_EQ(h.first, 0);
-    for (int k = 0; k < 8; k++)
+    for (int k = 0; k < HIST; k++)
         EXPECT_EQ(h.second[k], 0.0) << k;
     destroy(lmp);
 }

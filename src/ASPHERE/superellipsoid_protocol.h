@@ -1,0 +1,247 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   Copyright (2003) Sandia Corporation.  Under the terms of Contract
+   DE-AC04-94AL85000 with Sandia Corporation, the U.S. Government retains
+   certain rights in this software.  This software is distributed under
+   the GNU General Public License.
+
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   The contact protocol of a pair of superellipsoids: one time step of one
+   pair whose bounding spheres overlap, from the pair's cache (kept by the
+   caller between steps, e.g. in fix neigh/history) to its contact geometry.
+   It owns the solver's policy: the oriented bounding box test with its cached
+   axis (deferred for boxes that intersected at the last test), separating
+   planes kept within an epoch, the warm start of the midway solve, the
+   overlap (or the gap, for models acting beyond contact) and the curvature.
+   Callers (pair style, its /omp variant, computes) only gather bodies, call
+   pair_contact_step() and apply forces.
+
+   Conventions (those of superellipsoid_contact.h): n points from body i to
+   body j, the contact point X0 is the midway point; the cache always belongs
+   to the pair in one order (the caller's body i first).
+------------------------------------------------------------------------- */
+
+#ifndef LMP_SUPERELLIPSOID_PROTOCOL_H
+#define LMP_SUPERELLIPSOID_PROTOCOL_H
+
+#include "superellipsoid_contact.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace SuperEllipsoid {
+
+// a body as the protocol sees it
+struct PlacedBody {
+  Body body;
+  double chord;     // rotation_chord() of its orientation since the epoch's start
+  double radius;    // bounding radius (the caller's): the cap of the contact radius
+};
+
+// the doubles of a pair's cache; all zero for a pair never seen (or forgotten)
+struct PairCache {
+  enum : int {
+    POINT = 0,      // midway point relative to the centre midpoint (X_i + X_j)/2 (3)
+    NU = 3,         // its multiplier nu, 0 = no warm start
+    PLANE = 4,      // unit normal of the last separating plane found (3) ...
+    SUPPORT = 7,    // ... bounds of h_i, h_j along it at the epoch's orientations (2)
+    EPOCH = 9,      // ... the epoch they belong to, 0 = none
+    AXIS = 10,      // last separating axis + 1, 0 = none, BOXES_INTERSECT: the boxes
+                    // intersected at the last test
+    TOUCH = 11,     // 1 if the pair was in contact at the last step (beyond contact too)
+    SIZE = 12
+  };
+  static constexpr double BOXES_INTERSECT = -1.0;
+};
+
+struct PairSettings {
+  Formulation form = Formulation::MIDWAY;
+  CurvatureMode curvature = CurvatureMode::MEAN;
+  bool bounding_box = true;        // oriented bounding box test before the midway solve
+  bool curvature_needed = true;    // curvature radius and contact radius of a contact
+  // the cache advances (false in the setup of a run); TOUCH is written in either case
+  bool update = true;
+  bool planes = false;    // planes kept in this epoch may be used
+  double epoch = 0.0;     // the epoch's number, > 0
+  // the caller's force model acts beyond contact: a separated pair that was in contact at
+  // the last step is solved in full (no rejection shortcut) and gets its gap
+  bool beyond_contact = false;
+};
+
+struct PairContact {
+  // statistics: a midway solve was made (a plane rejection counts), its result
+  bool solved, converged, plane_rejected, plane_kept;
+  int iterations;
+  bool was_touching;    // TOUCH as found in the cache
+  bool touching;        // overlap > 0
+  // normal, point, delta, curvature and contact radius are set: touching, or (beyond_contact)
+  // separated after a converged solve of a pair that was in contact at the last step
+  bool geometry;
+  Vec3 normal, point;    // n (unit, from i to j) and X0
+  double delta;          // overlap l_i + l_j along n; negative: the gap between the surfaces
+  // 1 / (k_i + k_j), k the mean (or gaussian, CurvatureMode) curvature at the surface points,
+  // capped at the smaller bounding radius (flat faces); the smaller bounding radius when the
+  // curvature sum vanishes
+  double curvature_radius;
+  // sqrt(R delta) with R = 1 / (k_i + k_j) uncapped, capped at the smaller bounding radius and
+  // floored at 1e-4 of it (contact_radius() of superellipsoid_contact.h)
+  double contact_radius;
+};
+
+// one step of a pair whose bounding spheres overlap; cache: its PairCache::SIZE doubles
+// (read, and written as settings.update says). Returns out.geometry.
+bool pair_contact_step(const PlacedBody &i, const PlacedBody &j, double *cache,
+                       const PairSettings &settings, PairContact &out);
+
+// zero the cache (bounding spheres apart: nothing about the pair is worth keeping)
+void forget_pair(double *cache);
+
+/* ---------------------------------------------------------------------- */
+
+inline void forget_pair(double *cache)
+{
+  std::fill(cache, cache + PairCache::SIZE, 0.0);
+}
+
+inline bool pair_contact_step(const PlacedBody &pi, const PlacedBody &pj, double *cache,
+                              const PairSettings &set, PairContact &out)
+{
+  using C = PairCache;
+  const Body &bi = pi.body, &bj = pj.body;
+
+  out.solved = out.plane_rejected = out.plane_kept = out.touching = out.geometry = false;
+  out.converged = true;
+  out.iterations = 0;
+  out.was_touching = cache[C::TOUCH] != 0.0;
+  const bool touched = out.was_touching;
+  // a pair of a model acting beyond contact that was in contact: solved in full
+  const bool in_reach = set.beyond_contact && touched;
+
+  // the separating plane found at an earlier step of this epoch, if any: its support bounds
+  // are stored for the orientations at the epoch's start and grow by R c (bound radius R,
+  // chord c of the rotation since that start)
+  const double drift_i = bi.shape->bound_radius * pi.chord;
+  const double drift_j = bj.shape->bound_radius * pj.chord;
+  KeptPlane kept;
+  const bool has_plane = set.planes && cache[C::EPOCH] == set.epoch && !in_reach;
+  if (has_plane) {
+    kept.normal = Vec3(cache[C::PLANE], cache[C::PLANE + 1], cache[C::PLANE + 2]);
+    kept.support_i = cache[C::SUPPORT] + drift_i;
+    kept.support_j = cache[C::SUPPORT + 1] + drift_j;
+  } else if (set.update) {
+    cache[C::EPOCH] = 0.0;    // none, or of another epoch (restart file, earlier run)
+  }
+
+  // oriented bounding boxes, trying the last separating axis first; not for a pair in contact
+  // at the last step: its boxes intersect all but surely. Boxes that intersected at their
+  // last test most likely still do: that test (15 axes, all failing) waits until the plane
+  // through the warm start has not separated the pair
+  int axis = -1;
+  bool defer_box = false;
+  if (set.bounding_box && !touched) {
+    if (cache[C::AXIS] == C::BOXES_INTERSECT) {
+      defer_box = true;
+    } else {
+      axis = static_cast<int>(cache[C::AXIS]) - 1;
+      const bool separated = obb_separated(bi, bj, axis);
+      if (set.update) cache[C::AXIS] = separated ? axis + 1 : C::BOXES_INTERSECT;
+      if (separated) {
+        cache[C::TOUCH] = 0.0;
+        return false;
+      }
+    }
+  }
+
+  // midway point, warm started from the last step (stored relative to the centre midpoint)
+  const Vec3 midpoint = 0.5 * (bi.center + bj.center);
+  ContactGuess guess;
+  guess.valid = cache[C::NU] > 0.0;
+  guess.point = midpoint + Vec3(cache[C::POINT], cache[C::POINT + 1], cache[C::POINT + 2]);
+  guess.nu = cache[C::NU];
+  guess.touching = touched;
+
+  // a pair separated at the last solve is first tested against the plane through the warm
+  // start (exact support functions: never rejects a touching pair). With a kept plane that
+  // test is most often proven here, as solve_contact() would prove it (the same result);
+  // without a proof the solver gets body i's values from it
+  GuessValues at_guess;
+  if (has_plane && !touched && kept_plane_test(bi, bj, set.form, guess, kept, at_guess)) {
+    out.solved = out.plane_rejected = out.plane_kept = true;
+    if (set.update) {
+      const Vec3 rel = guess.point - midpoint;
+      for (int k = 0; k < 3; k++) cache[C::POINT + k] = rel[k];
+      cache[C::NU] = guess.nu;
+    }
+    cache[C::TOUCH] = 0.0;
+    return false;
+  }
+  SolverSettings solver;
+  solver.plane_rejection = !in_reach;
+  if (defer_box) solver.box_axis = &axis;
+  if (at_guess.valid) solver.guess_values = &at_guess;
+  const ContactSolution sol = solve_contact(bi, bj, set.form, guess, solver);
+
+  // the deferred box test separated the pair: as if made first (the cached point kept)
+  if (sol.box_separated) {
+    if (set.update) cache[C::AXIS] = axis + 1;
+    cache[C::TOUCH] = 0.0;
+    return false;
+  }
+  out.solved = true;
+  out.iterations = sol.iterations;
+  out.plane_rejected = sol.plane_rejected;
+  out.plane_kept = sol.plane_kept;
+  out.converged = (sol.status != ContactStatus::NOT_CONVERGED);
+
+  // a plane test that separated the pair with its support functions: its plane is kept for
+  // the next steps, the bounds as for the orientations at the epoch's start
+  if (sol.plane_rejected && !sol.plane_kept && set.update) {
+    for (int k = 0; k < 3; k++) cache[C::PLANE + k] = sol.normal[k];
+    cache[C::SUPPORT] = sol.plane_support_i + drift_i;
+    cache[C::SUPPORT + 1] = sol.plane_support_j + drift_j;
+    cache[C::EPOCH] = set.epoch;
+  }
+
+  // a failed solve is no good start for the next step
+  if (set.update) {
+    const Vec3 rel = sol.point - midpoint;
+    for (int k = 0; k < 3; k++) cache[C::POINT + k] = out.converged ? rel[k] : 0.0;
+    cache[C::NU] = out.converged ? sol.nu : 0.0;
+  }
+
+  out.touching = sol.touching;
+  if (!sol.touching && !(in_reach && out.converged)) {
+    cache[C::TOUCH] = 0.0;
+    return false;
+  }
+
+  // overlap (or, separated, the gap) along the normal; the caller's model decides whether a
+  // separated pair in reach is still in contact, and sets TOUCH again then
+  const Overlap overlap = compute_overlap(bi, bj, sol);
+  out.geometry = true;
+  out.normal = sol.normal;
+  out.point = sol.point;
+  out.delta = sol.touching ? overlap.delta : std::min(overlap.delta, 0.0);
+  cache[C::TOUCH] = sol.touching ? 1.0 : 0.0;
+
+  const double rmin = std::min(pi.radius, pj.radius);
+  out.curvature_radius = out.contact_radius = rmin;
+  if (set.curvature_needed) {
+    const double ksum = detail::curvature_sum(bi, bj, overlap, set.curvature);
+    if (ksum > 0.0 && std::isfinite(ksum)) {
+      out.curvature_radius = std::min(1.0 / ksum, rmin);
+      out.contact_radius = detail::capped_contact_radius(out.delta, ksum, rmin);
+    }
+  }
+  return true;
+}
+
+}    // namespace SuperEllipsoid
+
+#endif
