@@ -23,9 +23,15 @@ endif()
 
 include(cmake/StageLammps.cmake)
 
-# LAMMPS configuration: the packages our pair style and its tests need
+# LAMMPS configuration: the packages our pair style and its tests need; the pair style
+# (ASPHERE) computes its forces with the GRANULAR package's granular models
 set(PKG_ASPHERE ON CACHE BOOL "" FORCE)
-set(PKG_GRANULAR ON CACHE BOOL "" FORCE)
+set(PKG_GRANULAR ON CACHE BOOL "GRANULAR package, needed by pair_style granular/superellipsoid")
+if(NOT PKG_GRANULAR)
+  message(FATAL_ERROR "pair_style granular/superellipsoid (ASPHERE) needs the GRANULAR package: "
+                      "its force laws are GRANULAR's granular models (granular_model.h); "
+                      "configure with -D PKG_GRANULAR=on")
+endif()
 set(PKG_GRAPHICS ON CACHE BOOL "" FORCE)
 set(BUILD_MPI ON CACHE BOOL "" FORCE)
 set(BUILD_OMP OFF CACHE BOOL "")
