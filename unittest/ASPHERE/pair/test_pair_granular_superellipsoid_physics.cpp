@@ -43,6 +43,7 @@
 #include <map>
 #include <mpi.h>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -80,8 +81,14 @@ void run(LAMMPS *lmp, const std::vector<std::string> &lines)
 std::string run_capture(LAMMPS *lmp, const std::vector<std::string> &lines)
 {
     ::testing::internal::CaptureStdout();
-    for (const auto &l : lines)
-        lmp->input->one(l);
+    try {
+        for (const auto &l : lines)
+            lmp->input->one(l);
+    } catch (std::exception &e) {
+        // release the capture, so that gtest can report the failure
+        std::cout << ::testing::internal::GetCapturedStdout();
+        throw;
+    }
     auto out = ::testing::internal::GetCapturedStdout();
     if (verbose) std::cout << out;
     return out;
@@ -613,6 +620,67 @@ TEST(PairGranSuperellipsoid, oblique_collision_energy)
             EXPECT_NEAR(rot1, rot0, 1.0e-12) << c.s1 << " / " << c.s2;
         destroy(lmp);
     }
+}
+
+// the energy an undamped, frictionless oblique collision of aspherical grains loses grows with
+// the overlap and does not depend on the time step: the normal force acting at the midway
+// point along n is the gradient of a potential of the overlap only to first order in
+// delta / R (exactly for spheres). The page quotes these numbers (run with -v to print them).
+TEST(PairGranSuperellipsoid, oblique_energy_loss_scales_with_overlap)
+{
+    if (!have_styles()) GTEST_SKIP();
+    struct Result {
+        double loss, overlap;
+    };
+    auto collide = [](double kn, double dt, int steps) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, two_bodies("1.6 1.0 0.8", "1.2 1.2 0.9", "3 2.5", "2 5", "1 1 0 40", "0 1 1 -25",
+                            fmt::format("hooke {} 0.0 tangential linear_history 1000.0 0.0 0.0",
+                                        kn),
+                            dt));
+        run(lmp, {"compute rot all erotate/asphere", "compute kin all ke",
+                  "compute pl all pair/local p16", "compute delta all reduce max c_pl inputs local",
+                  "thermo_style custom step c_kin c_rot c_delta", "thermo_modify format float %.15g",
+                  "run 0 post no"});
+        const double e0 = compute_scalar(lmp, "kin") + compute_scalar(lmp, "rot");
+        const std::string out =
+            run_capture(lmp, {"thermo 10", fmt::format("run {} post no", steps)});
+        const double e1 = compute_scalar(lmp, "kin") + compute_scalar(lmp, "rot");
+        destroy(lmp);
+        // the largest overlap from the thermo lines (step ke erot delta)
+        double overlap = 0.0;
+        std::istringstream lines(out);
+        std::string line;
+        while (std::getline(lines, line)) {
+            std::istringstream words(line);
+            double step, ke, erot, delta;
+            if (words >> step >> ke >> erot >> delta) overlap = std::max(overlap, delta);
+        }
+        return Result{1.0 - e1 / e0, overlap};
+    };
+    std::vector<Result> results;
+    for (double kn : {1.0e3, 1.0e4, 1.0e5}) {
+        // contact time ~ pi sqrt(m_eff / kn): dt scaled to resolve it alike; 0.6 time units
+        // from the start to well after the rebound
+        const double dt = 2.0e-5 * sqrt(1.0e5 / kn);
+        const int steps = static_cast<int>(std::lround(0.6 / dt));
+        const Result r = collide(kn, dt, steps), half = collide(kn, 0.5 * dt, 2 * steps);
+        if (verbose)
+            std::cout << "kn " << kn << ": energy lost " << r.loss << " (dt/2: " << half.loss
+                      << "), largest overlap " << r.overlap << ", ratio "
+                      << r.loss / r.overlap << "\n";
+        EXPECT_GT(r.loss, 0.0) << kn;
+        EXPECT_NEAR(half.loss, r.loss, 0.05 * r.loss) << kn; // not a time-step error
+        results.push_back(r);
+    }
+    // loss / overlap within a factor 2 over a tenfold range of overlaps
+    double lo = HUGE_VAL, hi = 0.0;
+    for (const auto &r : results) {
+        lo = std::min(lo, r.loss / r.overlap);
+        hi = std::max(hi, r.loss / r.overlap);
+    }
+    EXPECT_LT(hi / lo, 2.0);
+    EXPECT_GT(results[0].overlap, 5.0 * results[2].overlap);
 }
 
 TEST(PairGranSuperellipsoid, restitution_mass_velocity)
