@@ -220,8 +220,9 @@ PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
   plane_epoch = 0.0;
   planes_fresh = 1;
   nmax_ref = 0;
-  stat_solves = stat_contacts = stat_iterations = stat_failed = stat_plane = stat_kept = 0.0;
+  std::fill(stats, stats + NSTATS, 0.0);
   nwarnings = 0;
+  scratch.resize(1);
 
   // dummy fix as placeholder for fix neigh/history, which replaces it in init_style(),
   // so the order of fixes follows the input script (as in pair style granular)
@@ -278,7 +279,21 @@ PairGranularSuperellipsoid::~PairGranularSuperellipsoid()
 void PairGranularSuperellipsoid::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  prepare_step();
+  LoopScratch &s = scratch[0];
+  s.heatflow = heat_flag ? atom->heatflow : nullptr;
+  s.models = pair_model;
+  pair_loop(0, list->inum, s, atom->f, atom->torque, nullptr);
+  finish_step();
+}
 
+/* ----------------------------------------------------------------------
+   everything of a step before the pair loop: rigid body masses, checks at
+   rebuilds, the particles, the protocol's settings of this step
+------------------------------------------------------------------------- */
+
+void PairGranularSuperellipsoid::prepare_step()
+{
   const bool history_update = (update->setupflag == 0);
   for (auto &m : models) m->history_update = history_update;
 
@@ -292,7 +307,6 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
   }
   gather_bodies();
 
-  // the protocol's settings of this step
   const int ntypes = atom->ntypes;
   for (int itype = 1; itype <= ntypes; itype++)
     for (int jtype = 1; jtype <= ntypes; jtype++) {
@@ -301,21 +315,33 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       set.planes = !planes_fresh;
       set.epoch = plane_epoch;
     }
+  for (auto &t : scratch) {
+    std::fill(t.stats, t.stats + NSTATS, 0.0);
+    t.unconverged.clear();
+    t.error.clear();
+  }
+}
 
+/* ----------------------------------------------------------------------
+   the pairs of ilist[iifrom .. iito - 1]: contact, forces and torques into f
+   and torque (with newton pair on also on ghosts), heat into s.heatflow, virial
+   through tally(); thr: the caller's per-thread data, for tally()
+------------------------------------------------------------------------- */
+
+void PairGranularSuperellipsoid::pair_loop(int iifrom, int iito, LoopScratch &s, double **f,
+                                           double **torque, void *thr)
+{
   // read in the pair loop: the particles (positions, bounding radii, ...), types and IDs (for
   // the pair order); accumulated: forces and torques (on ghosts too with newton pair on)
   const int *const type = atom->type;
   const tagint *const tag = atom->tag;
   const double *const special_lj = force->special_lj;
-  double **const f = atom->f;
-  double **const torque = atom->torque;
-  double *const heatflow = heat_flag ? atom->heatflow : nullptr;
+  double *const heatflow = s.heatflow;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
 
-  const int inum = list->inum;
-  int *ilist = list->ilist;
-  int *numneigh = list->numneigh;
+  const int *const ilist = list->ilist;
+  const int *const numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
@@ -328,7 +354,7 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
   const double *const radius = atom->radius;
 
   ContactForces cf;
-  for (int ii = 0; ii < inum; ii++) {
+  for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
     const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2], radi = radius[i];
     const double *const reach_i = reach[type[i]];
@@ -374,8 +400,8 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       // both (the same numbers): the statistics count it where the lower ID is owned
       const double once = (newton_pair || j < nlocal || tag[i] < tag[j]) ? 1.0 : 0.0;
       const int incontact =
-          pair_contact(i, j, particles[i], particles[j], history, once, true, cf, nullptr);
-      stat_contacts += once * incontact;
+          pair_contact(i, j, particles[i], particles[j], history, once, true, s, cf, nullptr);
+      s.stats[STAT_CONTACTS] += once * incontact;
 
       if (twin) {
         if (!incontact) {
@@ -383,7 +409,7 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
           std::fill(history, history + history_size, 0.0);
           continue;
         }
-        check_twin_contact(i, j, del, radsum);
+        check_twin_contact(i, j, del, radsum, s);
       }
       if (!incontact) continue;
 
@@ -406,11 +432,45 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
       // virial of the centre-of-mass motion: the branch vectors r_cj - r_ci = X_i - X_j,
       // the torques do not enter the translational pressure
 
-      if (evflag)
-        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fi[0], fi[1], fi[2], delx, dely, delz);
+      if (evflag) tally(i, j, nlocal, newton_pair, fi, del, thr);
     }
   }
-  if (history_update) planes_fresh = 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularSuperellipsoid::tally(int i, int j, int nlocal, int newton_pair, const double *fi,
+                                       const double *del, void * /*thr*/)
+{
+  ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fi[0], fi[1], fi[2], del[0], del[1], del[2]);
+}
+
+/* ----------------------------------------------------------------------
+   after the pair loop: the threads' statistics summed, their first error
+   raised, their unconverged pairs warned about (at most MAX_WARNINGS a run)
+------------------------------------------------------------------------- */
+
+void PairGranularSuperellipsoid::finish_step()
+{
+  for (const auto &t : scratch)
+    if (!t.error.empty()) error->one(FLERR, t.error);
+  for (const auto &t : scratch) {
+    for (int k = 0; k < NSTATS; k++) stats[k] += t.stats[k];
+    for (const auto &pair : t.unconverged) {
+      if (nwarnings >= MAX_WARNINGS) break;
+      nwarnings++;
+      error->warning(FLERR,
+                     "Pair granular/superellipsoid: midway contact solve did not converge for "
+                     "atoms {} and {} on step {}; using the best point found",
+                     pair.first, pair.second, update->ntimestep);
+      if (nwarnings == MAX_WARNINGS)
+        error->warning(FLERR,
+                       "Pair granular/superellipsoid: further warnings about unconverged "
+                       "contact solves are suppressed for this run (see the solver statistics "
+                       "at its end)");
+    }
+  }
+  if (update->setupflag == 0) planes_fresh = 0;
 }
 
 /* ----------------------------------------------------------------------
@@ -461,13 +521,14 @@ inline double PairGranularSuperellipsoid::effective_mass(const Particle &pi, con
 
 int PairGranularSuperellipsoid::pair_contact(int i, int j, const Particle &pi, const Particle &pj,
                                              double *history, double count, bool live,
-                                             ContactForces &cf, ContactReport *report)
+                                             LoopScratch &s, ContactForces &cf,
+                                             ContactReport *report)
 {
   const bool swap = atom->tag[i] > atom->tag[j];
   const int a = swap ? j : i, b = swap ? i : j;
   const Particle &pa = swap ? pj : pi, &pb = swap ? pi : pj;
   const int atype = atom->type[a], btype = atom->type[b];
-  GranularModelSuperellipsoid *const model = pair_model[atype][btype];
+  GranularModelSuperellipsoid *const model = s.models[atype][btype];
 
   SuperEllipsoid::PairContact c;
   if (live) {
@@ -479,13 +540,14 @@ int PairGranularSuperellipsoid::pair_contact(int i, int j, const Particle &pi, c
     SuperEllipsoid::pair_contact_step(pa.placed, pb.placed, history, set, c);
   }
   if (c.solved && count > 0.0) {
-    stat_solves += count;
-    stat_iterations += count * c.iterations;
-    stat_plane += count * c.plane_rejected;
-    stat_kept += count * c.plane_kept;
+    s.stats[STAT_SOLVES] += count;
+    s.stats[STAT_ITERATIONS] += count * c.iterations;
+    s.stats[STAT_PLANE] += count * c.plane_rejected;
+    s.stats[STAT_KEPT] += count * c.plane_kept;
     if (!c.converged) {
-      stat_failed += count;
-      warn_not_converged(a, b);
+      s.stats[STAT_FAILED] += count;
+      if (s.unconverged.size() < MAX_WARNINGS)
+        s.unconverged.emplace_back(atom->tag[a], atom->tag[b]);
     }
   }
 
@@ -656,22 +718,6 @@ void PairGranularSuperellipsoid::check_particles(const char *where)
              values_all[4]);
 }
 
-/* ---------------------------------------------------------------------- */
-
-void PairGranularSuperellipsoid::warn_not_converged(int i, int j)
-{
-  if (nwarnings >= MAX_WARNINGS) return;
-  nwarnings++;
-  error->warning(FLERR,
-                 "Pair granular/superellipsoid: midway contact solve did not converge for atoms "
-                 "{} and {} on step {}; using the best point found",
-                 atom->tag[i], atom->tag[j], update->ntimestep);
-  if (nwarnings == MAX_WARNINGS)
-    error->warning(FLERR,
-                   "Pair granular/superellipsoid: further warnings about unconverged contact "
-                   "solves are suppressed for this run (see the solver statistics at its end)");
-}
-
 /* ----------------------------------------------------------------------
    true if the bounding spheres of i and j (centre distance del = x_i - x_j,
    radius sum radsum, overlapping) also overlap through another periodic image,
@@ -693,34 +739,40 @@ bool PairGranularSuperellipsoid::twin_image(int i, int j, const double *del, dou
    j is an image of i, or if the twin images are in contact as well
 ------------------------------------------------------------------------- */
 
-void PairGranularSuperellipsoid::check_twin_contact(int i, int j, const double *del, double radsum)
+void PairGranularSuperellipsoid::check_twin_contact(int i, int j, const double *del, double radsum,
+                                                    LoopScratch &s)
 {
   const tagint *tag = atom->tag;
-  if (tag[i] == tag[j])
-    error->one(FLERR,
-               "Pair style granular/superellipsoid: atom {} touches its own periodic image "
-               "(bounding radius {:.8g}): the periodic box is too small for this particle; use "
-               "a box wider than its bounding diameter {:.8g} along the periodic directions, or "
-               "a non-periodic boundary",
-               tag[i], atom->radius[i], 2.0 * atom->radius[i]);
+  if (!s.error.empty()) return;
+  if (tag[i] == tag[j]) {
+    s.error = fmt::format(
+        "Pair style granular/superellipsoid: atom {} touches its own periodic image "
+        "(bounding radius {:.8g}): the periodic box is too small for this particle; use "
+        "a box wider than its bounding diameter {:.8g} along the periodic directions, or "
+        "a non-periodic boundary",
+        tag[i], atom->radius[i], 2.0 * atom->radius[i]);
+    return;
+  }
 
   // the other images of j whose bounding spheres overlap i's: in contact too?
   const Particle &pi = particles[i];
-  for (const auto &s : image_shifts) {
-    const double d[3] = {del[0] + s[0], del[1] + s[1], del[2] + s[2]};
+  for (const auto &shift : image_shifts) {
+    const double d[3] = {del[0] + shift[0], del[1] + shift[1], del[2] + shift[2]};
     if (MathExtra::lensq3(d) >= radsum * radsum) continue;
     Particle pj = particles[j];
-    for (int k = 0; k < 3; k++) pj.placed.body.center[k] -= s[k];
-    std::vector<double> scratch(history_size, 0.0);
+    for (int k = 0; k < 3; k++) pj.placed.body.center[k] -= shift[k];
+    std::vector<double> history(history_size, 0.0);
     ContactForces cf;
-    if (pair_contact(i, j, pi, pj, scratch.data(), 0.0, false, cf, nullptr))
-      error->one(FLERR,
-                 "Pair style granular/superellipsoid: atoms {} and {} touch directly and through "
-                 "a periodic image at once (periodic shift {:.8g} {:.8g} {:.8g}): the periodic box "
-                 "is too small for these particles, their contact histories cannot be kept "
-                 "apart; use a box wider than twice the sum of their bounding radii ({:.8g}) "
-                 "along the periodic directions, or a non-periodic boundary",
-                 tag[i], tag[j], s[0], s[1], s[2], 2.0 * radsum);
+    if (pair_contact(i, j, pi, pj, history.data(), 0.0, false, s, cf, nullptr)) {
+      s.error = fmt::format(
+          "Pair style granular/superellipsoid: atoms {} and {} touch directly and through "
+          "a periodic image at once (periodic shift {:.8g} {:.8g} {:.8g}): the periodic box "
+          "is too small for these particles, their contact histories cannot be kept "
+          "apart; use a box wider than twice the sum of their bounding radii ({:.8g}) "
+          "along the periodic directions, or a non-periodic boundary",
+          tag[i], tag[j], shift[0], shift[1], shift[2], 2.0 * radsum);
+      return;
+    }
   }
 }
 
@@ -1198,19 +1250,21 @@ void PairGranularSuperellipsoid::reset_dt()
 
 void PairGranularSuperellipsoid::finish()
 {
-  double local[6] = {stat_solves, stat_contacts, stat_iterations,
-                     stat_failed, stat_plane,    stat_kept};
-  double all[6];
-  MPI_Allreduce(local, all, 6, MPI_DOUBLE, MPI_SUM, world);
-  if (comm->me == 0 && all[0] > 0.0)
+  double all[NSTATS];
+  MPI_Allreduce(stats, all, NSTATS, MPI_DOUBLE, MPI_SUM, world);
+  if (comm->me == 0 && all[STAT_SOLVES] > 0.0)
     utils::logmesg(lmp,
                    "Pair granular/superellipsoid contact solver: {:.0f} midway solves, {:.0f} "
                    "contacts, {:.3f} mean Newton iterations, {:.0f} not converged; {:.0f} of the "
                    "solves rejected by a separating plane, {:.3f} iterations per Newton solve; "
                    "{:.0f} of these rejections proven by the plane of an earlier step\n",
-                   all[0], all[1], all[2] / all[0], all[3], all[4],
-                   (all[0] > all[4]) ? all[2] / (all[0] - all[4]) : 0.0, all[5]);
-  stat_solves = stat_contacts = stat_iterations = stat_failed = stat_plane = stat_kept = 0.0;
+                   all[STAT_SOLVES], all[STAT_CONTACTS], all[STAT_ITERATIONS] / all[STAT_SOLVES],
+                   all[STAT_FAILED], all[STAT_PLANE],
+                   (all[STAT_SOLVES] > all[STAT_PLANE])
+                       ? all[STAT_ITERATIONS] / (all[STAT_SOLVES] - all[STAT_PLANE])
+                       : 0.0,
+                   all[STAT_KEPT]);
+  std::fill(stats, stats + NSTATS, 0.0);
   nwarnings = 0;
 }
 
@@ -1378,8 +1432,10 @@ bool PairGranularSuperellipsoid::contact(int i, int j, ContactReport &report)
   fill_particle(j, shape_j, particle_j);
 
   pair_model[atom->type[i]][atom->type[j]]->history_update = 0;
+  LoopScratch s;
+  s.models = pair_model;
   ContactForces cf;
-  return pair_contact(i, j, particle_i, particle_j, history.data(), 0.0, false, cf, &report);
+  return pair_contact(i, j, particle_i, particle_j, history.data(), 0.0, false, s, cf, &report);
 }
 
 /* ----------------------------------------------------------------------

@@ -137,8 +137,24 @@ class PairGranularSuperellipsoid : public Pair {
   int nmax_ref;
 
   // contact solver statistics, accumulated during a run and reported by finish()
-  double stat_solves, stat_contacts, stat_iterations, stat_failed, stat_plane, stat_kept;
+  enum { STAT_SOLVES, STAT_CONTACTS, STAT_ITERATIONS, STAT_FAILED, STAT_PLANE, STAT_KEPT, NSTATS };
+  double stats[NSTATS];
   int nwarnings;
+
+  // what one thread's share of the pair loop changes besides the pairs' history slots:
+  // statistics, the first unconverged pairs and the first error (reported after the loop),
+  // the heat flow (its own array but for thread 0), and the granular models it uses (they
+  // keep state between sub-model calls: thread 0 those of the pair style, the others copies)
+  struct LoopScratch {
+    double stats[NSTATS];
+    std::vector<std::pair<tagint, tagint>> unconverged;
+    std::string error;
+    double *heatflow;
+    Granular_NS::GranularModelSuperellipsoid ***models;
+    std::vector<std::unique_ptr<Granular_NS::GranularModelSuperellipsoid>> copies;
+    std::vector<Granular_NS::GranularModelSuperellipsoid *> table;
+  };
+  std::vector<LoopScratch> scratch;    // one per thread
 
   // lattice shifts through which two particles could overlap twice (check_sizes())
   std::vector<std::array<double, 3>> image_shifts;
@@ -149,8 +165,12 @@ class PairGranularSuperellipsoid : public Pair {
     double heat_i;    // heat flow into i
   };
 
+  void prepare_step();
+  void pair_loop(int, int, LoopScratch &, double **, double **, void *);
+  virtual void tally(int, int, int, int, const double *, const double *, void *);
+  void finish_step();
   int pair_contact(int, int, const Particle &, const Particle &, double *, double, bool,
-                   ContactForces &, ContactReport *);
+                   LoopScratch &, ContactForces &, ContactReport *);
   void copy_history(int, int, double *);
   void allocate();
   void gather_bodies();
@@ -163,8 +183,7 @@ class PairGranularSuperellipsoid : public Pair {
   void check_sizes(const char *where);
   void check_cutoff(int, int, double) const;
   bool twin_image(int, int, const double *, double) const;
-  void check_twin_contact(int, int, const double *, double);
-  void warn_not_converged(int, int);
+  void check_twin_contact(int, int, const double *, double, LoopScratch &);
   void prune_models();
   std::string model_forms(int) const;
 };
