@@ -96,26 +96,30 @@ if(NOT _old_origin STREQUAL _origin)
   file(WRITE "${_stamp}" "${_origin}")
 endif()
 
-# link our pair style and kernel into the staged ASPHERE package; a new file
-# of ours re-runs this configuration step
-file(GLOB _ours CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/ASPHERE/*.h"
-     "${PROJECT_SOURCE_DIR}/src/ASPHERE/*.cpp")
-foreach(_file ${_ours})
-  get_filename_component(_name "${_file}" NAME)
-  set(_link "${LAMMPS_STAGE_DIR}/src/ASPHERE/${_name}")
-  set(_target "")
-  if(IS_SYMLINK "${_link}")
-    file(READ_SYMLINK "${_link}" _target)
-  endif()
-  if(NOT _target STREQUAL _file)
-    file(REMOVE "${_link}")
-    file(CREATE_LINK "${_file}" "${_link}" SYMBOLIC)
-  endif()
-endforeach()
-# drop links to files of ours that were deleted or renamed
-file(GLOB _links "${LAMMPS_STAGE_DIR}/src/ASPHERE/*")
-foreach(_link ${_links})
-  if(IS_SYMLINK "${_link}" AND NOT EXISTS "${_link}")
-    file(REMOVE "${_link}")
-  endif()
+# link our files into the staged packages (src/ASPHERE: the pair style, its kernel and
+# models; src/OPENMP: the /omp variant, picked up by OPENMP's RegisterStylesExt when
+# ASPHERE is on); a new file of ours re-runs this configuration step
+set(_our_packages ASPHERE OPENMP)
+foreach(_pkg ${_our_packages})
+  file(GLOB _ours CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/${_pkg}/*.h"
+       "${PROJECT_SOURCE_DIR}/src/${_pkg}/*.cpp")
+  foreach(_file ${_ours})
+    get_filename_component(_name "${_file}" NAME)
+    set(_link "${LAMMPS_STAGE_DIR}/src/${_pkg}/${_name}")
+    set(_target "")
+    if(IS_SYMLINK "${_link}")
+      file(READ_SYMLINK "${_link}" _target)
+    endif()
+    if(NOT _target STREQUAL _file)
+      file(REMOVE "${_link}")
+      file(CREATE_LINK "${_file}" "${_link}" SYMBOLIC)
+    endif()
+  endforeach()
+  # drop links to files of ours that were deleted or renamed
+  file(GLOB _links "${LAMMPS_STAGE_DIR}/src/${_pkg}/*")
+  foreach(_link ${_links})
+    if(IS_SYMLINK "${_link}" AND NOT EXISTS "${_link}")
+      file(REMOVE "${_link}")
+    endif()
+  endforeach()
 endforeach()

@@ -35,7 +35,7 @@ set_tests_properties(Build:StyleRegistered PROPERTIES ENVIRONMENT "${LMP_TEST_EN
                      PASS_REGULAR_EXPRESSION "granular/superellipsoid")
 add_test(NAME Build:CleanRoom
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check-clean-room.sh" "${LAMMPS_STAGE_DIR}"
-                 "${PROJECT_SOURCE_DIR}/src/ASPHERE")
+                 "${PROJECT_SOURCE_DIR}/src")
 # the fetch script's mirror lookup on sample apt configurations (both formats, neither)
 add_test(NAME Build:MirrorLookup
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_find_mirror.sh"
@@ -94,7 +94,7 @@ endforeach()
 register_yaml_tests(test_dem_05 "${DEM_DIR}/tests/dem05-granular-oblique-3d.yaml" Host "${DEM_DIR}/tests")
 
 # ---- our own tests
-foreach(_dir ASPHERE/kernel ASPHERE/pair examples)
+foreach(_dir ASPHERE/kernel ASPHERE/pair OPENMP examples)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt")
     add_subdirectory(${_dir})
   endif()

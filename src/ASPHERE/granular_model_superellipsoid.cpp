@@ -227,6 +227,31 @@ void GranularModelSuperellipsoid::init_superellipsoid()
 }
 
 /* ----------------------------------------------------------------------
+   the sub-models in the order of their kinds (the tangential model may read
+   the normal model's material properties), each with the coefficients of the
+   source, then what init() derives from them
+------------------------------------------------------------------------- */
+
+void GranularModelSuperellipsoid::copy_from(const GranularModelSuperellipsoid &source)
+{
+  contact_type = source.contact_type;
+  limit_damping = source.limit_damping;
+  for (int k = 0; k < NSUBMODELS; k++) {
+    const GranSubMod *from = source.sub_models[k];
+    construct_sub_model(from->name, static_cast<SubModelType>(k));
+    std::copy(from->coeffs, from->coeffs + from->num_coeffs, sub_models[k]->coeffs);
+    sub_models[k]->coeffs_to_local();
+  }
+  init();
+  init_superellipsoid();
+  for (int k = 0; k < NSUBMODELS; k++)
+    sub_models[k]->history_index = source.sub_models[k]->history_index;
+  dt = source.dt;
+  history_update = source.history_update;
+  args = source.args;
+}
+
+/* ----------------------------------------------------------------------
    the normal model's touch() (jkr keeps a pair that was in contact until its
    gap exceeds the pull-off distance), fed with a centre distance r and a sum
    of radii L such that L - r is the overlap: touch() compares r with L, or

@@ -72,8 +72,12 @@ class GranularModelSuperellipsoid : public GranularModel {
   // the largest gap at which a pair stays in contact, for curvature radii up to R
   double reach(double R);
 
-  // the arguments it was parsed from (empty if mixed), to make copies (e.g. per thread)
-  std::vector<std::string> args;
+  // a copy of a model that was parsed or read from a restart file, not mixed (mix the copies
+  // of its two sources instead: mixed hertz/material, dmt and jkr keep their mixed stiffness
+  // where a copy could not see it): the same sub-models and coefficients (e.g. per thread)
+  void copy_from(const GranularModelSuperellipsoid &source);
+
+  std::vector<std::string> args;    // the arguments it was parsed from (messages, docs)
 
  protected:
   int curvature_flag;        // some sub-model reads Reff or the contact radius

@@ -223,6 +223,7 @@ PairGranularSuperellipsoid::PairGranularSuperellipsoid(LAMMPS *lmp) :
   std::fill(stats, stats + NSTATS, 0.0);
   nwarnings = 0;
   scratch.resize(1);
+  models_version = 0;
 
   // dummy fix as placeholder for fix neigh/history, which replaces it in init_style(),
   // so the order of fixes follows the input script (as in pair style granular)
@@ -294,8 +295,14 @@ void PairGranularSuperellipsoid::compute(int eflag, int vflag)
 
 void PairGranularSuperellipsoid::prepare_step()
 {
+  // the models (and the threads' copies: fix dt/reset changes dt without an init)
   const bool history_update = (update->setupflag == 0);
   for (auto &m : models) m->history_update = history_update;
+  for (auto &t : scratch)
+    for (auto &m : t.copies) {
+      m->history_update = history_update;
+      m->dt = update->dt;
+    }
 
   if (fix_rigid && neighbor->ago == 0) update_rigid_masses();
 
@@ -953,6 +960,7 @@ void PairGranularSuperellipsoid::init_style()
   // same offset in every model (the largest of its kind), after the protocol's cache
 
   prune_models();
+  models_version++;
   heat_flag = 0;
   beyond_contact = 0;
   int extra_svector = 0;
@@ -1031,11 +1039,14 @@ void PairGranularSuperellipsoid::init_style()
   if (!beyond_contact) request |= NeighConst::REQ_SIZE;
   neighbor->add_request(this, request);
 
-  // fix neigh/history replaces the dummy fix on the first init, keeping its position
+  // fix neigh/history replaces the dummy fix on the first init, keeping its position; never
+  // its /omp variant (with -sf omp): in LAMMPS 4Jul2026 its pre_exchange_newton() crashes with
+  // newton on and several threads (LAMMPS' own gran/hooke/history/omp too), and the serial one
+  // only runs when the neighbor lists are rebuilt
 
   if (fix_history == nullptr) {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(
-        id_dummy, fmt::format("{} all NEIGH_HISTORY {}", id_history, history_size), 1));
+        id_dummy, fmt::format("{} all NEIGH_HISTORY {}", id_history, history_size), 0));
     fix_history->pair = this;
   }
 

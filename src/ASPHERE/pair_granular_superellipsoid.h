@@ -152,9 +152,11 @@ class PairGranularSuperellipsoid : public Pair {
     double *heatflow;
     Granular_NS::GranularModelSuperellipsoid ***models;
     std::vector<std::unique_ptr<Granular_NS::GranularModelSuperellipsoid>> copies;
-    std::vector<Granular_NS::GranularModelSuperellipsoid *> table;
+    std::vector<Granular_NS::GranularModelSuperellipsoid *> table;     // models of a copy
+    std::vector<Granular_NS::GranularModelSuperellipsoid **> rows;     // its rows
   };
   std::vector<LoopScratch> scratch;    // one per thread
+  int models_version;                  // counts the inits (the models may change at each)
 
   // lattice shifts through which two particles could overlap twice (check_sizes())
   std::vector<std::array<double, 3>> image_shifts;
