@@ -33,6 +33,7 @@
 #include "atom.h"
 #include "atom_vec_ellipsoid.h"
 #include "comm.h"
+#include "compute.h"
 #include "domain.h"
 #include "error.h"
 #include "fix.h"
@@ -992,6 +993,21 @@ void PairGranularSuperellipsoid::init_style()
 
   largest_radii();
   check_sizes("init");
+
+  // LAMMPS' compute contact/atom and compute fabric see the bounding spheres: warned about
+  // once (again only if the set of such computes changes)
+  std::string sphere_computes;
+  for (const char *style : {"^contact/atom$", "^fabric$"})
+    for (const Compute *c : modify->get_compute_by_style(style))
+      sphere_computes += fmt::format(" {} ({})", c->id, c->style);
+  if (!sphere_computes.empty() && sphere_computes != sphere_computes_warned && comm->me == 0)
+    error->warning(FLERR,
+                   "Pair style granular/superellipsoid: compute(s){} count the pairs whose "
+                   "bounding spheres overlap as contacts and take the line of centres as "
+                   "their normal, which is wrong for non-spherical particles; use compute "
+                   "contact/atom/superellipsoid and compute fabric/superellipsoid instead",
+                   sphere_computes);
+  sphere_computes_warned = sphere_computes;
 }
 
 /* ----------------------------------------------------------------------

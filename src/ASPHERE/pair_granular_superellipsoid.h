@@ -140,6 +140,9 @@ class PairGranularSuperellipsoid : public Pair {
   double stat_solves, stat_contacts, stat_iterations, stat_failed, stat_plane, stat_kept;
   int nwarnings;
 
+  // LAMMPS' sphere computes of contacts last warned about by init_style() (IDs and styles)
+  std::string sphere_computes_warned;
+
   // lattice shifts through which two particles could overlap twice (check_sizes())
   std::vector<std::array<double, 3>> image_shifts;
 
