@@ -158,6 +158,9 @@ class PairGranularSuperellipsoid : public Pair {
   std::vector<LoopScratch> scratch;    // one per thread
   int models_version;                  // counts the inits (the models may change at each)
 
+  // LAMMPS' sphere computes of contacts last warned about by init_style() (IDs and styles)
+  std::string sphere_computes_warned;
+
   // lattice shifts through which two particles could overlap twice (check_sizes())
   std::vector<std::array<double, 3>> image_shifts;
 
