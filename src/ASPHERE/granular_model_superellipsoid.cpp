@@ -277,10 +277,12 @@ void GranularModelSuperellipsoid::compute(const Contact &c, double *hist)
   copy3(vt, vtr);
   vrel = len3(vtr);
 
+  // jkr's contact radius follows from its own law (larger than sqrt(Reff delta) under
+  // adhesion, positive beyond contact), capped only as the page's for flat faces
   if (contact_radius_flag) {
-    contact_radius = c.contact_radius;
-    if (own_contact_radius)
-      contact_radius = std::min(normal_model->calculate_contact_radius(), c.contact_radius);
+    contact_radius = own_contact_radius
+        ? std::min(normal_model->calculate_contact_radius(), c.radius_cap)
+        : c.contact_radius;
   }
   Fnormal = normal_model->calculate_forces();
   const double Fdamp = damping_model->calculate_forces();

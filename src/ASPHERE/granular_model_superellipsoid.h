@@ -46,6 +46,7 @@ class GranularModelSuperellipsoid : public GranularModel {
     double delta;                   // overlap, < 0: the gap
     double curvature_radius;        // Reff
     double contact_radius;          // the page's contact radius (capped), if a model needs it
+    double radius_cap;              // the smaller bounding radius: caps jkr's own contact radius
     double branch_i[3];             // contact point - centre of i
     double branch_j[3];             // contact point - centre of j (pairs)
     double vi[3], vj[3];            // velocities of the surfaces of i and j at the contact point

@@ -511,6 +511,7 @@ int PairGranularSuperellipsoid::pair_contact(int i, int j, const Particle &pi, c
   k.delta = c.delta;
   k.curvature_radius = c.curvature_radius;
   k.contact_radius = c.contact_radius;
+  k.radius_cap = std::min(pa.placed.radius, pb.placed.radius);
   k.meff = effective_mass(pa, pb);
 
   // separated but in reach of a model acting beyond contact: its own rule
