@@ -186,6 +186,8 @@ std::vector<std::string> packing(bool ellipsoid, const std::string &pair_style,
         "change_box all x scale 0.94 y scale 0.94 z scale 0.94 remap",
         "displace_atoms all random 0.03 0.03 0.03 8123 units box",
     };
+    // ellipsoids: the mass first, so that set shape computes the inertia from it
+    if (ellipsoid) c.emplace_back("set group all mass 1.0");
     if (poly) {
         // 0.9 and 1.1 diameters alternating by ID
         c.emplace_back("variable d atom 1.0+0.1*(2*(id%2)-1)");
@@ -196,7 +198,7 @@ std::vector<std::string> packing(bool ellipsoid, const std::string &pair_style,
                                  : "set group all diameter 1.0");
     }
     if (ellipsoid) c.emplace_back("set group all block 2.0 2.0");
-    c.emplace_back("set group all mass 1.0");
+    if (!ellipsoid) c.emplace_back("set group all mass 1.0");
     c.emplace_back("velocity all create 1.0 4928459 loop geom");
     c.emplace_back("pair_style " + pair_style);
     c.emplace_back("pair_coeff * * " + pair_coeff);
@@ -238,20 +240,25 @@ TEST_P(SphereLimit, forces_torques_trajectory)
     const double tscale = max_abs(gather(sph, "torque"));
     ASSERT_GT(fscale, 1.0);
     ASSERT_GT(tscale, 1.0e-3);
-    EXPECT_LT(max_diff(gather(sph, "f"), gather(ell, "f")), 1.0e-10 * fscale);
-    EXPECT_LT(max_diff(gather(sph, "torque"), gather(ell, "torque")), 1.0e-10 * tscale);
+    const double df0 = max_diff(gather(sph, "f"), gather(ell, "f"));
+    const double dt0 = max_diff(gather(sph, "torque"), gather(ell, "torque"));
+    EXPECT_LT(df0, 1.0e-10 * fscale);
+    EXPECT_LT(dt0, 1.0e-10 * tscale);
 
     // 200 steps with tangential history building up: still the same trajectory
     run(sph, {"run 200 post no"});
     run(ell, {"run 200 post no"});
-    EXPECT_LT(max_diff(gather(sph, "f"), gather(ell, "f")), 1.0e-9 * fscale);
+    const double df = max_diff(gather(sph, "f"), gather(ell, "f"));
+    const double dx = max_diff(gather(sph, "x"), gather(ell, "x"));
+    const double dv = max_diff(gather(sph, "v"), gather(ell, "v"));
+    EXPECT_LT(df, 1.0e-9 * fscale);
     EXPECT_LT(max_diff(gather(sph, "torque"), gather(ell, "torque")), 1.0e-9 * tscale);
-    EXPECT_LT(max_diff(gather(sph, "x"), gather(ell, "x")), 1.0e-11);
-    EXPECT_LT(max_diff(gather(sph, "v"), gather(ell, "v")), 1.0e-9);
+    EXPECT_LT(dx, 1.0e-11);
+    EXPECT_LT(dv, 1.0e-9);
     if (verbose)
-        std::cout << p.name << ": |f| " << fscale << " df "
-                  << max_diff(gather(sph, "f"), gather(ell, "f")) << " dx "
-                  << max_diff(gather(sph, "x"), gather(ell, "x")) << "\n";
+        std::cout << p.name << ": |f| " << fscale << " |t| " << tscale << "; run 0: df/|f| "
+                  << df0 / fscale << " dt/|t| " << dt0 / tscale << "; 200 steps: df/|f| "
+                  << df / fscale << " dx " << dx << " dv " << dv << "\n";
     destroy(sph);
     destroy(ell);
 }
@@ -284,7 +291,57 @@ INSTANTIATE_TEST_SUITE_P(
                    "hooke 2000.0 20.0 tangential classic 800.0 0.5 0.4 damping mass_velocity", "",
                    false,
                    "hooke 2000.0 20.0 tangential linear_history_classic 800.0 0.5 0.4 damping "
-                   "mass_velocity"}),
+                   "mass_velocity"},
+        // every other model of pair granular (issue 16), each with the same text for both
+        // styles; "classic" with hertz is pair granular's mindlin_classic (kt a)
+        SphereCase{"hertz_classic_alias", "hertz 20000.0 50.0 tangential classic 8000.0 1.0 0.3",
+                   "", false, "hertz 20000.0 50.0 tangential mindlin_classic 8000.0 1.0 0.3"},
+        SphereCase{"hertz_linear_history_classic",
+                   "hertz 20000.0 50.0 tangential linear_history_classic 8000.0 1.0 0.3", "",
+                   false},
+        SphereCase{"hooke_velocity_linear_nohistory",
+                   "hooke 2000.0 10.0 tangential linear_nohistory 0.5 0.4 damping velocity", "",
+                   false},
+        SphereCase{"hertz_material_mindlin_null",
+                   "hertz/material 1.0e5 20.0 0.3 tangential mindlin NULL 1.0 0.4", "", false},
+        SphereCase{"hertz_material_mindlin_rescale_null",
+                   "hertz/material 1.0e5 20.0 0.25 tangential mindlin_rescale NULL 0.5 0.3", "",
+                   false},
+        SphereCase{"hertz_mindlin_force",
+                   "hertz 20000.0 50.0 tangential mindlin/force 8000.0 1.0 0.3", "", false},
+        SphereCase{"hertz_material_mindlin_rescale_force",
+                   "hertz/material 1.0e5 20.0 0.3 tangential mindlin_rescale/force NULL 1.0 "
+                   "0.3",
+                   "", false},
+        SphereCase{"hertz_mindlin_polydisperse",
+                   "hertz 20000.0 50.0 tangential mindlin 8000.0 1.0 0.3", "geometric", true},
+        SphereCase{"dmt_mindlin", "dmt 1.0e5 20.0 0.3 2.0 tangential mindlin NULL 1.0 0.4", "",
+                   false},
+        SphereCase{"jkr_mindlin_rescale",
+                   "jkr 1.0e5 20.0 0.3 2.0 tangential mindlin_rescale NULL 1.0 0.4", "", false},
+        SphereCase{"jkr_linear_nohistory",
+                   "jkr 1.0e5 20.0 0.3 2.0 tangential linear_nohistory 1.0 0.4", "", false},
+        SphereCase{"hertz_tsuji",
+                   "hertz 20000.0 0.5 tangential linear_history 8000.0 1.0 0.3 damping tsuji", "",
+                   false},
+        SphereCase{"hooke_coeff_restitution",
+                   "hooke 2000.0 0.5 tangential linear_history 800.0 0.5 0.4 damping "
+                   "coeff_restitution",
+                   "", false},
+        SphereCase{"hertz_material_coeff_restitution",
+                   "hertz/material 1.0e5 0.6 0.3 tangential mindlin NULL 1.0 0.4 damping "
+                   "coeff_restitution",
+                   "", false},
+        // without spin the rolling and twisting models act on no relative rotation: they
+        // must not change anything (with spin: SphereLimitSpin, sphere_limit_twisting_marshall)
+        SphereCase{"hertz_material_rolling_twisting",
+                   "hertz/material 1.0e5 20.0 0.3 tangential mindlin NULL 1.0 0.4 rolling sds "
+                   "500.0 5.0 0.2 twisting marshall",
+                   "", false},
+        SphereCase{"hooke_rolling_twisting_sds",
+                   "hooke 2000.0 20.0 tangential linear_history 800.0 0.5 0.4 rolling sds 500.0 "
+                   "5.0 0.2 twisting sds 100.0 2.0 0.1 damping mass_velocity",
+                   "", false}),
     [](const ::testing::TestParamInfo<SphereCase> &info) {
         return std::string(info.param.name);
     });
@@ -346,6 +403,425 @@ TEST(PairGranSuperellipsoid, sphere_limit_spin_lever_arm)
     destroy(ell);
     destroy(scaled);
     destroy(plain);
+}
+
+// the packing of SphereLimit with spin: both styles get the same angular velocities
+// (omega for pair granular, angmom = I omega with I = 0.4 m r^2 for ours) and integrate the
+// rotation (fix nve/sphere, nve/asphere). Without sliding friction the two styles differ in
+// nothing (the lever arm of the sliding velocity is the only difference, see
+// sphere_limit_spin_lever_arm): rolling and twisting act on omega_i - omega_j and the
+// rolling radius Reff, which for two spheres is the curvature radius r_i r_j / (r_i + r_j)
+struct SpinCase {
+    const char *name;
+    const char *coeff;
+    const char *granular_coeff = nullptr; // for pair granular, if not the same text
+};
+
+void PrintTo(const SpinCase &c, std::ostream *os)
+{
+    *os << c.name;
+}
+
+class SphereLimitSpin : public ::testing::TestWithParam<SpinCase> {};
+
+// The neighbor lists are built once (a skin of 1.0, displacements stay below 0.2): when a
+// rebuild puts a pair in the other order, pair granular's fix neigh/history hands the new
+// order the negated history (PairGranular::transfer_history()), right for the tangential
+// displacement, which changes sign with the order, but not for the rolling and twisting
+// histories, which do not (vrl = Reff (omega_i - omega_j) x n and (omega_i - omega_j) . n
+// keep their sign). Ours are kept in the order of the atom IDs, whatever the lists do
+// (rolling_twisting_history_survives_rebuilds).
+std::vector<std::string> spinning_packing(bool ellipsoid, const std::string &pair_style,
+                                          const std::string &coeff)
+{
+    std::vector<std::string> c = packing(ellipsoid, pair_style, coeff);
+    c.back()                   = ellipsoid ? "fix 1 all nve/asphere" : "fix 1 all nve/sphere";
+    for (auto &line : c)
+        if (line == "neighbor 0.3 bin") line = "neighbor 1.0 bin";
+    c.emplace_back("neigh_modify every 1000 delay 1000 check no");
+    return c;
+}
+
+// omega of atom ID t: a few rad/time in varied directions
+Vec spin_of(tagint t)
+{
+    return {3.0 * sin(1.3 * t), 2.5 * cos(0.7 * t + 0.4), 2.0 * sin(2.1 * t + 1.0)};
+}
+
+void set_spins(LAMMPS *lmp, bool ellipsoid)
+{
+    auto *atom = lmp->atom;
+    for (int i = 0; i < atom->nlocal; i++) {
+        const Vec w          = spin_of(atom->tag[i]);
+        const double r       = atom->radius[i];
+        const double inertia = 0.4 * atom->rmass[i] * r * r;
+        for (int k = 0; k < 3; k++) {
+            if (ellipsoid)
+                atom->angmom[i][k] = inertia * w[k];
+            else
+                atom->omega[i][k] = w[k];
+        }
+    }
+}
+
+// omega of our particles from angmom (spheres: omega = L / (0.4 m r^2))
+PerAtom omega_of(LAMMPS *lmp, bool ellipsoid)
+{
+    if (!ellipsoid) return gather(lmp, "omega");
+    PerAtom out = gather(lmp, "angmom");
+    auto *atom  = lmp->atom;
+    for (int i = 0; i < atom->nlocal; i++) {
+        const double inertia = 0.4 * atom->rmass[i] * atom->radius[i] * atom->radius[i];
+        for (auto &c : out[atom->tag[i]])
+            c /= inertia;
+    }
+    return out;
+}
+
+TEST_P(SphereLimitSpin, rolling_twisting_forces_torques_trajectory)
+{
+    if (!have_styles(true)) GTEST_SKIP();
+    const SpinCase &p = GetParam();
+    LAMMPS *sph       = make_lammps();
+    LAMMPS *ell       = make_lammps();
+    run(sph, spinning_packing(false, "granular", p.granular_coeff ? p.granular_coeff : p.coeff));
+    run(ell, spinning_packing(true, "granular/superellipsoid", p.coeff));
+    set_spins(sph, false);
+    set_spins(ell, true);
+
+    run(sph, {"run 0 post no"});
+    run(ell, {"run 0 post no"});
+    const double fscale = max_abs(gather(sph, "f"));
+    const double tscale = max_abs(gather(sph, "torque"));
+    ASSERT_GT(fscale, 1.0);
+    ASSERT_GT(tscale, 1.0); // rolling and twisting torques, with no sliding friction
+    const double df0 = max_diff(gather(sph, "f"), gather(ell, "f"));
+    const double dt0 = max_diff(gather(sph, "torque"), gather(ell, "torque"));
+    EXPECT_LT(df0, 1.0e-12 * fscale);
+    EXPECT_LT(dt0, 1.0e-12 * tscale);
+
+    // 200 steps: rolling springs and twist accumulate, some reach their Coulomb limits
+    run(sph, {"run 200 post no"});
+    run(ell, {"run 200 post no"});
+    const double dt = max_diff(gather(sph, "torque"), gather(ell, "torque"));
+    const double dx = max_diff(gather(sph, "x"), gather(ell, "x"));
+    const double dv = max_diff(gather(sph, "v"), gather(ell, "v"));
+    const double dw = max_diff(omega_of(sph, false), omega_of(ell, true));
+    EXPECT_LT(max_diff(gather(sph, "f"), gather(ell, "f")), 1.0e-9 * fscale);
+    EXPECT_LT(dt, 1.0e-9 * tscale);
+    EXPECT_LT(dx, 1.0e-11);
+    EXPECT_LT(dv, 1.0e-9);
+    EXPECT_LT(dw, 1.0e-9);
+    if (verbose)
+        std::cout << p.name << ": |f| " << fscale << " |t| " << tscale << "; run 0: df/|f| "
+                  << df0 / fscale << " dt/|t| " << dt0 / tscale << "; 200 steps: dt/|t| "
+                  << dt / tscale << " dx " << dx << " dv " << dv << " domega " << dw << "\n";
+    destroy(sph);
+    destroy(ell);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PairGranSuperellipsoid, SphereLimitSpin,
+    ::testing::Values(
+        SpinCase{"hooke_rolling_twisting_sds",
+                 "hooke 2000.0 20.0 tangential linear_nohistory 0.0 0.0 rolling sds 500.0 5.0 "
+                 "0.2 twisting sds 100.0 2.0 0.1 damping mass_velocity"},
+        SpinCase{"hertz_material_rolling_sds",
+                 "hertz/material 1.0e5 20.0 0.3 tangential linear_history 0.0 0.0 0.0 rolling "
+                 "sds 2000.0 10.0 0.3"},
+        SpinCase{"hertz_twisting_sds_limit_damping",
+                 "hertz 20000.0 50.0 tangential mindlin 0.0 0.0 0.0 twisting sds 300.0 1.0 0.05 "
+                 "limit_damping"},
+        SpinCase{"jkr_rolling_twisting_sds",
+                 "jkr 1.0e5 20.0 0.3 2.0 tangential linear_nohistory 0.0 0.0 rolling sds 1000.0 "
+                 "0.0 0.2 twisting sds 200.0 1.0 0.2"}),
+    [](const ::testing::TestParamInfo<SpinCase> &info) {
+        return std::string(info.param.name);
+    });
+
+// our rolling and twisting histories do not depend on the order in which the neighbor lists
+// put a pair: rebuilt (and the atoms sorted) every step or never, the same trajectory. (pair
+// granular's do, see spinning_packing(): printed with -v)
+TEST(PairGranSuperellipsoid, rolling_twisting_history_survives_rebuilds)
+{
+    if (!have_styles(true)) GTEST_SKIP();
+    const std::string coeff = "hertz/material 1.0e5 20.0 0.3 tangential linear_nohistory 0.0 "
+                              "0.0 rolling sds 2000.0 10.0 0.3 twisting sds 300.0 1.0 0.1";
+    auto trajectory         = [&](bool ellipsoid, bool rebuild) {
+        LAMMPS *lmp = make_lammps();
+        std::vector<std::string> c =
+            spinning_packing(ellipsoid, ellipsoid ? "granular/superellipsoid" : "granular", coeff);
+        if (rebuild) {
+            c.back() = "neigh_modify every 1 delay 0 check no";
+            c.emplace_back("atom_modify sort 1 0.6");
+        }
+        run(lmp, c);
+        set_spins(lmp, ellipsoid);
+        run(lmp, {"run 300 post no"});
+        std::pair<PerAtom, PerAtom> out = {gather(lmp, "x"), omega_of(lmp, ellipsoid)};
+        destroy(lmp);
+        return out;
+    };
+    const auto once = trajectory(true, false), every = trajectory(true, true);
+    const double dx = max_diff(once.first, every.first);
+    const double dw = max_diff(once.second, every.second);
+    if (verbose) {
+        const auto g_once = trajectory(false, false), g_every = trajectory(false, true);
+        std::cout << "lists rebuilt every step or never: ours dx " << dx << " domega " << dw
+                  << "; pair granular dx " << max_diff(g_once.first, g_every.first) << " domega "
+                  << max_diff(g_once.second, g_every.second) << "\n";
+    }
+    EXPECT_LT(dx, 1.0e-12);
+    EXPECT_LT(dw, 1.0e-10);
+}
+
+// twisting marshall takes its stiffness, damping and friction from the tangential model, so
+// it is only tested with sliding friction on: two spheres spinning about their line of
+// centres (omega parallel to n: no sliding velocity from the spin in either style), pressed
+// together, in both the elastic and the sliding regime of the twist
+TEST(PairGranSuperellipsoid, sphere_limit_twisting_marshall)
+{
+    if (!have_styles(true)) GTEST_SKIP();
+    for (const char *coeff :
+         {"hertz/material 1.0e5 20.0 0.3 tangential mindlin NULL 1.0 0.4 twisting marshall",
+          "hooke 2000.0 20.0 tangential linear_history 800.0 0.5 0.4 twisting marshall damping "
+          "mass_velocity",
+          "dmt 1.0e5 20.0 0.3 2.0 tangential mindlin_rescale 8000.0 1.0 0.3 twisting marshall"}) {
+        auto setup = [&](LAMMPS *lmp, bool ellipsoid) {
+            run(lmp,
+                {"units lj",
+                 ellipsoid ? "atom_style ellipsoid superellipsoid" : "atom_style sphere",
+                 "atom_modify map array", "comm_modify vel yes", "region box block -3 3 -3 3 -3 3",
+                 "create_box 1 box", "create_atoms 1 single -0.49 0.0 0.0 units box",
+                 "create_atoms 1 single 0.49 0.0 0.0 units box", "set group all mass 20.0",
+                 ellipsoid ? "set group all shape 1.0 1.0 1.0" : "set group all diameter 1.0",
+                 ellipsoid ? "set group all block 2.0 2.0" : "set group all mass 20.0",
+                 "velocity all set 0.0 0.0 0.0", "set atom 1 vx 0.2", "set atom 2 vx -0.1",
+                 "pair_style " + std::string(ellipsoid ? "granular/superellipsoid" : "granular"),
+                 std::string("pair_coeff * * ") + coeff, "timestep 0.0005",
+                 ellipsoid ? "fix 1 all nve/asphere" : "fix 1 all nve/sphere"});
+            const double w[2] = {4.0, -1.5}, inertia = 0.4 * 20.0 * 0.25;
+            for (int i = 0; i < 2; i++) {
+                const int k = lmp->atom->map(i + 1);
+                if (ellipsoid)
+                    lmp->atom->angmom[k][0] = inertia * w[i];
+                else
+                    lmp->atom->omega[k][0] = w[i];
+            }
+        };
+        LAMMPS *sph = make_lammps();
+        LAMMPS *ell = make_lammps();
+        setup(sph, false);
+        setup(ell, true);
+        double tscale = 0.0, worst = 0.0, dw = 0.0;
+        for (int chunk = 0; chunk < 6; chunk++) {
+            run(sph, {chunk ? "run 50 post no" : "run 0 post no"});
+            run(ell, {chunk ? "run 50 post no" : "run 0 post no"});
+            tscale = std::max(tscale, max_abs(gather(sph, "torque")));
+            worst  = std::max(worst, max_diff(gather(sph, "torque"), gather(ell, "torque")));
+            dw     = std::max(dw, max_diff(omega_of(sph, false), omega_of(ell, true)));
+        }
+        if (verbose)
+            std::cout << "marshall '" << coeff << "': |t| " << tscale << " dt/|t| "
+                      << worst / tscale << " domega " << dw << "\n";
+        ASSERT_GT(tscale, 1.0e-2);
+        EXPECT_LT(worst, 1.0e-10 * tscale) << coeff;
+        EXPECT_LT(dw, 1.0e-10) << coeff;
+        // the twist slowed down the spins
+        EXPECT_LT(std::fabs(omega_of(ell, true).at(1)[0]), 3.99) << coeff;
+        destroy(sph);
+        destroy(ell);
+    }
+}
+
+// jkr acts beyond contact: two spheres pulled apart at constant speed (fix move) stay in
+// contact until the gap reaches the pull-off distance 1.2277 (Reff gamma^2 / E*^2)^(1/3),
+// in both styles on the same step, with the same forces on every step
+TEST(PairGranSuperellipsoid, sphere_limit_jkr_beyond_contact)
+{
+    if (!have_styles(true)) GTEST_SKIP();
+    const double E = 1.0e5, nu = 0.3, gamma = 2.0, speed = 0.02, dt = 0.0005;
+    const int nsteps = 500;
+    auto forces      = [&](bool ellipsoid) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj",
+                  ellipsoid ? "atom_style ellipsoid superellipsoid" : "atom_style sphere",
+                  "atom_modify map array",
+                  "comm_modify vel yes",
+                  "region box block -3 3 -3 3 -3 3",
+                  "create_box 1 box",
+                  "create_atoms 1 single 0.0 0.0 0.0 units box",
+                  "create_atoms 1 single 0.997 0.001 -0.002 units box",
+                  ellipsoid ? "set group all shape 1.0 1.0 1.0" : "set group all diameter 1.0",
+                  ellipsoid ? "set group all block 2.0 2.0" : "set group all mass 1.0",
+                  "set group all mass 1.0",
+                  "velocity all set 0.0 0.0 0.0",
+                  "group two id 2",
+                  "pair_style " + std::string(ellipsoid ? "granular/superellipsoid" : "granular"),
+                  fmt::format("pair_coeff * * jkr {} 20.0 {} {} tangential linear_nohistory 1.0 "
+                                        "0.4",
+                                   E, nu, gamma),
+                  fmt::format("timestep {}", dt),
+                  fmt::format("fix 1 two move linear {} 0.0 0.0 units box", speed),
+                  "variable fx equal fx[1]",
+                  "fix fx all vector 1 v_fx",
+                  "run 0 post no",
+                  fmt::format("run {} post no", nsteps)});
+        std::vector<double> f;
+        auto *fix = lmp->modify->get_fix_by_id("fx");
+        for (int k = 0; k <= nsteps; k++)
+            f.push_back(fix->compute_vector(k));
+        destroy(lmp);
+        return f;
+    };
+    const std::vector<double> sph = forces(false), ell = forces(true);
+    double fscale = 0.0, worst = 0.0;
+    int last_sph = -1, last_ell = -1;
+    for (int k = 0; k <= nsteps; k++) {
+        fscale = std::max(fscale, std::fabs(sph[k]));
+        worst  = std::max(worst, std::fabs(sph[k] - ell[k]));
+        if (sph[k] != 0.0) last_sph = k;
+        if (ell[k] != 0.0) last_ell = k;
+    }
+    // the gap at the last step in contact (fix vector: element k at step k): beyond contact,
+    // within the pull-off distance, and the step after it beyond that
+    const double estar   = E / (2.0 * (1.0 - nu * nu));
+    const double pulloff = 1.2277228507842888 * cbrt(0.25 * gamma * gamma / (estar * estar));
+    const double r0      = sqrt(0.997 * 0.997 + 0.001 * 0.001 + 0.002 * 0.002);
+    auto gap             = [&](int k) {
+        const double x = 0.997 + speed * dt * k;
+        return sqrt(x * x + r0 * r0 - 0.997 * 0.997) - 1.0;
+    };
+    if (verbose)
+        std::cout << "jkr beyond contact: |f| " << fscale << " max df " << worst
+                  << ", last step in contact " << last_sph << " / " << last_ell << ", gap "
+                  << gap(last_sph) << " pull-off distance " << pulloff << "\n";
+    EXPECT_LT(worst, 1.0e-10 * fscale);
+    EXPECT_EQ(last_sph, last_ell);
+    ASSERT_GT(last_sph, 0);
+    ASSERT_LT(last_sph, nsteps);
+    EXPECT_GT(gap(last_sph), 0.5 * pulloff);
+    EXPECT_LT(gap(last_sph), pulloff);
+    EXPECT_GT(gap(last_sph + 1), pulloff);
+}
+
+// heat conduction: radius (2 k a (T_j - T_i)) and area (h pi a^2 (T_j - T_i)) models, the
+// temperatures integrated by fix heat/flow: heat flows and temperatures as pair granular's
+TEST(PairGranSuperellipsoid, sphere_limit_heat)
+{
+    if (!have_styles(true)) GTEST_SKIP();
+    for (const char *heat : {"radius 5.0", "area 40.0"}) {
+        const std::string coeff =
+            std::string("hertz/material 1.0e5 20.0 0.3 tangential mindlin NULL 1.0 0.4 heat ") +
+            heat;
+        auto setup = [&](LAMMPS *lmp, bool ellipsoid) {
+            std::vector<std::string> c =
+                packing(ellipsoid, ellipsoid ? "granular/superellipsoid" : "granular", coeff);
+            c.insert(c.begin() + 11, "fix temp all property/atom temperature heatflow");
+            c.emplace_back("variable t0 atom 1.0+0.5*(id%5)");
+            c.emplace_back("set group all temperature v_t0");
+            c.emplace_back("fix heat all heat/flow constant 2.0");
+            run(lmp, c);
+        };
+        LAMMPS *sph = make_lammps();
+        LAMMPS *ell = make_lammps();
+        setup(sph, false);
+        setup(ell, true);
+        auto scalar = [](LAMMPS *lmp, double *data) {
+            PerAtom out;
+            for (int i = 0; i < lmp->atom->nlocal; i++)
+                out[lmp->atom->tag[i]] = {data[i], 0.0, 0.0};
+            return out;
+        };
+        run(sph, {"run 0 post no"});
+        run(ell, {"run 0 post no"});
+        const double qscale = max_abs(scalar(sph, sph->atom->heatflow));
+        ASSERT_GT(qscale, 0.1);
+        const double dq0 =
+            max_diff(scalar(sph, sph->atom->heatflow), scalar(ell, ell->atom->heatflow));
+        EXPECT_LT(dq0, 1.0e-12 * qscale) << heat;
+        run(sph, {"run 200 post no"});
+        run(ell, {"run 200 post no"});
+        const double dq =
+            max_diff(scalar(sph, sph->atom->heatflow), scalar(ell, ell->atom->heatflow));
+        const double dT =
+            max_diff(scalar(sph, sph->atom->temperature), scalar(ell, ell->atom->temperature));
+        const double spread = max_abs(scalar(sph, sph->atom->temperature));
+        if (verbose)
+            std::cout << "heat " << heat << ": |q| " << qscale << " run 0 dq/|q| " << dq0 / qscale
+                      << "; 200 steps dq/|q| " << dq / qscale << " dT " << dT << " (T max "
+                      << spread << ")\n";
+        EXPECT_LT(dq, 1.0e-9 * qscale) << heat;
+        EXPECT_LT(dT, 1.0e-11) << heat;
+        destroy(sph);
+        destroy(ell);
+    }
+}
+
+// two types with different coefficients of the same models, the 1-2 pair mixed: pair
+// granular's mixing rules (hertz/material: the effective modulus of E1, nu1, E2, nu2 and the
+// mindlin NULL stiffness from it; geometric means of the others) in both styles. Translation
+// only with sliding friction, then with spin and without it (rolling, twisting)
+TEST(PairGranSuperellipsoid, sphere_limit_mixing)
+{
+    if (!have_styles(true)) GTEST_SKIP();
+    struct Case {
+        std::string c1, c2;
+        bool spin;
+    };
+    const Case cases[] = {
+        {"hertz/material 1.0e5 0.6 0.3 tangential mindlin NULL 1.0 0.4 damping tsuji",
+         "hertz/material 4.0e4 0.8 0.2 tangential mindlin NULL 0.5 0.2 damping tsuji", false},
+        {"dmt 1.0e5 20.0 0.3 2.0 tangential mindlin_rescale 8000.0 1.0 0.4",
+         "dmt 4.0e4 10.0 0.2 1.0 tangential mindlin_rescale 3000.0 0.5 0.2", false},
+        {"hertz/material 1.0e5 20.0 0.3 tangential linear_nohistory 0.0 0.0 rolling sds 500.0 "
+         "5.0 0.2 twisting sds 100.0 2.0 0.1",
+         "hertz/material 4.0e4 10.0 0.2 tangential linear_nohistory 0.0 0.0 rolling sds 300.0 "
+         "2.0 0.1 twisting sds 50.0 1.0 0.3",
+         true}};
+    for (const Case &cs : cases) {
+        auto setup = [&](LAMMPS *lmp, bool ellipsoid) {
+            const std::string style    = ellipsoid ? "granular/superellipsoid" : "granular";
+            std::vector<std::string> c = cs.spin ? spinning_packing(ellipsoid, style, cs.c1)
+                                                 : packing(ellipsoid, style, cs.c1);
+            // two types, alternating by ID
+            for (auto &line : c) {
+                if (line == "create_box 1 box") line = "create_box 2 box";
+                if (line == "pair_coeff * * " + cs.c1) line = "pair_coeff 1 1 " + cs.c1;
+            }
+            c.insert(c.end() - 3, "pair_coeff 2 2 " + cs.c2);
+            c.insert(c.begin() + 11,
+                     {"variable odd atom id%2", "group odd variable odd", "set group odd type 2"});
+            run(lmp, c);
+            if (cs.spin) set_spins(lmp, ellipsoid);
+        };
+        LAMMPS *sph = make_lammps();
+        LAMMPS *ell = make_lammps();
+        setup(sph, false);
+        setup(ell, true);
+        run(sph, {"run 0 post no"});
+        run(ell, {"run 0 post no"});
+        const double fscale = max_abs(gather(sph, "f"));
+        const double tscale = max_abs(gather(sph, "torque"));
+        ASSERT_GT(fscale, 1.0);
+        ASSERT_GT(tscale, 1.0e-3);
+        const double df0 = max_diff(gather(sph, "f"), gather(ell, "f"));
+        const double dt0 = max_diff(gather(sph, "torque"), gather(ell, "torque"));
+        EXPECT_LT(df0, 1.0e-10 * fscale) << cs.c1;
+        EXPECT_LT(dt0, 1.0e-10 * tscale) << cs.c1;
+        run(sph, {"run 200 post no"});
+        run(ell, {"run 200 post no"});
+        const double dx = max_diff(gather(sph, "x"), gather(ell, "x"));
+        const double dv = max_diff(gather(sph, "v"), gather(ell, "v"));
+        if (verbose)
+            std::cout << "mixing '" << cs.c1 << "': run 0 df/|f| " << df0 / fscale << " dt/|t| "
+                      << dt0 / tscale << "; 200 steps dx " << dx << " dv " << dv << "\n";
+        EXPECT_LT(dx, 1.0e-11) << cs.c1;
+        EXPECT_LT(dv, 1.0e-9) << cs.c1;
+        if (cs.spin) EXPECT_LT(max_diff(omega_of(sph, false), omega_of(ell, true)), 1.0e-9);
+        destroy(sph);
+        destroy(ell);
+    }
 }
 
 // --------------------------------------------------------------------------
