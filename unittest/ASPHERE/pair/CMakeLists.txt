@@ -11,6 +11,15 @@ foreach(_t ${_pair_tests})
   set_tests_properties(PairGranSuperellipsoid:${_t} PROPERTIES ENVIRONMENT "${LMP_TEST_ENVIRONMENT}")
 endforeach()
 
+# the granular model adapter (GranularModelSuperellipsoid::compute()) fed with hand-made contacts
+set(_exe test_granular_model_superellipsoid)
+add_executable(${_exe} ${_exe}.cpp)
+target_include_directories(${_exe} PRIVATE ${LAMMPS_STAGE_DIR}/src ${LAMMPS_STAGE_DIR}/src/ASPHERE
+                           ${LAMMPS_STAGE_DIR}/src/GRANULAR)
+target_link_libraries(${_exe} PRIVATE lammps GTest::GMock GTest::GTest)
+add_test(NAME GranularModelSuperellipsoid COMMAND ${_exe})
+set_tests_properties(GranularModelSuperellipsoid PROPERTIES ENVIRONMENT "${LMP_TEST_ENVIRONMENT}")
+
 # the same dense run on 1, 2 and 4 ranks (sub-communicators of one 4-rank job)
 set(_exe test_pair_granular_superellipsoid_mpi)
 add_executable(${_exe} ${_exe}.cpp)
