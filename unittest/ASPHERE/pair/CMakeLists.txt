@@ -1,6 +1,6 @@
 # LAMMPS-level tests of pair_style granular/superellipsoid (added by unittest/CMakeLists.txt)
 
-set(_pair_tests errors physics)
+set(_pair_tests errors physics models)
 foreach(_t ${_pair_tests})
   set(_exe test_pair_granular_superellipsoid_${_t})
   add_executable(${_exe} ${_exe}.cpp)
