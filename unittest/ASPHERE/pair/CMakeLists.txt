@@ -28,17 +28,23 @@ target_link_libraries(${_exe} PRIVATE lammps GTest::GMock GTest::GTest)
 add_mpi_test(NAME PairGranSuperellipsoid:mpi RANKS 4 COMMAND $<TARGET_FILE:${_exe}>)
 
 # write_restart during a run, read_restart in a new process (lmp executable), continue;
-# "redefined": continued by a new pair_style command with no_bounding_box
-foreach(_case "exact;0.0;0.0;1e-12;none" "damped;30.0;0.5;3e-4;none"
-              "redefined;0.0;0.0;1e-12;no_bounding_box")
+# "redefined": continued by a new pair_style command with no_bounding_box; "rolling-*": with
+# rolling and twisting resistance (undamped: exact), "rolling-marshall-redefined" both
+foreach(_case "exact;0.0;0.0;1e-12;none;none;none" "damped;30.0;0.5;3e-4;none;none;none"
+              "redefined;0.0;0.0;1e-12;no_bounding_box;none;none"
+              "rolling-sds;0.0;0.0;1e-12;none;sds 500.0 0.0 0.3;sds 200.0 0.0 0.2"
+              "rolling-marshall-redefined;0.0;0.0;1e-12;no_bounding_box;sds 500.0 0.0 0.3;marshall")
   list(GET _case 0 _name)
   list(GET _case 1 _eta)
   list(GET _case 2 _xgt)
   list(GET _case 3 _tol)
   list(GET _case 4 _redefine)
+  list(GET _case 5 _rolling)
+  list(GET _case 6 _twisting)
   add_test(NAME PairGranSuperellipsoid:restart-process-${_name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart/restart_test.sh $<TARGET_FILE:lmp>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/restart ${_eta} ${_xgt} ${_tol} ${_redefine})
+                   ${CMAKE_CURRENT_SOURCE_DIR}/restart ${_eta} ${_xgt} ${_tol} ${_redefine}
+                   ${_rolling} ${_twisting})
   set_tests_properties(PairGranSuperellipsoid:restart-process-${_name} PROPERTIES
                        ENVIRONMENT "${LMP_TEST_ENVIRONMENT}")
 endforeach()

@@ -62,14 +62,27 @@ const char *const INPUT[] = {
     "comm_modify vel yes",
     "read_data pair_gse_mpi.data",
     "pair_style granular/superellipsoid",
-    "pair_coeff 1 1 hooke 5000.0 30.0 tangential linear_history 2000.0 0.5 0.5 damping "
-    "mass_velocity",
-    "pair_coeff 2 2 hooke 4000.0 20.0 tangential linear_history 1500.0 0.5 0.3 damping "
-    "mass_velocity",
     "timestep 0.0005",
     "neighbor 0.3 bin",
     "neigh_modify every 1 delay 0 check yes",
     "fix 1 all nve/asphere",
+};
+
+// the coefficients of the two types (the 1-2 pair mixed) and the steps run with them
+struct Coefficients {
+    const char *type1, *type2;
+    int nsteps; // 0: the command line's
+};
+const Coefficients COEFFS[] = {
+    {"hooke 5000.0 30.0 tangential linear_history 2000.0 0.5 0.5 damping mass_velocity",
+     "hooke 4000.0 20.0 tangential linear_history 1500.0 0.5 0.3 damping mass_velocity", 0},
+    // hertz/material with mindlin (kt from the material), rolling and twisting resistance:
+    // their histories cross the sub-domains with the pairs
+    {"hertz/material 5.0e4 20.0 0.3 tangential mindlin NULL 0.5 0.5 rolling sds 2000.0 5.0 0.2 "
+     "twisting marshall",
+     "hertz/material 3.0e4 10.0 0.25 tangential mindlin NULL 0.5 0.3 rolling sds 1000.0 2.0 0.1 "
+     "twisting marshall",
+     1500},
 };
 
 struct Result {
@@ -77,13 +90,15 @@ struct Result {
     long crossings; // number of atoms whose image flags changed
 };
 
-Result run_on(MPI_Comm comm, int natoms_expected)
+Result run_on(MPI_Comm comm, int natoms_expected, const Coefficients &coeffs)
 {
     LAMMPS::argv args = {"PairGSEMPI", "-log", "none", "-screen", "none", "-nocite"};
     auto *lmp         = new LAMMPS(args, comm);
     for (const char *line : INPUT)
         lmp->input->one(line);
-    lmp->input->one(fmt::format("run {}", nsteps));
+    lmp->input->one(std::string("pair_coeff 1 1 ") + coeffs.type1);
+    lmp->input->one(std::string("pair_coeff 2 2 ") + coeffs.type2);
+    lmp->input->one(fmt::format("run {}", coeffs.nsteps ? coeffs.nsteps : nsteps));
 
     auto *atom  = lmp->atom;
     const int n = static_cast<int>(atom->natoms);
@@ -153,25 +168,28 @@ TEST(PairGranSuperellipsoidMPI, same_trajectory_on_1_2_4_ranks)
     }
     MPI_Barrier(MPI_COMM_WORLD);
 
-    std::vector<Result> results;
-    for (int size : {4, 2, 1}) {
-        MPI_Comm sub;
-        MPI_Comm_split(MPI_COMM_WORLD, me / size, me, &sub);
-        results.push_back(run_on(sub, natoms));
-        MPI_Comm_free(&sub);
-    }
+    for (const Coefficients &coeffs : COEFFS) {
+        std::vector<Result> results;
+        for (int size : {4, 2, 1}) {
+            MPI_Comm sub;
+            MPI_Comm_split(MPI_COMM_WORLD, me / size, me, &sub);
+            results.push_back(run_on(sub, natoms, coeffs));
+            MPI_Comm_free(&sub);
+        }
 
-    // the drift carries particles across the periodic boundaries while in contact
-    EXPECT_GT(results[0].crossings, natoms / 4);
-    for (int k = 1; k < 3; k++) {
-        const double dx = max_diff(results[0].x, results[k].x);
-        const double dv = max_diff(results[0].v, results[k].v);
-        const double dl = max_diff(results[0].angmom, results[k].angmom);
-        if (verbose && me == 0)
-            printf("4 vs %d ranks: dx %g dv %g dangmom %g\n", k == 1 ? 2 : 1, dx, dv, dl);
-        EXPECT_LT(dx, 1.0e-9);
-        EXPECT_LT(dv, 1.0e-8);
-        EXPECT_LT(dl, 1.0e-8);
+        // the drift carries particles across the periodic boundaries while in contact
+        EXPECT_GT(results[0].crossings, natoms / 4) << coeffs.type1;
+        for (int k = 1; k < 3; k++) {
+            const double dx = max_diff(results[0].x, results[k].x);
+            const double dv = max_diff(results[0].v, results[k].v);
+            const double dl = max_diff(results[0].angmom, results[k].angmom);
+            if (verbose && me == 0)
+                printf("%s: 4 vs %d ranks: dx %g dv %g dangmom %g\n", coeffs.type1, k == 1 ? 2 : 1,
+                       dx, dv, dl);
+            EXPECT_LT(dx, 1.0e-9) << coeffs.type1;
+            EXPECT_LT(dv, 1.0e-8) << coeffs.type1;
+            EXPECT_LT(dl, 1.0e-8) << coeffs.type1;
+        }
     }
     MPI_Barrier(MPI_COMM_WORLD);
     if (me == 0) remove(DATAFILE);

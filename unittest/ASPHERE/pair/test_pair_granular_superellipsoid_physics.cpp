@@ -859,32 +859,52 @@ const char *const COEFF_HOOKE =
     "hooke 5000.0 30.0 tangential linear_history 2000.0 0.5 0.5 damping mass_velocity";
 const char *const COEFF_HERTZ = "hertz 50000.0 40.0 tangential linear_history 20000.0 1.0 0.4";
 
+// rolling and twisting resistance with mindlin: the 1-2 pair mixed (the same forms)
+const char *const COEFF_ROLL1 = "hertz/material 5.0e4 20.0 0.3 tangential mindlin NULL 0.5 0.5 "
+                                "rolling sds 2000.0 5.0 0.2 twisting marshall";
+const char *const COEFF_ROLL2 = "hertz/material 3.0e4 10.0 0.25 tangential mindlin NULL 0.5 0.3 "
+                                "rolling sds 1000.0 2.0 0.1 twisting marshall";
+
 TEST(PairGranSuperellipsoid, newton_on_off)
 {
     if (!have_styles()) GTEST_SKIP();
-    for (const char *settings : {"", "geometric curvature_gaussian", "no_bounding_box"}) {
-        LAMMPS *on  = make_lammps();
-        LAMMPS *off = make_lammps();
-        run(on, dense_superellipsoids("on", settings, COEFF_HOOKE, COEFF_HERTZ));
-        run(off, dense_superellipsoids("off", settings, COEFF_HOOKE, COEFF_HERTZ));
-        // the 1-2 pair is mixed: hooke vs hertz cannot mix, so set it
-        run(on, {std::string("pair_coeff 1 2 ") + COEFF_HERTZ, "run 0 post no"});
-        run(off, {std::string("pair_coeff 1 2 ") + COEFF_HERTZ, "run 0 post no"});
+    struct Case {
+        const char *settings, *coeff1, *coeff2, *coeff12;
+    };
+    // the 1-2 pair of hooke and hertz cannot be mixed: set
+    const Case cases[] = {{"", COEFF_HOOKE, COEFF_HERTZ, COEFF_HERTZ},
+                          {"geometric curvature_gaussian", COEFF_HOOKE, COEFF_HERTZ, COEFF_HERTZ},
+                          {"no_bounding_box", COEFF_HOOKE, COEFF_HERTZ, COEFF_HERTZ},
+                          {"", COEFF_ROLL1, COEFF_ROLL2, nullptr}};
+    for (const Case &c : cases) {
+        const std::string what = std::string(c.settings) + " " + c.coeff1;
+        LAMMPS *on             = make_lammps();
+        LAMMPS *off            = make_lammps();
+        run(on, dense_superellipsoids("on", c.settings, c.coeff1, c.coeff2));
+        run(off, dense_superellipsoids("off", c.settings, c.coeff1, c.coeff2));
+        if (c.coeff12) {
+            run(on, {std::string("pair_coeff 1 2 ") + c.coeff12});
+            run(off, {std::string("pair_coeff 1 2 ") + c.coeff12});
+        }
+        run(on, {"run 0 post no"});
+        run(off, {"run 0 post no"});
         const double fscale = max_abs(gather(on, "f"));
         const double tscale = max_abs(gather(on, "torque"));
         ASSERT_GT(fscale, 1.0);
-        EXPECT_LT(max_diff(gather(on, "f"), gather(off, "f")), 1.0e-12 * fscale) << settings;
-        EXPECT_LT(max_diff(gather(on, "torque"), gather(off, "torque")), 1.0e-12 * tscale)
-            << settings;
+        EXPECT_LT(max_diff(gather(on, "f"), gather(off, "f")), 1.0e-12 * fscale) << what;
+        EXPECT_LT(max_diff(gather(on, "torque"), gather(off, "torque")), 1.0e-12 * tscale) << what;
 
         run(on, {"run 500 post no"});
         run(off, {"run 500 post no"});
         const double dx = max_diff(gather(on, "x"), gather(off, "x"));
         const double dv = max_diff(gather(on, "v"), gather(off, "v"));
+        const double dl = max_diff(gather(on, "angmom"), gather(off, "angmom"));
         if (verbose)
-            std::cout << "newton on/off '" << settings << "': dx " << dx << " dv " << dv << "\n";
-        EXPECT_LT(dx, 1.0e-10) << settings;
-        EXPECT_LT(dv, 1.0e-8) << settings;
+            std::cout << "newton on/off '" << what << "': dx " << dx << " dv " << dv << " dangmom "
+                      << dl << "\n";
+        EXPECT_LT(dx, 1.0e-10) << what;
+        EXPECT_LT(dv, 1.0e-8) << what;
+        EXPECT_LT(dl, 1.0e-8) << what;
         destroy(on);
         destroy(off);
     }
