@@ -54,6 +54,9 @@ add_example_test(hopper hopper/in.hopper RANKS 2 CONTACTS
                  VARS -var nsettle 2500 -var nchunks 2 -var images no)
 add_example_test(repose repose/in.repose RANKS 2 CONTACTS
                  VARS -var nbatches 5 -var nsettle 800 -var images no)
+# spheres with rolling resistance (rolling sds), as rolling_sweep.sh runs them
+add_example_test(repose-rolling repose/in.repose RANKS 2 CONTACTS
+                 VARS -var nbatches 5 -var nsettle 800 -var images no -var n 2 -var mu_roll 0.2)
 if(EXISTS "${_examples}/flagship/in.flagship")
   add_example_test(flagship flagship/in.flagship RANKS 2 CONTACTS
                    VARS -var nsteps 2000 -var nlayers 2)
