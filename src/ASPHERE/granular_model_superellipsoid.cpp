@@ -193,16 +193,30 @@ int GranularModelSuperellipsoid::parse(char **arg, int iarg, int narg, const std
   init();
   init_superellipsoid();
 
-  // a stiffness of zero with friction: the Coulomb rescale divides by it
-  auto stiff = [&](GranSubMod *m, int kind, int k_index, int mu_index) {
-    if (m && m->name != "none" && m->num_coeffs > mu_index && m->coeffs[k_index] == 0.0 &&
-        m->coeffs[mu_index] > 0.0)
-      error->all(FLERR, "{}: {} must be > 0 when {} > 0", command,
-                 coeff_name(m->name, kind, k_index), coeff_name(m->name, kind, mu_index));
+  // a stiffness of zero with friction or damping: the Coulomb rescale (reached at once by the
+  // damping force when mu = 0) divides by it
+  auto stiff = [&](GranSubMod *m, int kind, int k_index, int damp_index, int mu_index) {
+    if (!m || m->name == "none" || m->num_coeffs <= mu_index || m->coeffs[k_index] != 0.0) return;
+    for (int c : {mu_index, damp_index})
+      if (m->coeffs[c] > 0.0)
+        error->all(FLERR, "{}: {} must be > 0 when {} > 0", command,
+                   coeff_name(m->name, kind, k_index), coeff_name(m->name, kind, c));
   };
-  if (tangential_model->name != "linear_nohistory") stiff(tangential_model, TANGENTIAL, 0, 2);
-  stiff(rolling_model, ROLLING, 0, 2);
-  stiff(twisting_model, TWISTING, 0, 2);
+  if (tangential_model->name != "linear_nohistory") stiff(tangential_model, TANGENTIAL, 0, 1, 2);
+  stiff(rolling_model, ROLLING, 0, 1, 2);
+  stiff(twisting_model, TWISTING, 0, 1, 2);
+
+  // twisting marshall's spring is kt a^2 / 2 of the tangential model (Marshall eq. 32), and its
+  // rescale divides by it: linear_nohistory has none
+  const double x_gamma_t =
+      tangential_model->coeffs[(tangential_model->name == "linear_nohistory") ? 0 : 1];
+  if (twisting_model->name == "marshall" && tangential_model->get_k() <= 0.0 &&
+      (tangential_model->get_mu() > 0.0 || x_gamma_t > 0.0))
+    error->all(FLERR,
+               "{}: twisting marshall takes its stiffness kt a^2/2 from the tangential model, "
+               "{} has none with friction or damping; use a tangential model with kt > 0 or "
+               "twisting sds",
+               command, tangential_model->name);
 
   // tsuji and coeff_restitution read the normal model's damping coefficient as the
   // coefficient of restitution

@@ -161,6 +161,27 @@ TEST_F(PairGranSuperellipsoidErrors, models_refused)
     TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid mu_roll must be >= 0, not -0.1.*",
                  command(std::string("pair_coeff * * hooke 1.0 1.0") + TANG +
                          " rolling sds 1 1 -0.1"););
+    // a zero stiffness with damping but no friction: the Coulomb limit 0 is exceeded at once
+    // and the rescale divides by the stiffness (NaN on the next step)
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid: kt must be > 0 when x_gamma_t > "
+                 "0.*",
+                 command("pair_coeff * * hooke 1.0 1.0 tangential linear_history 0 0.5 0"););
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid: k_roll must be > 0 when "
+                 "gamma_roll > 0.*",
+                 command(std::string("pair_coeff * * hooke 1.0 1.0") + TANG +
+                         " rolling sds 0 1 0"););
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid: k_twist must be > 0 when "
+                 "gamma_twist > 0.*",
+                 command(std::string("pair_coeff * * hooke 1.0 1.0") + TANG +
+                         " twisting sds 0 1 0"););
+    // twisting marshall divides by the tangential stiffness: linear_nohistory has none
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid: twisting marshall takes its "
+                 "stiffness kt a\\^2/2 from the tangential model, linear_nohistory has none.*",
+                 command("pair_coeff * * hertz 1.0 1.0 tangential linear_nohistory 1.0 0.4 "
+                         "twisting marshall"););
+    coeff_ok("* * hertz 1.0 1.0 tangential linear_nohistory 0.0 0.0 twisting marshall");
+    coeff_ok("* * hooke 1.0 1.0 tangential linear_history 0 0 0 rolling sds 0 0 0 twisting sds "
+             "0 0 0");
 }
 
 // heat conduction needs the per-atom temperature and heat flow
