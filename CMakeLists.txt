@@ -27,6 +27,8 @@ include(cmake/StageLammps.cmake)
 set(PKG_ASPHERE ON CACHE BOOL "" FORCE)
 set(PKG_GRANULAR ON CACHE BOOL "" FORCE)
 set(PKG_GRAPHICS ON CACHE BOOL "" FORCE)
+# "plugin load", so that our plugin (plugin/) is tested against this very executable
+set(PKG_PLUGIN ON CACHE BOOL "" FORCE)
 set(BUILD_MPI ON CACHE BOOL "" FORCE)
 set(BUILD_OMP OFF CACHE BOOL "")
 set(BUILD_SHARED_LIBS ON CACHE BOOL "" FORCE)
