@@ -2,7 +2,8 @@
 #
 # Superbuild: stages a LAMMPS tree (the pinned Debian source package, or the
 # tree given with -D LAMMPS_SOURCE_DIR=...), links our src/ASPHERE files into
-# it and builds it with LAMMPS' own CMake project, plus our tests.
+# it and builds it with LAMMPS' own CMake project, our plugin (plugin/) against
+# the same tree, and our tests.
 cmake_minimum_required(VERSION 3.20)
 project(lammps_granular_superellipsoid LANGUAGES C CXX)
 
@@ -44,6 +45,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(lammps PRIVATE Eigen3::Eigen)
 
 include(CTest)
+# build/plugin/granularsuperellipsoidplugin.so, built as users build it
+include(cmake/Plugin.cmake)
 if(BUILD_TESTING)
   add_subdirectory(unittest)
 endif()
