@@ -1,5 +1,6 @@
 # Tests: standalone kernel tests, LAMMPS' own YAML harnesses (compiled from
-# the staged tree) running our YAML files, LAMMPS-level tests and MPI runs.
+# the staged tree) running our YAML files, LAMMPS-level tests and MPI runs,
+# the plugin in two PLUGIN-enabled LAMMPS (ours, and one without ASPHERE).
 
 find_package(GTest REQUIRED)
 # the target names LAMMPS' harnesses link against
@@ -94,7 +95,7 @@ endforeach()
 register_yaml_tests(test_dem_05 "${DEM_DIR}/tests/dem05-granular-oblique-3d.yaml" Host "${DEM_DIR}/tests")
 
 # ---- our own tests
-foreach(_dir ASPHERE/kernel ASPHERE/pair examples)
+foreach(_dir ASPHERE/kernel ASPHERE/pair plugin examples)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt")
     add_subdirectory(${_dir})
   endif()
