@@ -78,7 +78,8 @@ class Runner:
         cmd = [lmp or self.args.lmp, "-log", f"log.{name}", "-in", path]
         if np > 1:
             cmd = shlex.split(self.args.mpiexec) + ["-np", str(np)] + cmd
-        full_env = dict(os.environ)
+        # no plugins from the caller's LAMMPS_PLUGIN_PATH: each case says what it loads
+        full_env = {k: v for k, v in os.environ.items() if k != "LAMMPS_PLUGIN_PATH"}
         full_env.update(env or {})
         proc = subprocess.run(cmd, cwd=self.args.workdir, env=full_env, stdout=subprocess.PIPE,
                               stderr=subprocess.STDOUT, text=True, timeout=600)
