@@ -2,7 +2,8 @@
 #
 # Superbuild: stages a LAMMPS tree (the pinned Debian source package, or the
 # tree given with -D LAMMPS_SOURCE_DIR=...), links our src/ASPHERE files into
-# it and builds it with LAMMPS' own CMake project, plus our tests.
+# it and builds it with LAMMPS' own CMake project, our plugin (plugin/) against
+# the same tree, and our tests.
 cmake_minimum_required(VERSION 3.20)
 project(lammps_granular_superellipsoid LANGUAGES C CXX)
 
@@ -33,6 +34,8 @@ if(NOT PKG_GRANULAR)
                       "configure with -D PKG_GRANULAR=on")
 endif()
 set(PKG_GRAPHICS ON CACHE BOOL "" FORCE)
+# "plugin load", so that our plugin (plugin/) is tested against this very executable
+set(PKG_PLUGIN ON CACHE BOOL "" FORCE)
 set(BUILD_MPI ON CACHE BOOL "" FORCE)
 # OpenMP threads: pair_style granular/superellipsoid/omp (package omp N, -sf omp)
 set(BUILD_OMP ON CACHE BOOL "" FORCE)
@@ -50,6 +53,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(lammps PRIVATE Eigen3::Eigen)
 
 include(CTest)
+# build/plugin/granularsuperellipsoidplugin.so, built as users build it
+include(cmake/Plugin.cmake)
 if(BUILD_TESTING)
   add_subdirectory(unittest)
 endif()
