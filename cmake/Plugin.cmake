@@ -2,14 +2,16 @@
 # LAMMPS source tree, here the staged one, with the MPI, OpenMP and integer-size settings of
 # our lmp so that it loads into it. Built by default into build/plugin/:
 #   granularsuperellipsoidplugin.so         the file to "plugin load"
-#   granularsuperellipsoidplugin-styles.so  our styles, opened by it
+#   granularsuperellipsoidplugin-styles.so  our styles, opened by it (a host without OPENMP)
+#   granularsuperellipsoidplugin-styles-all.so   ... and the /omp ones (a host with OPENMP)
 # Its build step runs every time (it is a quick no-op when nothing changed), so that edits
 # to our sources rebuild it.
 include(ExternalProject)
 
 set(PLUGIN_BUILD_DIR "${CMAKE_BINARY_DIR}/plugin")
 set(PLUGIN_FILE "${PLUGIN_BUILD_DIR}/granularsuperellipsoidplugin.so")
-set(PLUGIN_STYLES_FILE "${PLUGIN_BUILD_DIR}/granularsuperellipsoidplugin-styles.so")
+set(PLUGIN_STYLES_FILE "${PLUGIN_BUILD_DIR}/granularsuperellipsoidplugin-styles.so"
+    "${PLUGIN_BUILD_DIR}/granularsuperellipsoidplugin-styles-all.so")
 
 set(_plugin_args
     "-DLAMMPS_SOURCE_DIR=${LAMMPS_STAGE_DIR}"

@@ -31,8 +31,10 @@ set(LAMMPS_SOURCE_DIR "" CACHE PATH
     "The LAMMPS source tree (its top folder, or its src/) of the LAMMPS the plugin is loaded into")
 option(PLUGIN_TEST_LOADERS "Also build the loaders the tests need (a wrong-version one)" OFF)
 
-# the host's packages every style of ours needs, besides the ones named by our src/ folders
+# the host's packages every style of ours needs, besides the ones named by our src/ folders;
+# and our folders whose package the host may lack (their styles are left out then)
 set(PLUGIN_EXTRA_HOST_PACKAGES GRANULAR)
+set(PLUGIN_OPTIONAL_PACKAGES OPENMP)
 
 # ---- the LAMMPS tree: its top folder or its src/ (as LAMMPS' own plugin examples take it)
 if(NOT LAMMPS_SOURCE_DIR)
@@ -69,70 +71,106 @@ include(LAMMPSInterfacePlugin)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-# ---- our folders: each is a LAMMPS package the host must have
+# ---- our folders: each is a LAMMPS package the host must have, but the optional ones
 file(GLOB _folders LIST_DIRECTORIES true "${SUPERELLIPSOID_SOURCE_DIR}/*")
-set(_our_dirs)
+set(_required_dirs)
+set(_optional_dirs)
 set(PLUGIN_HOST_PACKAGES ${PLUGIN_EXTRA_HOST_PACKAGES})
+set(_optional_present)
 foreach(_dir ${_folders})
   if(IS_DIRECTORY "${_dir}")
     get_filename_component(_package "${_dir}" NAME)
-    list(APPEND _our_dirs "${_dir}")
-    list(APPEND PLUGIN_HOST_PACKAGES ${_package})
+    if(_package IN_LIST PLUGIN_OPTIONAL_PACKAGES)
+      list(APPEND _optional_dirs "${_dir}")
+      list(APPEND _optional_present ${_package})
+    else()
+      list(APPEND _required_dirs "${_dir}")
+      list(APPEND PLUGIN_HOST_PACKAGES ${_package})
+    endif()
   endif()
 endforeach()
 list(REMOVE_DUPLICATES PLUGIN_HOST_PACKAGES)
 list(SORT PLUGIN_HOST_PACKAGES)
-if(NOT _our_dirs)
+if(NOT _required_dirs)
   message(FATAL_ERROR "No package folders in SUPERELLIPSOID_SOURCE_DIR=${SUPERELLIPSOID_SOURCE_DIR}")
 endif()
-file(GLOB _our_sources CONFIGURE_DEPENDS "${SUPERELLIPSOID_SOURCE_DIR}/*/*.cpp")
-file(GLOB _our_headers CONFIGURE_DEPENDS "${SUPERELLIPSOID_SOURCE_DIR}/*/*.h")
-# the host's package folders, after ours: LAMMPS' own files of our names are never read
-set(_host_dirs)
-foreach(_package ${PLUGIN_HOST_PACKAGES})
-  list(APPEND _host_dirs "${_lammps_src}/${_package}")
-endforeach()
 
-# ---- generated at build time from the headers: the list of our style headers
-# (plugin_styles.h, plugin_styles.txt) and LAMMPS' style_gran_sub_mod.h, which a LAMMPS build
-# generates in its build folder and a source tree lacks
+# ---- a styles library from some of our folders: our sources and the registration, nothing
+# of LAMMPS' object code (the host provides it at load time); only the registration function
+# is exported, so that the host's classes of the same names (its built-in
+# granular/superellipsoid) and ours never mix. The list of our style headers (plugin_styles.h,
+# plugin_styles.txt) and LAMMPS' style_gran_sub_mod.h (which a LAMMPS build generates in its
+# build folder and a source tree lacks) are generated at build time from the headers.
+function(add_styles_library target output_name generated)
+  set(_dirs ${ARGN})
+  set(_sources)
+  set(_headers)
+  set(_host_dirs)
+  set(_packages ${PLUGIN_EXTRA_HOST_PACKAGES})
+  foreach(_dir ${_dirs})
+    file(GLOB _found_sources CONFIGURE_DEPENDS "${_dir}/*.cpp")
+    file(GLOB _found_headers CONFIGURE_DEPENDS "${_dir}/*.h")
+    list(APPEND _sources ${_found_sources})
+    list(APPEND _headers ${_found_headers})
+    get_filename_component(_package "${_dir}" NAME)
+    list(APPEND _packages ${_package})
+  endforeach()
+  # the host's package folders, after ours: LAMMPS' own files of our names are never read
+  list(REMOVE_DUPLICATES _packages)
+  foreach(_package ${_packages})
+    list(APPEND _host_dirs "${_lammps_src}/${_package}")
+  endforeach()
+  set(_stamp "${generated}/styles.stamp")
+  string(REPLACE ";" "|" _dirs_arg "${_dirs}")
+  string(REPLACE ";" "|" _host_dirs_arg "${_host_dirs}")
+  add_custom_command(
+    OUTPUT "${_stamp}"
+    BYPRODUCTS "${generated}/plugin_styles.h" "${generated}/plugin_styles.txt"
+               "${generated}/style_gran_sub_mod.h"
+    COMMAND "${CMAKE_COMMAND}" "-DOUR_DIRS=${_dirs_arg}" "-DHOST_DIRS=${_host_dirs_arg}"
+            "-DOUTPUT_DIR=${generated}" -P "${CMAKE_CURRENT_SOURCE_DIR}/generate_style_lists.cmake"
+    COMMAND "${CMAKE_COMMAND}" -E touch "${_stamp}"
+    DEPENDS ${_headers} "${CMAKE_CURRENT_SOURCE_DIR}/generate_style_lists.cmake"
+    COMMENT "Listing the styles of ${output_name}"
+    VERBATIM)
+  add_library(${target} MODULE register_styles.cpp ${_sources} "${_stamp}")
+  target_include_directories(${target} PRIVATE "${generated}" ${_dirs} ${_host_dirs})
+  target_link_libraries(${target} PRIVATE lammps Eigen3::Eigen)
+  set_target_properties(${target} PROPERTIES
+    OUTPUT_NAME ${output_name} PREFIX "" SUFFIX ".so"
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+endfunction()
+
+# the styles of the required folders, and (for a host with the optional packages) of all;
+# generated/ lists all of them (what "plugin list" shows in a host that has every package)
 set(_generated "${CMAKE_CURRENT_BINARY_DIR}/generated")
-set(_stamp "${_generated}/styles.stamp")
-string(REPLACE ";" "|" _our_dirs_arg "${_our_dirs}")
-string(REPLACE ";" "|" _host_dirs_arg "${_host_dirs}")
-add_custom_command(
-  OUTPUT "${_stamp}"
-  BYPRODUCTS "${_generated}/plugin_styles.h" "${_generated}/plugin_styles.txt"
-             "${_generated}/style_gran_sub_mod.h"
-  COMMAND "${CMAKE_COMMAND}" "-DOUR_DIRS=${_our_dirs_arg}" "-DHOST_DIRS=${_host_dirs_arg}"
-          "-DOUTPUT_DIR=${_generated}" -P "${CMAKE_CURRENT_SOURCE_DIR}/generate_style_lists.cmake"
-  COMMAND "${CMAKE_COMMAND}" -E touch "${_stamp}"
-  DEPENDS ${_our_headers} "${CMAKE_CURRENT_SOURCE_DIR}/generate_style_lists.cmake"
-  COMMENT "Listing the styles our headers declare"
-  VERBATIM)
-
-# ---- the styles: our sources and the registration, nothing of LAMMPS' object code (the
-# host provides it at load time); only the registration function is exported, so that the
-# host's classes of the same names (its built-in granular/superellipsoid) and ours never mix
-add_library(granularsuperellipsoid_styles MODULE register_styles.cpp ${_our_sources} "${_stamp}")
-target_include_directories(granularsuperellipsoid_styles PRIVATE "${_generated}" ${_our_dirs}
-                                                                 ${_host_dirs})
-target_link_libraries(granularsuperellipsoid_styles PRIVATE lammps Eigen3::Eigen)
-set_target_properties(granularsuperellipsoid_styles PROPERTIES
-  OUTPUT_NAME granularsuperellipsoidplugin-styles PREFIX "" SUFFIX ".so"
-  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+add_styles_library(granularsuperellipsoid_styles granularsuperellipsoidplugin-styles
+                   "${CMAKE_CURRENT_BINARY_DIR}/generated-required" ${_required_dirs})
+set(_style_targets granularsuperellipsoid_styles)
+set(_all_styles_library "")
+if(_optional_dirs)
+  add_styles_library(granularsuperellipsoid_styles_all granularsuperellipsoidplugin-styles-all
+                     "${_generated}" ${_required_dirs} ${_optional_dirs})
+  list(APPEND _style_targets granularsuperellipsoid_styles_all)
+  set(_all_styles_library "granularsuperellipsoidplugin-styles-all.so")
+else()
+  set(_generated "${CMAKE_CURRENT_BINARY_DIR}/generated-required")
+endif()
 
 # ---- the loader, and for the tests one that claims to be built for another LAMMPS version
 string(REPLACE ";" " " _packages_string "${PLUGIN_HOST_PACKAGES}")
+string(REPLACE ";" " " _optional_string "${_optional_present}")
 function(add_plugin_loader target output_name)
   add_library(${target} MODULE granularsuperellipsoidplugin.cpp)
   target_compile_definitions(${target} PRIVATE
     "PLUGIN_STYLES_LIBRARY=\"granularsuperellipsoidplugin-styles.so\""
-    "PLUGIN_HOST_PACKAGES=\"${_packages_string}\"" ${ARGN})
+    "PLUGIN_ALL_STYLES_LIBRARY=\"${_all_styles_library}\""
+    "PLUGIN_HOST_PACKAGES=\"${_packages_string}\""
+    "PLUGIN_OPTIONAL_PACKAGES=\"${_optional_string}\"" ${ARGN})
   target_link_libraries(${target} PRIVATE lammps ${CMAKE_DL_LIBS})
   set_target_properties(${target} PROPERTIES OUTPUT_NAME ${output_name} PREFIX "" SUFFIX ".so"
                         CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-  add_dependencies(${target} granularsuperellipsoid_styles)
+  add_dependencies(${target} ${_style_targets})
 endfunction()
 add_plugin_loader(granularsuperellipsoidplugin granularsuperellipsoidplugin)
 if(PLUGIN_TEST_LOADERS)
@@ -143,5 +181,5 @@ if(PLUGIN_TEST_LOADERS)
 endif()
 
 include(GNUInstallDirs)
-install(TARGETS granularsuperellipsoidplugin granularsuperellipsoid_styles
+install(TARGETS granularsuperellipsoidplugin ${_style_targets}
         LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/lammps/plugins")

@@ -18,7 +18,8 @@
 // library interface and Error::all (stable across the versions that have superellipsoids),
 // opens in any of them, and stops the input with an error unless the host is the LAMMPS
 // version the styles were compiled for and has the packages they need. Only then does it open
-// the styles (PLUGIN_STYLES_LIBRARY, in this file's folder) and register them.
+// the styles (in this file's folder: PLUGIN_ALL_STYLES_LIBRARY with every style if the host has
+// the optional packages, else PLUGIN_STYLES_LIBRARY) and register them.
 
 #include "error.h"
 #include "lammps.h"
@@ -68,10 +69,10 @@ std::string name_of(const std::string &path)
   return (slash == std::string::npos) ? path : path.substr(slash + 1);
 }
 
-// the packages of PLUGIN_HOST_PACKAGES the host lacks, space separated
-std::string missing_packages()
+// the packages of a list (space separated) the host lacks, space separated
+std::string missing_packages(const char *list)
 {
-  std::istringstream needed(PLUGIN_HOST_PACKAGES);
+  std::istringstream needed(list);
   std::string package, missing;
   while (needed >> package)
     if (!lammps_config_has_package(package.c_str()))
@@ -104,14 +105,18 @@ extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void *l
                host_version + ": build it again against the LAMMPS " + host_version +
                " source (doc/using-with-your-lammps.md)");
 
-  const std::string missing = missing_packages();
+  const std::string missing = missing_packages(PLUGIN_HOST_PACKAGES);
   if (!missing.empty())
     refuse(lmp,
            name + " needs a LAMMPS with the packages " PLUGIN_HOST_PACKAGES "; this one has no " +
                missing +
                " (lmp -h lists its packages; build LAMMPS with -D PKG_<NAME>=on for each)");
 
-  const std::string styles_file = folder_of(file) + "/" PLUGIN_STYLES_LIBRARY;
+  // every style with the optional packages (OPENMP: the /omp variants), else those that need
+  // only the required ones
+  const bool all = PLUGIN_ALL_STYLES_LIBRARY[0] && missing_packages(PLUGIN_OPTIONAL_PACKAGES).empty();
+  const std::string styles_file =
+      folder_of(file) + "/" + (all ? PLUGIN_ALL_STYLES_LIBRARY : PLUGIN_STYLES_LIBRARY);
   if (!styles_library) {
     dlerror();
     // local: our symbols never resolve anyone else's

@@ -39,7 +39,8 @@ import subprocess
 import sys
 
 PLUGIN = "granularsuperellipsoidplugin.so"
-STYLES = "granularsuperellipsoidplugin-styles.so"
+STYLES = "granularsuperellipsoidplugin-styles.so"    # the styles that need no optional package
+ALL_STYLES = "granularsuperellipsoidplugin-styles-all.so"    # all, for a host with OPENMP
 WRONG_VERSION = "granularsuperellipsoidplugin-wrongversion.so"
 REGISTER = "granularsuperellipsoid_register_styles"
 STATS = re.compile(r"^Pair granular/superellipsoid contact solver: (\d+) midway solves, (\d+) contacts.*$",
@@ -130,29 +131,35 @@ def needed(path):
 
 
 def case_exports(args, runner, checks, styles):
-    plugin, library = os.path.join(args.plugin_dir, PLUGIN), os.path.join(args.plugin_dir, STYLES)
+    plugin = os.path.join(args.plugin_dir, PLUGIN)
     exported = [name for _, name in symbols(plugin, "-D", "--defined-only")]
     checks.require(exported == ["lammpsplugin_init"], f"{PLUGIN} exports {exported}, not only lammpsplugin_init")
-    exported = [name for _, name in symbols(library, "-D", "--defined-only")]
-    checks.require(REGISTER in exported, f"{STYLES} does not export {REGISTER}")
-    # instantiations of the standard library's templates keep its default visibility; they
-    # are the same code in host and plugin
-    ours = [n for n in exported if n != REGISTER and not re.match(r"^(void |bool |\S+\* )?(std|__gnu_cxx)::", n)]
-    checks.require(not ours, f"{STYLES} exports symbols other than {REGISTER}: {ours[:10]}")
-    for path in (plugin, library):
-        libs = needed(path)
-        checks.require(not any("lammps" in lib for lib in libs), f"{path} needs a LAMMPS library: {libs}")
-    undefined = {name for _, name in symbols(library, "-D", "--undefined-only")}
-    defined = {name for kind, name in symbols(library, "--defined-only")}
-    for kind in sorted({kind for kind, _ in styles}):
-        base = BASE_CLASS[kind]
-        ctor = f"LAMMPS_NS::{base}::{base}(LAMMPS_NS::LAMMPS*"
-        checks.require(any(n.startswith(ctor) for n in undefined),
-                       f"{STYLES}: {ctor}...) is not taken from the host")
-        copied = sorted(n for n in defined if n.startswith(f"LAMMPS_NS::{base}::{base}("))
-        checks.require(not copied, f"{STYLES} holds LAMMPS' own {copied}")
-    print(f"{PLUGIN} exports lammpsplugin_init, {STYLES} {REGISTER}; "
-          f"{len(undefined)} symbols come from the host")
+    checks.require(not any("lammps" in lib for lib in needed(plugin)), f"{plugin} needs a LAMMPS library")
+    files = [name for name in (STYLES, ALL_STYLES) if os.path.exists(os.path.join(args.plugin_dir, name))]
+    checks.require(STYLES in files, f"no {STYLES}")
+    undefined = set()
+    for name in files:
+        library = os.path.join(args.plugin_dir, name)
+        exported = [n for _, n in symbols(library, "-D", "--defined-only")]
+        checks.require(REGISTER in exported, f"{name} does not export {REGISTER}")
+        # instantiations of the standard library's templates keep its default visibility;
+        # they are the same code in host and plugin
+        ours = [n for n in exported
+                if n != REGISTER and not re.match(r"^(void |bool |\S+\* )?(std|__gnu_cxx)::", n)]
+        checks.require(not ours, f"{name} exports symbols other than {REGISTER}: {ours[:10]}")
+        libs = needed(library)
+        checks.require(not any("lammps" in lib for lib in libs), f"{library} needs a LAMMPS library: {libs}")
+        undefined = {n for _, n in symbols(library, "-D", "--undefined-only")}
+        defined = {n for kind, n in symbols(library, "--defined-only")}
+        for kind in sorted({kind for kind, _ in styles}):
+            base = BASE_CLASS[kind]
+            ctor = f"LAMMPS_NS::{base}::{base}(LAMMPS_NS::LAMMPS*"
+            checks.require(any(n.startswith(ctor) for n in undefined),
+                           f"{name}: {ctor}...) is not taken from the host")
+            copied = sorted(n for n in defined if n.startswith(f"LAMMPS_NS::{base}::{base}("))
+            checks.require(not copied, f"{name} holds LAMMPS' own {copied}")
+    print(f"{PLUGIN} exports lammpsplugin_init, {', '.join(files)} {REGISTER}; "
+          f"{len(undefined)} symbols of the last come from the host")
 
 
 def case_override(args, runner, checks, styles):
