@@ -409,7 +409,7 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
   const bool simple1 = detail::is_half(n1), simple2 = detail::is_half(n2);
   if (n1 == 2.0 && n2 == 2.0)
     s.kind = ShapeKind::ELLIPSOID;
-  else if (n1 == n2 && detail::is_whole(n1))
+  else if (n1 == n2 && detail::is_whole(n1) && s.pow_z.root == 1)    // n - 2 <= 64: ipow()
     s.kind = ShapeKind::EQUAL_INTEGER;
   else if (n1 == n2)
     s.kind = ShapeKind::EQUAL;

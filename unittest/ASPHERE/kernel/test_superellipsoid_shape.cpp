@@ -277,6 +277,31 @@ TEST(SuperellipsoidShape, fast_paths_equal_general_path)
   std::printf("[ INFO ] max relative difference fast path vs general path %.2e\n", worst);
 }
 
+// whole n1 = n2 beyond the exponents make_exponent() gives to ipow() (n - 2 > 64) take the
+// EQUAL path (EQUAL_INTEGER read pow_z.whole = 0 there: f + 1 = sum (x_k/a_k)^2), with the
+// values and derivatives of the general path near the surface
+TEST(SuperellipsoidShape, large_whole_exponents)
+{
+  Random rng(778);
+  for (double n : {66.0, 67.0, 100.0}) {
+    const Shape s = make_shape(0.8, 1.0, 1.3, n, n);
+    EXPECT_EQ(static_cast<int>(s.kind),
+              static_cast<int>((n <= 66.0) ? ShapeKind::EQUAL_INTEGER : ShapeKind::EQUAL));
+    for (int p = 0; p < 200; ++p) {
+      Vec3 x = rng.unit().cwiseProduct(s.half);
+      x /= x.cwiseProduct(s.inv_half).cwiseAbs().maxCoeff();    // f + 1 in [1, 3]
+      x *= rng.uniform(0.9, 1.02) / std::pow(shape_local_general(s, x, nullptr, nullptr) + 1.0,
+                                              1.0 / n);
+      Vec3 g, ge;
+      Mat3 H, He;
+      const double f = shape_local(s, x, &g, &H), fe = shape_local_general(s, x, &ge, &He);
+      EXPECT_LT(std::fabs(f - fe) / (std::fabs(fe) + 1.0), 1e-12) << n << " x " << x.transpose();
+      EXPECT_LT(mixed_error(g, ge, 1e-300), 1e-12) << n << " x " << x.transpose();
+      EXPECT_LT(mixed_error(H, He, 1e-300), 1e-12) << n << " x " << x.transpose();
+    }
+  }
+}
+
 // the blended() instances with the roots of pow_xy, pow_z (for (4,3) every power) fixed at
 // compile time compute the same products as the instance for any root: bitwise equal values
 // and derivatives
