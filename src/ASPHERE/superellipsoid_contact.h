@@ -165,6 +165,8 @@ enum class CurvatureMode { MEAN, GAUSSIAN };
 // a = min(ri, rj) when k_i + k_j vanishes. ri, rj: the caller's bounding radii.
 double contact_radius(const Body &bi, const Body &bj, const Overlap &o, CurvatureMode mode,
                       double ri, double rj);
+// the same rule from the curvature sum ksum = 1/R_eff, the overlap and rmin (also for walls)
+double capped_contact_radius(double ksum, double delta, double rmin);
 
 // ---------------------------------------------------------------------------
 
@@ -1089,8 +1091,13 @@ inline double contact_radius(const Body &bi, const Body &bj, const Overlap &o, C
                               hi, *bj.shape, bj.rot.transpose() * (o.surface_j - bj.center), &gj,
                               &Hj, hj);
   const double ksum = detail::inverse_radius(gi, Hi, mode) + detail::inverse_radius(gj, Hj, mode);
+  return capped_contact_radius(ksum, o.delta, rmin);
+}
+
+inline double capped_contact_radius(double ksum, double delta, double rmin)
+{
   if (!(ksum > 0.0) || !std::isfinite(ksum)) return rmin;
-  const double a = std::sqrt(std::max(o.delta, 0.0) / ksum);
+  const double a = std::sqrt(std::max(delta, 0.0) / ksum);
   return std::max(std::min(a, rmin), 1e-4 * rmin);
 }
 
