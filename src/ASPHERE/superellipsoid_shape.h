@@ -64,6 +64,8 @@ struct Shape {
   Exponent pow_radial;    // 1 / n1, applied to f + 1
   // support function (dual gauge) exponents q = n/(n-1) and 1/q, see support_function()
   Exponent dual_xy, dual_xy_inv, dual_z, dual_z_inv;
+  // support point (gradient of h, superellipsoid_wall.h) exponents q - 1 = 1/(n2-1), 1/(n1-1)
+  Exponent support_xy, support_z;
   // relative error bound of detail::support_lanes<N, true> (fast cube roots): their value
   // times 1 + support_slack is an upper bound of the support function
   double support_slack;
@@ -398,11 +400,15 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
     s.dual_xy_inv = make_exponent(1.0 / q2);
     s.dual_z = make_exponent(q1);
     s.dual_z_inv = make_exponent(1.0 / q1);
+    s.support_xy = make_exponent(1.0 / (n2 - 1.0));
+    s.support_z = make_exponent(1.0 / (n1 - 1.0));
   } else {    // std::pow throughout: as exact, no strategy search
     s.dual_xy = {0, 0, q2};
     s.dual_xy_inv = {0, 0, 1.0 / q2};
     s.dual_z = {0, 0, q1};
     s.dual_z_inv = {0, 0, 1.0 / q1};
+    s.support_xy = {0, 0, 1.0 / (n2 - 1.0)};
+    s.support_z = {0, 0, 1.0 / (n1 - 1.0)};
   }
 
   s.blend = detail::blend_variant(s.pow_xy, s.pow_z, s.pow_outer);

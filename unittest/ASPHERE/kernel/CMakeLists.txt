@@ -21,7 +21,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT CMAKE_BUILD_TYPE MATCHES "R
   set(KERNEL_TEST_OPTIMIZE TRUE)
 endif()
 
-foreach(_kernel_test superellipsoid_shape superellipsoid_contact granular_superellipsoid_models)
+foreach(_kernel_test superellipsoid_shape superellipsoid_contact superellipsoid_wall
+                     granular_superellipsoid_models)
   add_executable(test_${_kernel_test} test_${_kernel_test}.cpp)
   target_include_directories(test_${_kernel_test} PRIVATE ${KERNEL_SOURCE_DIR})
   target_link_libraries(test_${_kernel_test} PRIVATE ${KERNEL_GTEST_MAIN} Eigen3::Eigen)
@@ -32,4 +33,5 @@ endforeach()
 
 add_test(NAME Kernel:SuperellipsoidShape COMMAND test_superellipsoid_shape)
 add_test(NAME Kernel:SuperellipsoidContact COMMAND test_superellipsoid_contact)
+add_test(NAME Kernel:SuperellipsoidWall COMMAND test_superellipsoid_wall)
 add_test(NAME Kernel:GranularSuperellipsoidModels COMMAND test_granular_superellipsoid_models)

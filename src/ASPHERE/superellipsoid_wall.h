@@ -1,0 +1,589 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   Copyright (2003) Sandia Corporation.  Under the terms of Contract
+   DE-AC04-94AL85000 with Sandia Corporation, the U.S. Government retains
+   certain rights in this software.  This software is distributed under
+   the GNU General Public License.
+
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Contact geometry of a superellipsoid and a wall (a body of infinite mass and
+   radius): plane walls in closed form, curved wall surfaces known only through
+   a nearest-point oracle (LAMMPS regions). Header only, no LAMMPS classes.
+
+   Conventions, written once: the wall normal m is a unit vector pointing from the
+   wall into the side where the particles live (LAMMPS' dx / r). The contact point
+   is the particle's deepest point X beyond the wall (for a sphere X_c - r m, whose
+   branch vector is the lever arm -r m of fix wall/gran); the overlap delta is its
+   depth, positive when penetrating, so that the wall point is X + delta m. At the
+   deepest point the particle's outward normal is -m: X is the support point along
+   -m. Wall radii follow LAMMPS' Region::Contact::radius: signed mean radius of
+   curvature 2/(k1 + k2), 0 flat, > 0 convex (particle outside an obstacle),
+   < 0 concave (particle inside a sphere, cylinder or cone).
+------------------------------------------------------------------------- */
+
+#ifndef LMP_SUPERELLIPSOID_WALL_H
+#define LMP_SUPERELLIPSOID_WALL_H
+
+#include "superellipsoid_contact.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace SuperEllipsoid {
+
+// point x of the body maximising d.x (body frame, relative to the centre): the gradient of
+// support_function(), where the outward normal is parallel to d; h (if not null) receives
+// support_function(s, d) from the same powers. d = 0 gives the centre. Precondition: d finite,
+// |d| max(a, b, c) < 1e300 (not checked)
+Vec3 support_point(const Shape &s, const Vec3 &d, double *h = nullptr);
+// the same for a placed body, d and the result in the space frame
+Vec3 support_point(const Body &b, const Vec3 &d, double *h = nullptr);
+
+enum class WallStatus {
+  CONVERGED,        // the deepest point, to WallSettings::angle_tol (floor_tol)
+  NOT_CONVERGED,    // iteration limit or no ascent: the deepest point found
+  OFF_FACE,         // the ascent left the face's range (oracle: not found) and stopped there
+  NO_SURFACE        // the oracle found no surface point for the start: no result
+};
+
+struct WallContact {
+  WallStatus status;
+  bool touching;         // overlap > 0
+  int iterations;        // steps of surface_contact() (0 for planes)
+  double overlap;        // depth of the deepest point beyond the wall (negative: the gap)
+  Vec3 point;            // the contact point, the deepest point of the particle (space frame)
+  Vec3 branch;           // point - centre (space frame): the lever arm of the wall force
+  Vec3 body_point;       // the same in the body frame: the next step's WallGuess (3 doubles)
+  Vec3 normal;           // m, unit, from the wall into the particle's side
+  Vec3 wall_point;       // nearest wall point of the contact point, point + overlap normal
+  double wall_radius;    // the wall's signed mean radius there (0 flat, LAMMPS' convention)
+};
+
+// plane through point with unit normal (into the particles' side), exact: the support
+// point along -normal, overlap h(-normal) - normal.(X_c - point)
+WallContact plane_contact(const Body &b, const Vec3 &point, const Vec3 &normal);
+
+/* ----------------------------------------------------------------------
+   Curved walls. The oracle is a callable  SurfacePoint surface(const Vec3 &X)  that for a
+   query X on EITHER side of one face of the wall (space frame) returns the nearest point S of
+   that face, its unit normal m at S pointing into the particles' side (beyond the wall, where
+   X = S - depth m, from X towards S), and the face's signed mean radius at S; found = false
+   when the nearest point lies off the face (beyond its edges). A function of X alone, smooth
+   across the surface. radius = 0 declares the face flat: the ascent then takes exact support
+   steps and differences nothing; otherwise the radius is only reported.
+   LAMMPS adapter, one oracle per face (iwall) that Region::surface() reports for the centre
+   (moving and rotating regions as Region::surface() handles them), del = (delx, dely, delz):
+   - interior region, X inside (match): surface_interior(X, big cutoff), the contact of the
+     face: S = X - del, m = del / r, radius. X outside: surface_exterior(X, big cutoff):
+     S = X - del, m = -del / r, radius = -Contact::radius (the face seen from inside);
+     found = S lies on the face.
+   - exterior region (an obstacle), X outside: surface_exterior (one contact, edges and
+     corners included): m = del / r, radius; X inside: the nearest face of surface_interior:
+     m = -del / r, radius = -Contact::radius.
+   r = 0 (X exactly on the surface) leaves m undefined: query X moved along the last normal
+   by a round-off distance.
+------------------------------------------------------------------------- */
+
+struct SurfacePoint {
+  bool found;
+  Vec3 point;       // nearest surface point
+  Vec3 normal;      // unit, into the particles' side
+  double radius;    // signed mean radius (LAMMPS' Contact::radius), 0 flat
+};
+
+// warm start: WallContact::body_point of the last step (any point but the centre: it is
+// projected onto the surface along its ray). History: 3 doubles; all zero (a fresh LAMMPS
+// history) can stand for no guess, as the centre is never a surface point.
+struct WallGuess {
+  bool valid;
+  Vec3 point;    // body frame
+};
+
+struct WallSettings {
+  double angle_tol = 1e-10;    // converged when |m + n_particle| <= angle_tol (radians) ...
+  double floor_tol = 1e-8;     // ... or below this, when a step does not halve it (round-off)
+  int max_iterations = 40;
+  double max_step = 0.5;    // step clamp, fraction of the average radius
+  double fd_step = 1e-6;    // finite-difference step of the wall's normal field, same unit
+  // a start without guess also tries the 6 axis tips and 8 corner directions of the particle
+  // (14 more oracle calls) and ascends from the `starts` deepest of these 15 points (at most
+  // 4): an elongated or blocky particle on a concave wall of comparable radius can have
+  // several local deepest points
+  bool seeds = true;
+  int starts = 3;
+};
+
+// The deepest point of the particle beyond a wall surface given by the oracle (see above):
+// max of the depth phi(X) = m.(S - X) over the particle's surface, a safeguarded Newton
+// ascent (see the comment above detail::wall_step). Never NaN: a failure returns the deepest
+// point found and a status.
+template <class Surface>
+WallContact surface_contact(const Body &b, const Surface &surface, const WallGuess &guess,
+                            const WallSettings &settings = WallSettings());
+
+// curvature of the particle's surface at a surface point (space frame), the pair kernel's:
+// |K_M| (MEAN) or sqrt(K_G) (GAUSSIAN), the inverse of its radius R_p; 0 on a flat face
+double surface_inverse_radius(const Body &b, const Vec3 &point, CurvatureMode mode);
+// 1/R_eff = k_p + 1/R_w, with the wall's signed radius R_w (0: flat, no term): in the sphere
+// limit k_p = 1/r and R_eff = r R_w / (r + R_w), LAMMPS' Reff (R_eff = r for a flat wall).
+// Not positive when the particle is flatter there than a concave wall (R_p >= -R_w, a
+// conformal contact): capped_contact_radius() then gives its cap, as for pairs.
+double wall_curvature_sum(double k_particle, double wall_radius);
+
+// ---------------------------------------------------------------------------
+
+namespace detail {
+  // a particle surface point with the oracle's answer there
+  struct WallPoint {
+    Vec3 local, x;        // body frame, space frame
+    Vec3 local_normal;    // the particle's outward unit normal, body frame
+    Vec3 normal;          // the same, space frame
+    Mat3 hess;            // of f, body frame, and
+    double gnorm;         // |grad f|: valid if curved
+    bool curved;
+    SurfacePoint wall;    // the oracle at x
+    double depth;         // m.(S - x), > 0 beyond the wall
+    double residual;      // |m + normal|: 0 at a stationary point of the depth
+  };
+  bool point_on_ray(const Shape &s, const Vec3 &y, WallPoint &p);
+  void point_along(const Shape &s, const Vec3 &d, WallPoint &p);
+  void curvature(const Shape &s, WallPoint &p);
+  template <class Surface> bool ask(const Body &b, const Surface &surface, WallPoint &p);
+  double min_eigenvalue(const Eigen::Matrix2d &A);
+  double max_abs_eigenvalue(const Eigen::Matrix2d &A);
+  template <class Surface>
+  void wall_jacobian(const Surface &surface, const WallPoint &p, double h, Mat3 &D);
+  void wall_step(const Body &b, const WallPoint &p, const Mat3 *D, double L,
+                 const WallSettings &set, Vec3 &dx, Vec3 &du, bool &point_space);
+  template <class Surface>
+  WallStatus ascend(const Body &b, const Surface &surface, const WallSettings &set, WallPoint &cur,
+                    int &iterations);
+  static constexpr int MAX_STARTS = 4;
+  template <class Surface>
+  int cold_starts(const Body &b, const Surface &surface, const WallSettings &set,
+                  WallPoint start[MAX_STARTS]);
+  WallContact wall_result(const Body &b, const WallPoint &p, WallStatus status, int iterations);
+}    // namespace detail
+
+/* ----------------------------------------------------------------------
+   support point: with e = (a |d_x|, b |d_y|, c |d_z|), p = 1/(n-1) = q - 1 and the nested
+   norms N = ||(e_x, e_y)||_q2, h = ||(N, e_z)||_q1 of support_function(), grad h is
+     x = a sgn(d_x) (N/h)^p1 (e_x/N)^p2,  y likewise,  z = c sgn(d_z) (e_z/h)^p1
+   (on the surface: (x/a)^n2 + (y/b)^n2 = (N/h)^(q1 n2/n1), so f = (N/h)^q1 + (e_z/h)^q1 - 1
+   = 0). Each norm is taken relative to its larger argument (ratios in [0, 1], one of them 1):
+   with P = ratio^p, ratio^q = P ratio, so that no power under- or overflows where its term
+   matters and a zero ratio gives 0 (no 0 * inf on the axes): for ||(u, v)||_q = t s^(1/q),
+   t = max(u, v), s = (u/t)^q + (v/t)^q in [1, 2], (u/norm)^p = P_u s^(1/q) / s.
+------------------------------------------------------------------------- */
+
+inline Vec3 support_point(const Shape &s, const Vec3 &d, double *h)
+{
+  const Vec3 e = s.half.cwiseProduct(d).cwiseAbs();
+  // ratio^p, exactly 1 for the larger argument of a norm
+  const auto pw = [](double ratio, const Exponent &p) {
+    return (ratio == 1.0) ? 1.0 : power(ratio, p);
+  };
+  Vec3 r;    // |x_k| / a_k
+  double value = 0.0;
+  switch (s.kind) {
+    case ShapeKind::ELLIPSOID: {
+      const double t = e.maxCoeff();
+      if (!(t > 0.0)) {
+        r.setZero();
+        break;
+      }
+      const Vec3 ratio = e * (1.0 / t);
+      const double root = ratio.norm();
+      value = t * root;
+      r = ratio * (1.0 / root);
+      break;
+    }
+    case ShapeKind::EQUAL_INTEGER:
+    case ShapeKind::EQUAL: {
+      const double t = e.maxCoeff();
+      if (!(t > 0.0)) {
+        r.setZero();
+        break;
+      }
+      Vec3 P;
+      double sum = 0.0;
+      const double inv_t = 1.0 / t;
+      for (int k = 0; k < 3; ++k) {
+        const double ratio = e[k] * inv_t;
+        P[k] = pw(ratio, s.support_z);
+        sum += P[k] * ratio;
+      }
+      const double root = power(sum, s.dual_z_inv);
+      value = t * root;
+      r = P * (root / sum);
+      break;
+    }
+    default: {
+      // inner norm N of (e_x, e_y), then h of (N, e_z)
+      const double t = std::max(e[0], e[1]);
+      double Px = 0.0, Py = 0.0, inner = 0.0, N = 0.0;
+      if (t > 0.0) {
+        const double inv_t = 1.0 / t, ax = e[0] * inv_t, ay = e[1] * inv_t;
+        Px = pw(ax, s.support_xy);
+        Py = pw(ay, s.support_xy);
+        const double sum = Px * ax + Py * ay;
+        const double root = power(sum, s.dual_xy_inv);
+        N = t * root;
+        inner = root / sum;    // (e_x/N)^p2 = Px inner
+      }
+      const double T = std::max(N, e[2]);
+      if (!(T > 0.0)) {
+        r.setZero();
+        break;
+      }
+      const double inv_T = 1.0 / T, gN = N * inv_T, gz = e[2] * inv_T;
+      const double PN = pw(gN, s.support_z), Pz = pw(gz, s.support_z);
+      const double sum = PN * gN + Pz * gz;
+      const double root = power(sum, s.dual_z_inv);
+      value = T * root;
+      const double outer = root / sum;    // (N/h)^p1 = PN outer, (e_z/h)^p1 = Pz outer
+      r = Vec3(PN * outer * Px * inner, PN * outer * Py * inner, Pz * outer);
+    }
+  }
+  if (h) *h = value;
+  return Vec3(std::copysign(s.half[0] * r[0], d[0]), std::copysign(s.half[1] * r[1], d[1]),
+              std::copysign(s.half[2] * r[2], d[2]));
+}
+
+inline Vec3 support_point(const Body &b, const Vec3 &d, double *h)
+{
+  return b.center + b.rot * support_point(*b.shape, b.rot.transpose() * d, h);
+}
+
+/* ---------------------------------------------------------------------- */
+
+inline WallContact detail::wall_result(const Body &b, const WallPoint &p, WallStatus status,
+                                       int iterations)
+{
+  WallContact c;
+  c.status = status;
+  c.iterations = iterations;
+  c.overlap = p.depth;
+  c.touching = p.depth > 0.0;
+  c.point = p.x;
+  c.body_point = p.local;
+  c.branch = b.rot * p.local;
+  c.normal = p.wall.normal;
+  c.wall_point = p.wall.point;
+  c.wall_radius = p.wall.radius;
+  return c;
+}
+
+inline WallContact plane_contact(const Body &b, const Vec3 &point, const Vec3 &normal)
+{
+  WallContact c;
+  double h;
+  c.body_point = support_point(*b.shape, -(b.rot.transpose() * normal), &h);
+  c.branch = b.rot * c.body_point;
+  c.point = b.center + c.branch;
+  c.overlap = h - normal.dot(b.center - point);
+  c.touching = c.overlap > 0.0;
+  c.normal = normal;
+  c.wall_point = c.point + c.overlap * normal;
+  c.wall_radius = 0.0;
+  c.status = WallStatus::CONVERGED;
+  c.iterations = 0;
+  return c;
+}
+
+/* ----------------------------------------------------------------------
+   surface points: on the ray through y, x = y / gauge(y) (gauge = (f + 1)^(1/n1)), and the
+   derivatives there from those at y by homogeneity (f + 1 of degree n1): grad f(x) =
+   grad f(y) gauge / h, hess f(x) = hess f(y) gauge^2 / h, h = f(y) + 1: one evaluation
+   projects and differentiates. Or the support point along d, whose normal is d / |d|
+   (no evaluation; the Hessian when needed, curvature())
+------------------------------------------------------------------------- */
+
+inline bool detail::point_on_ray(const Shape &s, const Vec3 &y, WallPoint &p)
+{
+  Vec3 g;
+  const double h = shape_local(s, y, &g, &p.hess) + 1.0;
+  if (!(h > detail::CENTRE_H) || !std::isfinite(h)) return false;
+  const double gauge = power(h, s.pow_radial);
+  const double len = g.norm();
+  if (!(len > 0.0) || !std::isfinite(len)) return false;
+  p.local = y / gauge;
+  p.local_normal = g / len;
+  p.gnorm = len * gauge / h;
+  p.hess *= gauge * gauge / h;
+  p.curved = true;
+  return true;
+}
+
+inline void detail::point_along(const Shape &s, const Vec3 &d, WallPoint &p)
+{
+  p.local = support_point(s, d);
+  p.local_normal = d.normalized();
+  p.curved = false;
+}
+
+inline void detail::curvature(const Shape &s, WallPoint &p)
+{
+  if (p.curved) return;
+  Vec3 g;
+  shape_local(s, p.local, &g, &p.hess);
+  p.gnorm = g.norm();
+  p.curved = true;
+}
+
+// the space-frame point and normal, the oracle there, depth and residual; false if the
+// oracle finds no surface point (wall.found) or the values are not finite
+template <class Surface>
+inline bool detail::ask(const Body &b, const Surface &surface, WallPoint &p)
+{
+  p.x = b.center + b.rot * p.local;
+  p.normal = b.rot * p.local_normal;
+  p.wall = surface(p.x);
+  if (!p.wall.found) return false;
+  p.depth = p.wall.normal.dot(p.wall.point - p.x);
+  p.residual = (p.wall.normal + p.normal).norm();
+  return std::isfinite(p.depth) && std::isfinite(p.residual);
+}
+
+// eigenvalues of a symmetric 2x2 matrix
+inline double detail::min_eigenvalue(const Eigen::Matrix2d &A)
+{
+  const double half_gap = 0.5 * (A(0, 0) - A(1, 1));
+  return 0.5 * (A(0, 0) + A(1, 1)) - std::sqrt(half_gap * half_gap + A(0, 1) * A(0, 1));
+}
+
+inline double detail::max_abs_eigenvalue(const Eigen::Matrix2d &A)
+{
+  const double half_gap = 0.5 * (A(0, 0) - A(1, 1));
+  return 0.5 * std::fabs(A(0, 0) + A(1, 1)) + std::sqrt(half_gap * half_gap + A(0, 1) * A(0, 1));
+}
+
+// D = dm/dX on the particle's tangent plane at p (D n = 0), by forward differences of the
+// oracle's normal with step h along t1, t2 (backward where the forward point is off the face)
+template <class Surface>
+inline void detail::wall_jacobian(const Surface &surface, const WallPoint &p, double h, Mat3 &D)
+{
+  const Vec3 t1 = p.normal.unitOrthogonal(), t2 = p.normal.cross(t1);
+  D.setZero();
+  for (const Vec3 &t : {t1, t2}) {
+    double step = h;
+    SurfacePoint q = surface(p.x + step * t);
+    if (!q.found) {
+      step = -h;
+      q = surface(p.x + step * t);
+    }
+    if (q.found) D += ((q.normal - p.wall.normal) / step) * t.transpose();
+  }
+}
+
+/* ----------------------------------------------------------------------
+   One step of the ascent of the depth phi over the particle's surface. Stationary where
+   r = m + n = 0 (n the particle's outward normal, m the wall's): X is the support point along
+   -m. Newton on r in the tangent plane (basis t1, t2 normal to n), in the point X:
+     (K + W) dx = -r,  K = t^T hess f t / |grad f| (the particle's shape operator),
+                       W = t^T D t, D = dm/dX (the wall's, wall_jacobian()),
+   which at a deepest point is positive definite (the second-order condition of the maximum);
+   otherwise (a saddle: a flat particle face on a concave wall) J is shifted to the smallest
+   eigenvalue |r| / max_step, a bounded ascent step. The step is taken where it is nearly
+   linear: where the particle is more curved than the wall in every direction (the smallest
+   eigenvalue of K at least the largest |eigenvalue| of W) as a change of the normal,
+   X_new = support point along n + K dx (for a flat wall, D = null: along -m, exact in one
+   step), else as a move of the point, X_new = the radial projection of X + dx onto the
+   surface (point_space): along a flat direction of the particle (a face, the length of an
+   edge) its normal barely turns, and a turn the size of round-off moves the support point far.
+------------------------------------------------------------------------- */
+
+inline void detail::wall_step(const Body &b, const WallPoint &p, const Mat3 *D, double L,
+                              const WallSettings &set, Vec3 &dx, Vec3 &du, bool &point_space)
+{
+  const Vec3 r = p.wall.normal + p.normal;
+  if (!D) {    // flat: the support point along -m
+    dx.setZero();
+    du = -r;
+    point_space = false;
+    return;
+  }
+  const Vec3 t1 = p.normal.unitOrthogonal(), t2 = p.normal.cross(t1);
+  const Vec3 l1 = b.rot.transpose() * t1, l2 = b.rot.transpose() * t2;
+  const Vec3 Hl1 = p.hess * l1, Hl2 = p.hess * l2;
+  const double k12 = 0.5 * (l1.dot(Hl2) + l2.dot(Hl1));
+  Eigen::Matrix2d K;
+  K << l1.dot(Hl1), k12, k12, l2.dot(Hl2);
+  K /= p.gnorm;
+  const Vec3 Dt1 = *D * t1, Dt2 = *D * t2;
+  const double w12 = 0.5 * (t1.dot(Dt2) + t2.dot(Dt1));
+  Eigen::Matrix2d W;
+  W << t1.dot(Dt1), w12, w12, t2.dot(Dt2);
+
+  Eigen::Matrix2d J = K + W;
+  const Eigen::Vector2d rhs(-t1.dot(r), -t2.dot(r));
+  const double lambda_min = min_eigenvalue(J);
+  const double floor = rhs.norm() / (set.max_step * L);
+  if (!(lambda_min >= floor)) J.diagonal().array() += floor - lambda_min;
+  const double det = J(0, 0) * J(1, 1) - J(0, 1) * J(0, 1);
+  const Eigen::Vector2d step =
+      Eigen::Vector2d(J(1, 1) * rhs[0] - J(0, 1) * rhs[1], J(0, 0) * rhs[1] - J(0, 1) * rhs[0]) /
+      det;
+  const Eigen::Vector2d turn = K * step;
+  dx = step[0] * t1 + step[1] * t2;
+  du = turn[0] * t1 + turn[1] * t2;
+  point_space = min_eigenvalue(K) < max_abs_eigenvalue(W);
+}
+
+/* ----------------------------------------------------------------------
+   the ascent from cur (a point found by the oracle) to the deepest point, cur updated: steps
+   of wall_step() with a backtracking line search on the depth (the step halved up to 8 times;
+   a trial must be found by the oracle and not be shallower than cur beyond round-off). D is
+   differenced at the first step on a curved wall and again after a step that was cut or that
+   did not reduce the residual tenfold. A step that moves the point by less than a thousandth
+   of what it asked is taken again with the other mapping (the normal of a flat direction
+   cannot carry a move along it). Converged at angle_tol, or at the round-off floor: below
+   floor_tol, a step that does not halve the residual or finds no ascent.
+------------------------------------------------------------------------- */
+
+template <class Surface>
+inline WallStatus detail::ascend(const Body &b, const Surface &surface, const WallSettings &set,
+                                 WallPoint &cur, int &iterations)
+{
+  const Shape &s = *b.shape;
+  const double L = s.avg_radius;
+  bool flip = false, refresh = true;
+  Mat3 D;
+  for (int it = 0; it < set.max_iterations; ++it, ++iterations) {
+    if (cur.residual <= set.angle_tol) return WallStatus::CONVERGED;
+    const bool flat = cur.wall.radius == 0.0;
+    if (!flat) {
+      curvature(s, cur);
+      if (refresh) wall_jacobian(surface, cur, set.fd_step * L, D);
+    }
+    Vec3 dx, du;
+    bool point_space;
+    wall_step(b, cur, flat ? nullptr : &D, L, set, dx, du, point_space);
+    if (flip && !flat) point_space = !point_space;
+    const double slack = 1e-14 * (cur.x.norm() + cur.wall.point.norm() + L);
+    bool accepted = false, off_face = false;
+    double alpha = 1.0;
+    WallPoint trial;
+    for (int ls = 0; ls < 9; ++ls, alpha *= 0.5) {
+      if (point_space) {
+        if (!point_on_ray(s, cur.local + alpha * (b.rot.transpose() * dx), trial)) continue;
+      } else {
+        point_along(s, b.rot.transpose() * (cur.normal + alpha * du), trial);
+      }
+      if (!ask(b, surface, trial)) {
+        off_face = off_face || !trial.wall.found;
+        continue;
+      }
+      if (trial.depth >= cur.depth - slack) {
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) {
+      if (cur.residual <= set.floor_tol) return WallStatus::CONVERGED;
+      return off_face ? WallStatus::OFF_FACE : WallStatus::NOT_CONVERGED;
+    }
+    const double asked = std::max(dx.norm(), du.norm() * L);
+    flip = !flip && (trial.x - cur.x).norm() < 1e-3 * asked;
+    const double before = cur.residual;
+    cur = trial;
+    refresh = alpha < 1.0 || cur.residual > 0.1 * before;
+    if (cur.residual <= set.floor_tol && cur.residual > 0.5 * before) {
+      ++iterations;
+      return WallStatus::CONVERGED;
+    }
+  }
+  return (cur.residual <= set.angle_tol) ? WallStatus::CONVERGED : WallStatus::NOT_CONVERGED;
+}
+
+// starts without guess, deepest first (at most MAX_STARTS, found by the oracle): the support
+// point along -m of the centre's nearest surface point; with seeds also those along the
+// 6 body axes (the tips) and the 8 diagonals (the corners of a blocky particle)
+template <class Surface>
+inline int detail::cold_starts(const Body &b, const Surface &surface, const WallSettings &set,
+                               WallPoint start[MAX_STARTS])
+{
+  const Shape &s = *b.shape;
+  int count = 0;
+  const int wanted = set.seeds ? std::min(std::max(set.starts, 1), MAX_STARTS) : 1;
+  const auto consider = [&](const Vec3 &d) {
+    WallPoint p;
+    point_along(s, d, p);
+    if (!ask(b, surface, p)) return;
+    int k = std::min(count, wanted - 1);    // insertion into the list sorted by depth
+    if (count == wanted && !(p.depth > start[k].depth)) return;
+    for (; k > 0 && start[k - 1].depth < p.depth; --k) start[k] = start[k - 1];
+    start[k] = p;
+    count = std::min(count + 1, wanted);
+  };
+  const SurfacePoint centre = surface(b.center);
+  if (centre.found) consider(-(b.rot.transpose() * centre.normal));
+  if (set.seeds) {
+    for (int k = 0; k < 3; ++k)
+      for (double sign : {-1.0, 1.0}) consider(sign * Vec3::Unit(k));
+    for (int c = 0; c < 8; ++c)
+      consider(Vec3((c & 1) ? 1.0 : -1.0, (c & 2) ? 1.0 : -1.0, (c & 4) ? 1.0 : -1.0));
+  }
+  return count;
+}
+
+template <class Surface>
+inline WallContact surface_contact(const Body &b, const Surface &surface, const WallGuess &guess,
+                                   const WallSettings &set)
+{
+  const Shape &s = *b.shape;
+  detail::WallPoint cur;
+  int iterations = 0;
+  if (guess.valid && guess.point.allFinite() && detail::point_on_ray(s, guess.point, cur) &&
+      detail::ask(b, surface, cur)) {
+    const WallStatus status = detail::ascend(b, surface, set, cur, iterations);
+    return detail::wall_result(b, cur, status, iterations);
+  }
+  // cold: the deepest of the ascents from the best starts; of results as deep to round-off
+  // the one of smallest residual (for a sphere the first start, exact)
+  detail::WallPoint start[detail::MAX_STARTS];
+  const int count = detail::cold_starts(b, surface, set, start);
+  WallStatus status = WallStatus::NO_SURFACE;
+  for (int k = 0; k < count; ++k) {
+    detail::WallPoint &p = start[k];
+    const WallStatus st = detail::ascend(b, surface, set, p, iterations);
+    const double slack = 1e-14 * (p.x.norm() + p.wall.point.norm() + s.avg_radius);
+    if (k == 0 || p.depth > cur.depth + slack ||
+        (p.depth >= cur.depth - slack && p.residual < cur.residual)) {
+      cur = p;
+      status = st;
+    }
+  }
+  if (count == 0) {    // no contact: the tip of the body's z axis, overlap -bound_radius
+    cur.local = Vec3(0.0, 0.0, s.half[2]);
+    cur.x = b.center + b.rot * cur.local;
+    cur.wall = {false, cur.x, Vec3::Zero(), 0.0};
+    cur.depth = -s.bound_radius;
+  }
+  return detail::wall_result(b, cur, status, iterations);
+}
+
+/* ---------------------------------------------------------------------- */
+
+inline double surface_inverse_radius(const Body &b, const Vec3 &point, CurvatureMode mode)
+{
+  Vec3 g;
+  Mat3 H;
+  shape_local(*b.shape, b.rot.transpose() * (point - b.center), &g, &H);
+  return detail::inverse_radius(g, H, mode);
+}
+
+inline double wall_curvature_sum(double k_particle, double wall_radius)
+{
+  return (wall_radius == 0.0) ? k_particle : k_particle + 1.0 / wall_radius;
+}
+
+}    // namespace SuperEllipsoid
+
+#endif

@@ -1,0 +1,966 @@
+/* ----------------------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   Copyright (2003) Sandia Corporation.  Under the terms of Contract
+   DE-AC04-94AL85000 with Sandia Corporation, the U.S. Government retains
+   certain rights in this software.  This software is distributed under
+   the GNU General Public License.
+
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+
+// support point, plane and curved-wall contacts of superellipsoid_wall.h against analytic
+// solutions and an independent brute-force reference:
+// - analytic wall oracles (plane, sphere, cylinder, cone; inside and outside);
+// - the deepest point by dense sampling of the particle surface (radial projection of
+//   Fibonacci directions through the general-path shape function), refined from the best
+//   samples by Nelder-Mead in a chart of directions: no support point, no Newton, no
+//   curvature of the kernel is used.
+
+#include "superellipsoid_wall.h"
+
+#include "kernel_test_utils.h"
+
+#include "gtest/gtest.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+using namespace SuperEllipsoid;
+using KernelTest::Random;
+
+namespace {
+
+// ---- analytic walls. depth(X) = m.(S - X) > 0 beyond the surface
+
+struct PlaneWall {
+  Vec3 point, normal;
+  SurfacePoint operator()(const Vec3 &X) const
+  {
+    return {true, X - normal.dot(X - point) * normal, normal, 0.0};
+  }
+};
+
+// sphere of centre c, radius R; inside: particles in the ball (concave), else outside
+struct SphereWall {
+  Vec3 c;
+  double R;
+  bool inside;
+  SurfacePoint operator()(const Vec3 &X) const
+  {
+    Vec3 u = X - c;
+    const double r = u.norm();
+    u = (r > 0.0) ? Vec3(u / r) : Vec3(1.0, 0.0, 0.0);
+    return {true, c + R * u, inside ? Vec3(-u) : u, inside ? -R : R};
+  }
+};
+
+// infinite cylinder through c along unit axis, radius R; LAMMPS' mean radius -+2R
+struct CylinderWall {
+  Vec3 c, axis;
+  double R;
+  bool inside;
+  SurfacePoint operator()(const Vec3 &X) const
+  {
+    const Vec3 d = X - c;
+    const double z = axis.dot(d);
+    Vec3 u = d - z * axis;
+    const double r = u.norm();
+    u = (r > 0.0) ? Vec3(u / r) : axis.unitOrthogonal();
+    return {true, c + z * axis + R * u, inside ? Vec3(-u) : u, inside ? -2.0 * R : 2.0 * R};
+  }
+};
+
+// inside of the cone with apex A, unit axis, half angle alpha, lateral surface only (the
+// nearest point on the generator of X's half plane, valid away from the apex); mean radius
+// -2 r / cos(alpha) (r: the circle's radius at the surface point)
+struct ConeWall {
+  Vec3 apex, axis;
+  double alpha;
+  SurfacePoint operator()(const Vec3 &X) const
+  {
+    const Vec3 d = X - apex;
+    const double z = axis.dot(d);
+    Vec3 u = d - z * axis;
+    const double r = u.norm();
+    u = (r > 0.0) ? Vec3(u / r) : axis.unitOrthogonal();
+    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    const Vec3 out = ca * u - sa * axis;    // outward normal of the cone
+    const double dist = r * ca - z * sa;    // signed, > 0 outside
+    const Vec3 S = X - dist * out;
+    const double rs = (S - apex - axis.dot(S - apex) * axis).norm();
+    return {true, S, -out, -2.0 * rs / ca};
+  }
+};
+
+// ---- reference gauge: || ( ||(X, Y)||_n2, Z ) ||_n1 with X = |x/a|.., each norm relative to
+// its larger argument (no power under- or overflows where it matters, unlike f + 1 near the
+// z axis for large n2), and its gradient (N/g)^(n1-1) (X/N)^(n2-1) sgn(x) / a, ...
+
+// ||(u, v)||_n and the ratios u/norm, v/norm
+double scaled_norm(double u, double v, double n, double &ru, double &rv)
+{
+  const double t = std::max(u, v);
+  if (t == 0.0) {
+    ru = rv = 0.0;
+    return 0.0;
+  }
+  const double norm = t * std::pow(std::pow(u / t, n) + std::pow(v / t, n), 1.0 / n);
+  ru = u / norm;
+  rv = v / norm;
+  return norm;
+}
+
+double reference_gauge(const Shape &s, const Vec3 &x, Vec3 *grad)
+{
+  const Vec3 X = x.cwiseProduct(s.inv_half).cwiseAbs();
+  double rx, ry, rN, rz;
+  const double N = scaled_norm(X[0], X[1], s.n2, rx, ry);
+  const double gauge = scaled_norm(N, X[2], s.n1, rN, rz);
+  if (grad) {
+    const double outer = std::pow(rN, s.n1 - 1.0);
+    *grad = Vec3(outer * std::pow(rx, s.n2 - 1.0), outer * std::pow(ry, s.n2 - 1.0),
+                 std::pow(rz, s.n1 - 1.0))
+                .cwiseProduct(s.inv_half)
+                .cwiseProduct(Vec3(detail::sign(x[0]), detail::sign(x[1]), detail::sign(x[2])));
+  }
+  return gauge;
+}
+
+// ---- shapes of the accuracy tests
+
+struct ShapeClass {
+  const char *name;
+  std::function<Shape(Random &)> make;
+};
+
+const std::vector<ShapeClass> &shape_classes()
+{
+  static const std::vector<ShapeClass> classes = {
+      {"sphere",
+       [](Random &rng) {
+         const double r = rng.uniform(0.5, 2.0);
+         return make_shape(r, r, r, 2.0, 2.0);
+       }},
+      {"ellipsoid",
+       [](Random &rng) {
+         const Vec3 h = rng.half_axes(4.0);
+         return make_shape(h[0], h[1], h[2], 2.0, 2.0);
+       }},
+      {"cube n=4",
+       [](Random &rng) {
+         const Vec3 h = rng.half_axes(2.0);
+         return make_shape(h[0], h[1], h[2], 4.0, 4.0);
+       }},
+      {"cube n=8",
+       [](Random &rng) {
+         const Vec3 h = rng.half_axes(2.0);
+         return make_shape(h[0], h[1], h[2], 8.0, 8.0);
+       }},
+      {"(4,3)",
+       [](Random &rng) {
+         const Vec3 h = rng.half_axes(2.0);
+         return make_shape(h[0], h[1], h[2], 4.0, 3.0);
+       }},
+      {"cylinder (8,2)",
+       [](Random &rng) {
+         const double r = rng.uniform(0.5, 1.5);
+         return make_shape(r, r, r * rng.uniform(0.5, 2.0), 8.0, 2.0);
+       }},
+  };
+  return classes;
+}
+
+// ---- brute-force deepest point
+
+// surface point on the ray through unit direction w (body frame), reference gauge
+Vec3 surface_along(const Shape &s, const Vec3 &w)
+{
+  return w / reference_gauge(s, w, nullptr);
+}
+
+std::vector<Vec3> fibonacci_directions(int n)
+{
+  std::vector<Vec3> dirs(n);
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / n, r = std::sqrt(1.0 - z * z);
+    dirs[i] = Vec3(r * std::cos(golden * i), r * std::sin(golden * i), z);
+  }
+  return dirs;
+}
+
+// maximise f over the unit sphere near w0: Nelder-Mead in the chart
+// w(t) = normalize(w0 + t1 e1 + t2 e2), from a simplex of size step
+template <class Fn> Vec3 nelder_mead(Fn f, const Vec3 &w0, double step, double &best)
+{
+  const Vec3 e1 = w0.unitOrthogonal(), e2 = w0.cross(e1);
+  const auto at = [&](const Eigen::Vector2d &t) {
+    return Vec3((w0 + t[0] * e1 + t[1] * e2).normalized());
+  };
+  Eigen::Vector2d p[3] = {{0.0, 0.0}, {step, 0.0}, {0.0, step}};
+  double v[3];
+  for (int k = 0; k < 3; ++k) v[k] = -f(at(p[k]));
+  for (int it = 0; it < 4000; ++it) {
+    int o[3] = {0, 1, 2};
+    std::sort(o, o + 3, [&](int a, int b) {
+      return v[a] < v[b];
+    });
+    const int lo = o[0], mid = o[1], hi = o[2];
+    const double size = std::max((p[mid] - p[lo]).norm(), (p[hi] - p[lo]).norm());
+    if (size < 1e-14) break;
+    const Eigen::Vector2d centre = 0.5 * (p[lo] + p[mid]);
+    const Eigen::Vector2d xr = centre + (centre - p[hi]);
+    const double vr = -f(at(xr));
+    if (vr < v[lo]) {
+      const Eigen::Vector2d xe = centre + 2.0 * (centre - p[hi]);
+      const double ve = -f(at(xe));
+      p[hi] = (ve < vr) ? xe : xr;
+      v[hi] = std::min(ve, vr);
+    } else if (vr < v[mid]) {
+      p[hi] = xr;
+      v[hi] = vr;
+    } else {
+      const Eigen::Vector2d xc = centre + 0.5 * (p[hi] - centre);
+      const double vc = -f(at(xc));
+      if (vc < v[hi]) {
+        p[hi] = xc;
+        v[hi] = vc;
+      } else {
+        for (int k : {mid, hi}) {
+          p[k] = p[lo] + 0.5 * (p[k] - p[lo]);
+          v[k] = -f(at(p[k]));
+        }
+      }
+    }
+  }
+  int lo = 0;
+  for (int k = 1; k < 3; ++k)
+    if (v[k] < v[lo]) lo = k;
+  best = -v[lo];
+  return at(p[lo]);
+}
+
+struct Truth {
+  double overlap;
+  Vec3 point, normal;
+};
+
+// the deepest point of the particle beyond the wall: the best of 20000 surface samples and
+// the Nelder-Mead refinement of the best sample of each of up to 6 separate regions
+template <class Wall> Truth deepest_point(const Body &b, const Wall &wall)
+{
+  static const std::vector<Vec3> dirs = fibonacci_directions(20000);
+  const Shape &s = *b.shape;
+  const auto depth = [&](const Vec3 &w) {
+    const Vec3 X = b.center + b.rot * surface_along(s, w);
+    const SurfacePoint q = wall(X);
+    return q.normal.dot(q.point - X);
+  };
+  std::vector<std::pair<double, int>> sampled(dirs.size());
+  for (size_t i = 0; i < dirs.size(); ++i) sampled[i] = {depth(dirs[i]), static_cast<int>(i)};
+  std::partial_sort(sampled.begin(), sampled.begin() + 200, sampled.end(),
+                    [](const auto &a, const auto &b) {
+                      return a.first > b.first;
+                    });
+  std::vector<Vec3> starts;
+  for (int i = 0; i < 200 && starts.size() < 6; ++i) {
+    const Vec3 &w = dirs[sampled[i].second];
+    bool near = false;
+    for (const Vec3 &o : starts) near = near || (w - o).norm() < 0.3;
+    if (!near) starts.push_back(w);
+  }
+  Truth t;
+  t.overlap = -HUGE_VAL;
+  for (const Vec3 &w0 : starts) {
+    double value;
+    const Vec3 w = nelder_mead(depth, w0, 0.03, value);
+    if (value > t.overlap) {
+      t.overlap = value;
+      t.point = b.center + b.rot * surface_along(s, w);
+    }
+  }
+  t.normal = wall(t.point).normal;
+  return t;
+}
+
+// ---- random configurations: a wall placed so that the particle penetrates by about
+// `target` (exactly for planes)
+
+struct Errors {
+  double overlap = 0.0, normal = 0.0;    // max |delta - truth| / bound radius, max |m - truth|
+  int cases = 0, unconverged = 0, iterations = 0;
+  void add(const WallContact &c, const Truth &t, double size)
+  {
+    overlap = std::max(overlap, std::fabs(c.overlap - t.overlap) / size);
+    normal = std::max(normal, (c.normal - t.normal).norm());
+    ++cases;
+    unconverged += (c.status != WallStatus::CONVERGED);
+    iterations += c.iterations;
+  }
+};
+
+double log_uniform(Random &rng, double lo, double hi)
+{
+  return lo * std::pow(hi / lo, rng.uniform());
+}
+
+// a unit vector normal to axis
+Vec3 radial(Random &rng, const Vec3 &axis)
+{
+  const Vec3 u = rng.unit();
+  return (u - axis.dot(u) * axis).normalized();
+}
+
+// moves the particle along the contact normal until the kernel's overlap is target (to
+// first order per step; only the configuration, the truth is independent)
+template <class Wall> void place(Body &b, const Wall &wall, double target)
+{
+  for (int k = 0; k < 4; ++k) {
+    const WallContact c = surface_contact(b, wall, {false, Vec3::Zero()});
+    b.center += (c.overlap - target) * c.normal;
+  }
+}
+
+// the kernel's contact (cold start) and the truth for one configuration, EXPECTs on the way;
+// with target > 0 the particle is placed first
+template <class Wall>
+void check_case(Body b, const Wall &wall, Errors &err, const char *what, double target,
+                double tol = 1e-6)
+{
+  if (target > 0.0) place(b, wall, target);
+  const WallContact c = surface_contact(b, wall, {false, Vec3::Zero()});
+  const Truth t = deepest_point(b, wall);
+  const double size = b.shape->bound_radius;
+  err.add(c, t, size);
+  EXPECT_EQ(c.status, WallStatus::CONVERGED) << what;
+  EXPECT_LT(std::fabs(c.overlap - t.overlap), tol * size)
+      << what << " n " << b.shape->n1 << " " << b.shape->n2 << " half " << b.shape->half.transpose()
+      << " overlap " << c.overlap << " truth " << t.overlap;
+  EXPECT_LT((c.normal - t.normal).norm(), tol)
+      << what << " n " << b.shape->n1 << " " << b.shape->n2 << " half " << b.shape->half.transpose()
+      << " overlap " << t.overlap;
+  // the contact point is on the particle's surface, beyond the wall point by the overlap
+  EXPECT_LT(std::fabs(radial_local(*b.shape, c.body_point, nullptr, nullptr)), 1e-12);
+  EXPECT_LT((c.point + c.overlap * c.normal - c.wall_point).norm(), 1e-12 * size);
+}
+
+void print_errors(const char *wall, const char *shape, const Errors &e)
+{
+  std::printf("[ INFO ] %-16s %-15s %4d cases: overlap %.1e, normal %.1e, %.1f iterations, "
+              "%d not converged\n",
+              wall, shape, e.cases, e.overlap, e.normal,
+              e.cases ? double(e.iterations) / e.cases : 0.0, e.unconverged);
+}
+
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+// on the surface, normal parallel to d, d.x = support_function(), for exponents up to 100,
+// directions on and near the axes and coordinate planes, tiny and huge components
+TEST(SuperellipsoidWall, support_point_properties)
+{
+  Random rng(41);
+  const double exponents[] = {2.0, 2.5, 3.0, 4.0, 4.3, 8.0, 10.0, 30.0, 100.0};
+  const double tiny[] = {0.0, 1e-300, 1e-200, 1e-20, 1e-8, 1e-3};
+  double worst_f = 0.0, worst_h = 0.0, worst_angle = 0.0;
+  for (double n1 : exponents)
+    for (double n2 : exponents)
+      for (int shape = 0; shape < 4; ++shape) {
+        const Vec3 h = rng.half_axes(3.0);
+        const Shape s = make_shape(h[0], h[1], h[2], n1, n2);
+        for (int t = 0; t < 60; ++t) {
+          Vec3 d = rng.unit();
+          if (t % 3 == 0) d[rng.integer(0, 2)] = tiny[rng.integer(0, 5)];
+          if (t % 4 == 0) d[rng.integer(0, 2)] = tiny[rng.integer(0, 5)];
+          if (d.cwiseAbs().maxCoeff() == 0.0) d[2] = 1.0;
+          double hs;
+          const Vec3 x = support_point(s, d, &hs);
+          ASSERT_TRUE(x.allFinite()) << n1 << " " << n2 << " d " << d.transpose();
+          // homogeneous of degree 0 in d (h of degree 1), bitwise for powers of 2, also for
+          // tiny and huge d (no denormal component: the input would differ)
+          for (double scale : {std::ldexp(1.0, -700), std::ldexp(1.0, 800)}) {
+            bool denormal = false;
+            for (int k = 0; k < 3; ++k)
+              denormal = denormal || (d[k] != 0.0 && std::fabs(d[k]) < 1e-90);
+            if (scale < 1.0 && denormal) continue;
+            double hscaled;
+            EXPECT_EQ(support_point(s, scale * d, &hscaled), x) << n1 << " " << n2;
+            EXPECT_EQ(hscaled / scale, hs) << n1 << " " << n2;
+          }
+          // on the surface: gauge - 1, the relative distance along the ray
+          Vec3 g;
+          const double G = reference_gauge(s, x, &g) - 1.0;
+          EXPECT_LT(std::fabs(G), 1e-13) << n1 << " " << n2 << " d " << d.transpose();
+          worst_f = std::max(worst_f, std::fabs(G));
+          // d.x = h(d), with the closed form of the kernel and the value returned
+          const double ref = support_function(s, d);
+          EXPECT_LT(std::fabs(d.dot(x) - ref), 1e-13 * ref) << n1 << " " << n2;
+          EXPECT_LT(std::fabs(hs - ref), 1e-13 * ref) << n1 << " " << n2;
+          worst_h = std::max(worst_h, std::fabs(d.dot(x) - ref) / ref);
+          // outward normal parallel to d
+          const double angle = (g.normalized() - d.normalized()).norm();
+          EXPECT_LT(angle, 1e-11) << n1 << " " << n2 << " d " << d.transpose();
+          worst_angle = std::max(worst_angle, angle);
+        }
+      }
+  EXPECT_EQ(support_point(make_shape(1.0, 2.0, 3.0, 4.0, 3.0), Vec3::Zero()), Vec3::Zero());
+  std::printf("[ INFO ] support point: |G| %.1e, d.x vs h %.1e, normal angle %.1e\n", worst_f,
+              worst_h, worst_angle);
+}
+
+// exactly on the axes: the tips; on a coordinate plane: the superellipse's support point
+TEST(SuperellipsoidWall, support_point_on_axes)
+{
+  for (double n1 : {2.0, 3.0, 8.0, 100.0})
+    for (double n2 : {2.0, 3.5, 8.0, 100.0}) {
+      const Shape s = make_shape(1.0, 2.0, 3.0, n1, n2);
+      for (int k = 0; k < 3; ++k)
+        for (double sign : {-1.0, 1.0}) {
+          Vec3 d = Vec3::Zero();
+          d[k] = sign * 0.7;
+          Vec3 tip = Vec3::Zero();
+          tip[k] = sign * s.half[k];
+          EXPECT_LT((support_point(s, d) - tip).norm(), 1e-15) << n1 << " " << n2 << " " << k;
+        }
+      // the xy plane: the superellipse |x/a|^n2 + |y/b|^n2 = 1, x = a (a dx/N)^(1/(n2-1))
+      const Vec3 d(0.6, -0.8, 0.0);
+      const double q = n2 / (n2 - 1.0);
+      const double N = std::pow(std::pow(0.6, q) + std::pow(2.0 * 0.8, q), 1.0 / q);
+      const Vec3 x = support_point(s, d);
+      EXPECT_NEAR(x[0], std::pow(0.6 / N, 1.0 / (n2 - 1.0)), 1e-14);
+      EXPECT_NEAR(x[1], -2.0 * std::pow(1.6 / N, 1.0 / (n2 - 1.0)), 1e-14);
+      EXPECT_EQ(x[2], 0.0);
+    }
+}
+
+// the maximum of d.x over the surface by dense sampling and Nelder-Mead from the best sample
+TEST(SuperellipsoidWall, support_point_brute_force)
+{
+  Random rng(42);
+  static const std::vector<Vec3> dirs = fibonacci_directions(20000);
+  double worst = 0.0;
+  for (int shape = 0; shape < 40; ++shape) {
+    const Shape s = rng.shape(3.0, 10.0);
+    for (int t = 0; t < 5; ++t) {
+      const Vec3 d = rng.unit();
+      const double h = d.dot(support_point(s, d));
+      const auto along = [&](const Vec3 &w) {
+        return d.dot(surface_along(s, w));
+      };
+      double best = -HUGE_VAL;
+      Vec3 start;
+      for (const Vec3 &w : dirs)
+        if (along(w) > best) {
+          best = along(w);
+          start = w;
+        }
+      nelder_mead(along, start, 0.03, best);
+      EXPECT_LE(best, h * (1.0 + 1e-13)) << s.n1 << " " << s.n2;
+      EXPECT_GE(best, h * (1.0 - 1e-12)) << s.n1 << " " << s.n2;
+      worst = std::max(worst, std::fabs(h - best) / h);
+    }
+  }
+  std::printf("[ INFO ] support point: max d.x over the surface (brute force) within %.1e\n",
+              worst);
+}
+
+// the space-frame support point of a placed body
+TEST(SuperellipsoidWall, support_point_space_frame)
+{
+  Random rng(43);
+  for (int t = 0; t < 100; ++t) {
+    const Shape s = rng.shape(3.0, 8.0);
+    const Body b = {&s, Vec3(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5)),
+                    rng.rotation()};
+    const Vec3 d = rng.unit();
+    double h;
+    const Vec3 X = support_point(b, d, &h);
+    EXPECT_LT(std::fabs(d.dot(X - b.center) - h), 1e-13 * h);
+    EXPECT_LT(std::fabs(shape_global(b, X, nullptr, nullptr)), 1e-12);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+// plane walls at random orientations against the brute-force deepest point; the contact
+// point is the support point, its wall point on the plane
+TEST(SuperellipsoidWall, plane_contact_brute_force)
+{
+  Random rng(44);
+  for (const ShapeClass &sc : shape_classes()) {
+    Errors err;
+    for (int t = 0; t < 40; ++t) {
+      const Shape s = sc.make(rng);
+      const Body b = {&s, Vec3(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2)),
+                      rng.rotation()};
+      const Vec3 m = rng.unit();
+      const double delta = log_uniform(rng, 1e-5, 0.2) * s.bound_radius;
+      const Vec3 P = b.center - (support_function(s, -(b.rot.transpose() * m)) - delta) * m;
+      const PlaneWall wall = {P, m};
+      const WallContact c = plane_contact(b, P, m);
+      const Truth truth = deepest_point(b, wall);
+      err.add(c, truth, s.bound_radius);
+      EXPECT_LT(std::fabs(c.overlap - delta), 1e-14 * s.bound_radius);
+      EXPECT_LT(std::fabs(c.overlap - truth.overlap), 1e-10 * s.bound_radius);
+      EXPECT_LT(std::fabs(m.dot(c.wall_point - P)), 1e-14 * (1.0 + P.norm()));
+      EXPECT_LT((c.branch - (c.point - b.center)).norm(), 1e-14 * s.bound_radius);
+      EXPECT_LT(std::fabs(shape_global(b, c.point, nullptr, nullptr)), 1e-12);
+      // the same as the curved-wall solver with a plane oracle, in one step
+      const WallContact r = surface_contact(b, wall, {false, Vec3::Zero()});
+      EXPECT_EQ(r.status, WallStatus::CONVERGED);
+      EXPECT_LE(r.iterations, 2);
+      EXPECT_LT(std::fabs(r.overlap - c.overlap), 1e-13 * s.bound_radius);
+    }
+    print_errors("plane", sc.name, err);
+  }
+}
+
+// fix wall/gran: dx = centre - wall point along the normal, r = |dx|, delta = radius - r,
+// torque lever arm radius (the branch vector -radius nx); Reff = radius
+TEST(SuperellipsoidWall, plane_sphere_limit)
+{
+  Random rng(45);
+  for (int t = 0; t < 200; ++t) {
+    const double radius = rng.uniform(0.1, 3.0);
+    const Shape s = make_shape(radius, radius, radius, 2.0, 2.0);
+    const Body b = {&s, Vec3(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5)),
+                    rng.rotation()};
+    const Vec3 m = rng.unit();
+    const Vec3 P =
+        b.center - rng.uniform(0.5, 1.0) * radius * m + rng.uniform(-1, 1) * radial(rng, m);
+    const WallContact c = plane_contact(b, P, m);
+    const Vec3 dx = m.dot(b.center - P) * m;
+    const double r = dx.norm(), delta = radius - r;
+    const Vec3 nx = dx / r;
+    EXPECT_NEAR(c.overlap, delta, 1e-14 * radius);
+    EXPECT_LT((c.normal - nx).norm(), 1e-14);
+    EXPECT_LT((c.branch + radius * nx).norm(), 1e-14 * radius);
+    EXPECT_LT((c.wall_point - (b.center - dx)).norm(), 1e-14 * (radius + b.center.norm()));
+    const double k = surface_inverse_radius(b, c.point, CurvatureMode::MEAN);
+    EXPECT_NEAR(1.0 / wall_curvature_sum(k, 0.0), radius, 1e-14 * radius);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+// curved walls against the brute-force deepest point, from a cold start
+TEST(SuperellipsoidWall, inside_cylinder_brute_force)
+{
+  Random rng(46);
+  for (const ShapeClass &sc : shape_classes()) {
+    Errors err;
+    for (int t = 0; t < 40; ++t) {
+      const Shape s = sc.make(rng);
+      const double R = log_uniform(rng, 1.2, 20.0) * s.bound_radius;
+      const Vec3 axis = rng.unit(), base(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+      const Mat3 rot = rng.rotation();
+      const Vec3 e = radial(rng, axis);
+      const double delta = log_uniform(rng, 1e-5, 0.2) * s.bound_radius;
+      const double d = R - support_function(s, rot.transpose() * e) + delta;
+      const Body b = {&s, base + rng.uniform(-3, 3) * axis + d * e, rot};
+      check_case(b, CylinderWall{base, axis, R, true}, err, "inside cylinder", delta);
+    }
+    print_errors("inside cylinder", sc.name, err);
+  }
+}
+
+TEST(SuperellipsoidWall, inside_sphere_brute_force)
+{
+  Random rng(47);
+  for (const ShapeClass &sc : shape_classes()) {
+    Errors err;
+    for (int t = 0; t < 40; ++t) {
+      const Shape s = sc.make(rng);
+      const double R = log_uniform(rng, 1.2, 20.0) * s.bound_radius;
+      const Vec3 centre(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      const Mat3 rot = rng.rotation();
+      const Vec3 e = rng.unit();
+      const double delta = log_uniform(rng, 1e-5, 0.2) * s.bound_radius;
+      const double d = R - support_function(s, rot.transpose() * e) + delta;
+      const Body b = {&s, centre + d * e, rot};
+      check_case(b, SphereWall{centre, R, true}, err, "inside sphere", delta);
+    }
+    print_errors("inside sphere", sc.name, err);
+  }
+}
+
+TEST(SuperellipsoidWall, inside_cone_brute_force)
+{
+  Random rng(48);
+  for (const ShapeClass &sc : shape_classes()) {
+    Errors err;
+    for (int t = 0; t < 40; ++t) {
+      const Shape s = sc.make(rng);
+      const double alpha = rng.uniform(10.0, 45.0) * M_PI / 180.0;
+      const double rloc = log_uniform(rng, 1.5, 20.0) * s.bound_radius;
+      const Vec3 axis = rng.unit(), apex(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+      const Mat3 rot = rng.rotation();
+      const Vec3 u = radial(rng, axis);
+      const Vec3 out = std::cos(alpha) * u - std::sin(alpha) * axis;
+      const Vec3 S = apex + rloc / std::tan(alpha) * axis + rloc * u;
+      const double delta = log_uniform(rng, 1e-5, 0.2) * s.bound_radius;
+      const Body b = {&s, S - (support_function(s, rot.transpose() * out) - delta) * out, rot};
+      check_case(b, ConeWall{apex, axis, alpha}, err, "inside cone", delta);
+    }
+    print_errors("inside cone", sc.name, err);
+  }
+}
+
+TEST(SuperellipsoidWall, outside_sphere_brute_force)
+{
+  Random rng(49);
+  for (const ShapeClass &sc : shape_classes()) {
+    Errors err;
+    for (int t = 0; t < 40; ++t) {
+      const Shape s = sc.make(rng);
+      const double R = log_uniform(rng, 0.3, 10.0) * s.bound_radius;
+      const Vec3 centre(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      const Mat3 rot = rng.rotation();
+      const Vec3 e = rng.unit();
+      const double delta = std::min(log_uniform(rng, 1e-5, 0.2) * s.bound_radius, 0.5 * R);
+      const double d = R + support_function(s, -(rot.transpose() * e)) - delta;
+      const Body b = {&s, centre + d * e, rot};
+      check_case(b, SphereWall{centre, R, false}, err, "outside sphere", delta);
+    }
+    print_errors("outside sphere", sc.name, err);
+  }
+}
+
+TEST(SuperellipsoidWall, outside_cylinder_brute_force)
+{
+  Random rng(50);
+  for (const ShapeClass &sc : shape_classes()) {
+    Errors err;
+    for (int t = 0; t < 40; ++t) {
+      const Shape s = sc.make(rng);
+      const double R = log_uniform(rng, 0.3, 10.0) * s.bound_radius;
+      const Vec3 axis = rng.unit(), base(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+      const Mat3 rot = rng.rotation();
+      const Vec3 e = radial(rng, axis);
+      const double delta = std::min(log_uniform(rng, 1e-5, 0.2) * s.bound_radius, 0.5 * R);
+      const double d = R + support_function(s, -(rot.transpose() * e)) - delta;
+      const Body b = {&s, base + rng.uniform(-3, 3) * axis + d * e, rot};
+      check_case(b, CylinderWall{base, axis, R, false}, err, "outside cylinder", delta);
+    }
+    print_errors("outside cylinder", sc.name, err);
+  }
+}
+
+// fix wall/gran/region for a sphere: r = |centre - S(centre)| (S the nearest surface point),
+// delta = radius - r, nx = (centre - S) / r, contact point on the wall S, lever arm radius,
+// Reff = radius R_w / (radius + R_w) with the region's radius R_w (0: radius)
+TEST(SuperellipsoidWall, region_sphere_limit)
+{
+  Random rng(51);
+  double worst = 0.0;
+  for (int t = 0; t < 300; ++t) {
+    const double radius = rng.uniform(0.2, 2.0);
+    const Shape s = make_shape(radius, radius, radius, 2.0, 2.0);
+    const Vec3 axis = rng.unit(), base(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+    const Vec3 e = radial(rng, axis);
+    const double R = rng.uniform(1.5, 10.0) * radius, r = rng.uniform(0.5, 1.0) * radius;
+    Vec3 X;
+    std::function<SurfacePoint(const Vec3 &)> wall;
+    switch (t % 5) {
+      case 0:
+        wall = CylinderWall{base, axis, R, true};
+        X = base + rng.uniform(-2, 2) * axis + (R - r) * e;
+        break;
+      case 1:
+        wall = CylinderWall{base, axis, R, false};
+        X = base + rng.uniform(-2, 2) * axis + (R + r) * e;
+        break;
+      case 2:
+        wall = SphereWall{base, R, true};
+        X = base + (R - r) * e;
+        break;
+      case 3:
+        wall = SphereWall{base, R, false};
+        X = base + (R + r) * e;
+        break;
+      default: {
+        const double alpha = rng.uniform(0.2, 0.7);
+        wall = ConeWall{base, axis, alpha};
+        const Vec3 S = base + R / std::tan(alpha) * axis + R * e;
+        X = S + r * (std::sin(alpha) * axis - std::cos(alpha) * e);
+      }
+    }
+    const Body b = {&s, X, rng.rotation()};
+    const SurfacePoint q = wall(X);
+    const double rc = (X - q.point).norm(), delta = radius - rc;
+    const Vec3 nx = (X - q.point) / rc;
+    for (const bool warm : {false, true}) {
+      const WallGuess guess = {warm, -radius * (b.rot.transpose() * nx) + 1e-3 * rng.unit()};
+      const WallContact c = surface_contact(b, wall, guess);
+      EXPECT_EQ(c.status, WallStatus::CONVERGED);
+      EXPECT_NEAR(c.overlap, delta, 1e-14 * (radius + R)) << "wall " << t % 5 << " " << warm;
+      // cold: the first start is exact; warm: to the tolerance of the ascent
+      const double tol = warm ? 2.0 * WallSettings().angle_tol : 1e-13;
+      EXPECT_LT((c.normal - nx).norm(), tol) << "wall " << t % 5 << " warm " << warm;
+      EXPECT_LT((c.branch + radius * nx).norm(), tol * radius) << "wall " << t % 5 << " " << warm;
+      EXPECT_LT((c.wall_point - q.point).norm(), tol * (radius + R));
+      // the cone's radius varies along the wall: as exact as the wall point
+      EXPECT_NEAR(c.wall_radius, q.radius, 10.0 * tol * std::fabs(q.radius));
+      if (!warm)
+        worst = std::max({worst, std::fabs(c.overlap - delta) / radius, (c.normal - nx).norm()});
+      // Reff
+      const double k = surface_inverse_radius(b, c.point, CurvatureMode::MEAN);
+      const double reff = radius * q.radius / (radius + q.radius);
+      EXPECT_NEAR(1.0 / wall_curvature_sum(k, c.wall_radius), reff, 10.0 * tol * std::fabs(reff));
+    }
+  }
+  std::printf("[ INFO ] region sphere limit: max deviation from LAMMPS' sphere formulas %.1e\n",
+              worst);
+}
+
+// curvature at the contact point, as the pair kernel: sphere 1/r both ways; ellipsoid tips
+// (a,0,0) principal curvatures a/b^2, a/c^2: mean (a/b^2 + a/c^2)/2, gaussian a/(b c);
+// combined with the wall's radius as LAMMPS does
+TEST(SuperellipsoidWall, curvature_at_contact)
+{
+  Random rng(52);
+  for (int t = 0; t < 50; ++t) {
+    const double a = rng.uniform(0.5, 2.0), b = rng.uniform(0.5, 2.0), c = rng.uniform(0.5, 2.0);
+    const Shape s = make_shape(a, b, c, 2.0, 2.0);
+    const Mat3 rot = rng.rotation();
+    const Body body = {&s, Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)), rot};
+    // the plane touching the tip +a: normal -rot e_x
+    const Vec3 m = -rot.col(0);
+    const WallContact w = plane_contact(body, body.center + (a - 0.01) * rot.col(0), m);
+    EXPECT_LT((w.body_point - Vec3(a, 0.0, 0.0)).norm(), 1e-14 * a);
+    const double kmean = surface_inverse_radius(body, w.point, CurvatureMode::MEAN);
+    const double kgauss = surface_inverse_radius(body, w.point, CurvatureMode::GAUSSIAN);
+    EXPECT_NEAR(kmean, 0.5 * (a / (b * b) + a / (c * c)), 1e-13 * kmean);
+    EXPECT_NEAR(kgauss, a / (b * c), 1e-13 * kgauss);
+    EXPECT_EQ(wall_curvature_sum(kmean, 0.0), kmean);
+    for (double Rw : {-5.0, 5.0})
+      EXPECT_NEAR(wall_curvature_sum(kmean, Rw), kmean + 1.0 / Rw, 1e-15);
+    // sphere
+    const Shape sp = make_shape(a, a, a, 2.0, 2.0);
+    const Body bs = {&sp, body.center, rot};
+    const WallContact ws = plane_contact(bs, bs.center - 0.9 * a * m, m);
+    for (CurvatureMode mode : {CurvatureMode::MEAN, CurvatureMode::GAUSSIAN})
+      EXPECT_NEAR(surface_inverse_radius(bs, ws.point, mode), 1.0 / a, 1e-14 / a);
+  }
+  // the contact radius follows the pair kernel's caps: flat on flat (no curvature) the cap,
+  // a conformal concave wall (sum not positive) too
+  EXPECT_EQ(capped_contact_radius(wall_curvature_sum(0.0, 0.0), 1e-3, 0.5), 0.5);
+  EXPECT_EQ(capped_contact_radius(wall_curvature_sum(0.5, -1.5), 1e-3, 0.5), 0.5);
+  EXPECT_NEAR(capped_contact_radius(wall_curvature_sum(1.0, 0.0), 1e-2, 1.0), 0.1, 1e-15);
+}
+
+/* ---------------------------------------------------------------------- */
+
+// persistent contacts as a wall fix runs them: each step warm started from the last
+// body_point while the particle slides by 1e-3 of its size and turns by 2e-3 rad per step,
+// its overlap between 1e-4 and 3e-2 of its size; every 25th step against the brute force.
+// Walls with a unique deepest point: convex obstacles (the depth is concave) and concave
+// walls of radius 5 to 20 times the particle's
+TEST(SuperellipsoidWall, warm_start_trajectories)
+{
+  Random rng(53);
+  using clock = std::chrono::steady_clock;
+  for (int wall_kind = 0; wall_kind < 4; ++wall_kind) {
+    Errors err;
+    int steps = 0, iterations = 0;
+    double seconds = 0.0;
+    for (const ShapeClass &sc : shape_classes()) {
+      for (int run = 0; run < 3; ++run) {
+        const Shape s = sc.make(rng);
+        const double rb = s.bound_radius;
+        const Vec3 axis = rng.unit(), base(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+        const Vec3 e = radial(rng, axis);
+        const double R =
+            (wall_kind < 2 ? log_uniform(rng, 5.0, 20.0) : log_uniform(rng, 0.3, 5.0)) * rb;
+        std::function<SurfacePoint(const Vec3 &)> wall;
+        Vec3 centre;
+        switch (wall_kind) {
+          case 0:
+            wall = CylinderWall{base, axis, R, true};
+            centre = base + (R - rb) * e;
+            break;
+          case 1:
+            wall = SphereWall{base, R, true};
+            centre = base + (R - rb) * e;
+            break;
+          case 2:
+            wall = CylinderWall{base, axis, R, false};
+            centre = base + (R + rb) * e;
+            break;
+          default:
+            wall = SphereWall{base, R, false};
+            centre = base + (R + rb) * e;
+        }
+        Body b = {&s, centre, rng.rotation()};
+        place(b, wall, 1e-2 * rb);
+        const Vec3 spin = rng.unit(), drift = radial(rng, e);
+        WallContact c = surface_contact(b, wall, {false, Vec3::Zero()});
+        for (int step = 1; step <= 200; ++step) {
+          const Mat3 turn = Eigen::AngleAxisd(2e-3, spin).toRotationMatrix();
+          b.rot = turn * b.rot;
+          // slide along the wall, in and out by up to 1.5e-2 rb about the placed depth
+          b.center += 1e-3 * rb * drift -
+              1.5e-2 * rb * (std::sin(0.05 * step) - std::sin(0.05 * (step - 1))) * c.normal;
+          const auto t0 = clock::now();
+          c = surface_contact(b, wall, {true, c.body_point});
+          seconds += std::chrono::duration<double>(clock::now() - t0).count();
+          ++steps;
+          iterations += c.iterations;
+          ASSERT_TRUE(c.point.allFinite() && c.normal.allFinite());
+          EXPECT_EQ(c.status, WallStatus::CONVERGED);
+          if (step % 25 == 0) {
+            const Truth t = deepest_point(b, wall);
+            err.add(c, t, rb);
+            EXPECT_LT(std::fabs(c.overlap - t.overlap), 1e-6 * rb) << sc.name << " " << wall_kind;
+            EXPECT_LT((c.normal - t.normal).norm(), 1e-6) << sc.name << " " << wall_kind;
+          }
+        }
+      }
+    }
+    const char *names[] = {"inside cylinder", "inside sphere", "outside cylinder",
+                           "outside sphere"};
+    print_errors(names[wall_kind], "all, warm", err);
+    std::printf("[ INFO ] %-16s warm: %.2f iterations, %.0f ns per contact (analytic oracle)\n",
+                names[wall_kind], double(iterations) / steps, 1e9 * seconds / steps);
+  }
+}
+
+// the face of a finite cylinder (|z| <= half_length): the oracle finds no point beyond its
+// rims. A contact whose deepest point lies beyond the rim stops at the rim (OFF_FACE), no
+// deeper than the point on the face; a particle whose whole surface is off the face has no
+// surface (NO_SURFACE, not touching); neither gives NaN
+TEST(SuperellipsoidWall, face_range)
+{
+  Random rng(54);
+  const double half_length = 1.0, R = 3.0;
+  const CylinderWall infinite = {Vec3::Zero(), Vec3(0, 0, 1), R, true};
+  const auto face = [&](const Vec3 &X) {
+    SurfacePoint q = infinite(X);
+    q.found = std::fabs(q.point[2]) <= half_length;
+    return q;
+  };
+  int off = 0;
+  for (int t = 0; t < 100; ++t) {
+    const Shape s = make_shape(0.5, 0.3, 0.4, 4.0, 4.0);
+    const Vec3 e = radial(rng, Vec3(0, 0, 1));
+    // centre just inside the lateral surface, near the rim
+    const double z = half_length + rng.uniform(-0.5, 0.5);
+    Body b = {&s, Vec3(0, 0, z) + (R - 0.45) * e, rng.rotation()};
+    const WallContact c = surface_contact(b, face, {false, Vec3::Zero()});
+    const WallContact full = surface_contact(b, infinite, {false, Vec3::Zero()});
+    ASSERT_TRUE(c.point.allFinite() && c.normal.allFinite() && std::isfinite(c.overlap));
+    if (c.status == WallStatus::NO_SURFACE) {
+      EXPECT_FALSE(c.touching);
+      continue;
+    }
+    EXPECT_LE(c.overlap, full.overlap + 1e-14);
+    if (std::fabs(full.wall_point[2]) <= half_length) {
+      EXPECT_EQ(c.status, WallStatus::CONVERGED);
+      EXPECT_NEAR(c.overlap, full.overlap, 1e-12);
+    } else {
+      EXPECT_NE(c.status, WallStatus::CONVERGED);
+      EXPECT_LE(std::fabs(c.wall_point[2]), half_length);
+      ++off;
+    }
+  }
+  EXPECT_GT(off, 10);
+  // far beyond the rim: no surface point for any start
+  const Shape s = make_shape(0.5, 0.3, 0.4, 4.0, 4.0);
+  const Body far = {&s, Vec3(0, 0, 5.0) + (R - 0.45) * Vec3(1, 0, 0), Mat3::Identity()};
+  const WallContact none = surface_contact(far, face, {false, Vec3::Zero()});
+  EXPECT_EQ(none.status, WallStatus::NO_SURFACE);
+  EXPECT_FALSE(none.touching);
+  EXPECT_TRUE(none.point.allFinite() && none.normal.allFinite());
+}
+
+// exponents up to 100, n1 != n2, aspect up to 4, any wall: finite results, never shallower
+// than the best start, and the deepest point to the brute force where the solve converged
+TEST(SuperellipsoidWall, extreme_shapes_are_finite)
+{
+  Random rng(55);
+  int converged = 0, cases = 0;
+  double worst = 0.0;
+  for (int t = 0; t < 120; ++t) {
+    const double n1 = rng.exponent(2.0, 100.0), n2 = rng.exponent(2.0, 100.0);
+    const Vec3 h = rng.half_axes(4.0);
+    const Shape s = make_shape(h[0], h[1], h[2], n1, n2);
+    const double rb = s.bound_radius;
+    const Vec3 axis = rng.unit(), e = radial(rng, axis);
+    const double R = log_uniform(rng, 1.2, 20.0) * rb;
+    Body b = {&s, Vec3::Zero(), rng.rotation()};
+    std::function<SurfacePoint(const Vec3 &)> wall;
+    if (t % 2 == 0) {
+      wall = CylinderWall{Vec3::Zero(), axis, R, true};
+      b.center = (R - support_function(s, b.rot.transpose() * e) + 0.01 * rb) * e;
+    } else {
+      wall = SphereWall{Vec3::Zero(), R, false};
+      b.center = (R + support_function(s, -(b.rot.transpose() * e)) - 0.01 * rb) * e;
+    }
+    const WallContact c = surface_contact(b, wall, {false, Vec3::Zero()});
+    ASSERT_TRUE(c.point.allFinite() && c.normal.allFinite() && std::isfinite(c.overlap))
+        << n1 << " " << n2;
+    ++cases;
+    if (c.status != WallStatus::CONVERGED) continue;
+    ++converged;
+    const Truth truth = deepest_point(b, wall);
+    worst = std::max(worst, std::fabs(c.overlap - truth.overlap) / rb);
+    EXPECT_LT(std::fabs(c.overlap - truth.overlap), 1e-6 * rb) << n1 << " " << n2;
+  }
+  EXPECT_GE(converged, cases * 9 / 10);
+  std::printf("[ INFO ] exponents up to 100: %d of %d converged, overlap within %.1e of the "
+              "brute force\n",
+              converged, cases, worst);
+}
+
+// cost of a plane contact (the support point), with the curvature at the contact point, and
+// the ratio to the support function alone
+TEST(SuperellipsoidWall, plane_contact_cost)
+{
+  Random rng(56);
+  using clock = std::chrono::steady_clock;
+  const int N = 2000, repeats = 50;
+  for (const ShapeClass &sc : shape_classes()) {
+    std::vector<Shape> shapes;
+    std::vector<Body> bodies;
+    std::vector<Vec3> normals;
+    shapes.reserve(N);
+    for (int i = 0; i < N; ++i) shapes.push_back(sc.make(rng));
+    for (int i = 0; i < N; ++i) {
+      bodies.push_back({&shapes[i], Vec3(0, 0, 0.9 * shapes[i].bound_radius), rng.rotation()});
+      normals.push_back(Vec3(0, 0, 1));
+    }
+    double sink = 0.0;
+    const auto t0 = clock::now();
+    for (int r = 0; r < repeats; ++r)
+      for (int i = 0; i < N; ++i)
+        sink += plane_contact(bodies[i], Vec3::Zero(), normals[i]).overlap;
+    const auto t1 = clock::now();
+    for (int r = 0; r < repeats; ++r)
+      for (int i = 0; i < N; ++i) {
+        const WallContact c = plane_contact(bodies[i], Vec3::Zero(), normals[i]);
+        sink += surface_inverse_radius(bodies[i], c.point, CurvatureMode::MEAN);
+      }
+    const auto t2 = clock::now();
+    for (int r = 0; r < repeats; ++r)
+      for (int i = 0; i < N; ++i)
+        sink += support_function(shapes[i], bodies[i].rot.transpose() * normals[i]);
+    const auto t3 = clock::now();
+    const double per = 1e9 / (double(N) * repeats);
+    std::printf("[ INFO ] plane contact %-15s %6.1f ns, with curvature %6.1f ns, support "
+                "function alone %6.1f ns%s\n",
+                sc.name, per * std::chrono::duration<double>(t1 - t0).count(),
+                per * std::chrono::duration<double>(t2 - t1).count(),
+                per * std::chrono::duration<double>(t3 - t2).count(), sink == 0.123 ? " " : "");
+  }
+}
