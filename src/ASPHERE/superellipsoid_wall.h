@@ -77,17 +77,19 @@ WallContact plane_contact(const Body &b, const Vec3 &point, const Vec3 &normal);
    when the nearest point lies off the face (beyond its edges). A function of X alone, smooth
    across the surface. radius = 0 declares the face flat: the ascent then takes exact support
    steps and differences nothing; otherwise the radius is only reported.
-   LAMMPS adapter, one oracle per face (iwall) that Region::surface() reports for the centre
-   (moving and rotating regions as Region::surface() handles them), del = (delx, dely, delz):
-   - interior region, X inside (match): surface_interior(X, big cutoff), the contact of the
-     face: S = X - del, m = del / r, radius. X outside: surface_exterior(X, big cutoff):
-     S = X - del, m = -del / r, radius = -Contact::radius (the face seen from inside);
-     found = S lies on the face.
-   - exterior region (an obstacle), X outside: surface_exterior (one contact, edges and
-     corners included): m = del / r, radius; X inside: the nearest face of surface_interior:
-     m = -del / r, radius = -Contact::radius.
-   r = 0 (X exactly on the surface) leaves m undefined: query X moved along the last normal
-   by a round-off distance.
+   LAMMPS adapter, per contact that Region::surface() reports for the particle's centre X_c
+   (moving and rotating regions as Region::surface() handles them; del = (delx, dely, delz),
+   S_c = X_c - del, m_c = del / r):
+   - radius 0 (the faces of blocks, prisms, planes, the caps of cylinders and cones, and the
+     edges and corners of an exterior region): plane_contact() with the plane through S_c
+     normal to m_c: exact on a face, on an edge or a corner LAMMPS' rule for spheres (the
+     plane normal to the direction from the nearest point to the centre).
+   - curved faces: surface_contact() with an oracle calling, for X on the particles' side,
+     surface_interior (interior region; the contact of the same iwall) or surface_exterior
+     (exterior region): S = X - del, m = del / r; for X beyond the wall the other of the two
+     (for an exterior region the nearest face): S = X - del, m = -del / r; radius that of the
+     centre's contact (only reported), found = true. r = 0 (X on the surface) leaves m
+     undefined: query X moved by a round-off distance along m_c.
 ------------------------------------------------------------------------- */
 
 struct SurfacePoint {
