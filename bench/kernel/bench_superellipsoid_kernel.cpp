@@ -19,11 +19,15 @@
      solve (warm start from the previous step while the pair rolls and slides
      by 1e-3 of its size per step), and per full persistent contact-step
      (OBB + warm solve + overlap + contact radius + force model)
-   usage: bench_superellipsoid_kernel [pairs] [steps]
+   - walls: ns per plane contact (with and without the curvature there) and per
+     curved-wall contact (new, and persistent under the same motion), for a
+     cylinder wall from inside and an obstacle from outside (analytic oracles)
+   usage: bench_superellipsoid_kernel [pairs] [steps] [walls: the walls only]
 ------------------------------------------------------------------------- */
 
 #include "granular_superellipsoid_models.h"
 #include "superellipsoid_contact.h"
+#include "superellipsoid_wall.h"
 
 #include <Eigen/Geometry>
 
@@ -31,6 +35,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <random>
+#include <string>
 #include <vector>
 
 #if defined(__has_include)
@@ -361,12 +366,124 @@ void bench_solver(const char *name, double n1, double n2, Formulation form, int 
               100.0 * rejected / (npairs * nsteps), kept_solve, 100.0 * proven / (npairs * nsteps));
 }
 
+// infinite cylinder along z through the origin, radius R; inside: particles in it (concave)
+struct CylinderSurface {
+  double R;
+  bool inside;
+  SurfacePoint operator()(const Vec3 &X) const
+  {
+    const double r = std::sqrt(X[0] * X[0] + X[1] * X[1]);
+    const Vec3 u = (r > 0.0) ? Vec3(X[0] / r, X[1] / r, 0.0) : Vec3(1.0, 0.0, 0.0);
+    return {true, Vec3(R * u[0], R * u[1], X[2]), inside ? Vec3(-u) : u,
+            inside ? -2.0 * R : 2.0 * R};
+  }
+};
+
+// nwalls particles against a plane (z = 0) and against a cylinder (inside, radius 5 r; outside,
+// radius r), each placed at an overlap of ~0.5% of its size, then nsteps persistent steps in
+// which it slides by 1e-3 of its size and turns by 1e-3 rad (the plane: turns only)
+void bench_walls(const char *name, double n1, double n2, int nwalls, int nsteps)
+{
+  std::vector<Shape> shapes(nwalls);
+  for (Shape &s : shapes) s = make_shape(0.7, uniform(0.35, 0.7), uniform(0.35, 0.7), n1, n2);
+  std::vector<Body> bodies(nwalls);
+  const Vec3 m(0.0, 0.0, 1.0);
+  for (int i = 0; i < nwalls; ++i) {
+    bodies[i] = {&shapes[i], Vec3::Zero(), rotation()};
+    const double h = support_function(shapes[i], -(bodies[i].rot.transpose() * m));
+    bodies[i].center = (h - 5e-3 * shapes[i].avg_radius) * m;
+  }
+  std::vector<Mat3> turns(nwalls);
+  for (Mat3 &t : turns) t = small_rotation(1e-3);
+  double acc = 0.0;
+  auto start = Clock::now();
+  for (int k = 0; k < nsteps; ++k)
+    for (int i = 0; i < nwalls; ++i) {
+      bodies[i].rot = turns[i] * bodies[i].rot;
+      acc += plane_contact(bodies[i], Vec3::Zero(), m).overlap;
+    }
+  const double plane = seconds_since(start) * 1e9 / (double(nwalls) * nsteps);
+  start = Clock::now();
+  for (int k = 0; k < nsteps; ++k)
+    for (int i = 0; i < nwalls; ++i) {
+      bodies[i].rot = turns[i] * bodies[i].rot;
+      const WallContact c = plane_contact(bodies[i], Vec3::Zero(), m);
+      acc += c.overlap + surface_inverse_radius(bodies[i], c.point, CurvatureMode::MEAN);
+    }
+  const double curved = seconds_since(start) * 1e9 / (double(nwalls) * nsteps);
+  std::printf("%-16s %8.1f %8.1f", name, plane, curved);
+
+  for (const bool inside : {true, false}) {
+    std::vector<CylinderSurface> walls(nwalls);
+    std::vector<Vec3> drift(nwalls);
+    std::vector<WallContact> contacts(nwalls);
+    for (int i = 0; i < nwalls; ++i) {
+      const Shape &s = shapes[i];
+      walls[i] = {inside ? 5.0 * s.bound_radius : s.bound_radius, inside};
+      const double phi = uniform(0.0, 2.0 * M_PI);
+      const Vec3 e(std::cos(phi), std::sin(phi), 0.0);
+      Body &b = bodies[i];
+      b.rot = rotation();
+      const double h = support_function(s, (inside ? 1.0 : -1.0) * (b.rot.transpose() * e));
+      b.center = (inside ? walls[i].R - h : walls[i].R + h) * e;
+      for (int k = 0; k < 4; ++k) {    // to the overlap 5e-3 avg_radius
+        const WallContact c = surface_contact(b, walls[i], {false, Vec3::Zero()});
+        b.center += (c.overlap - 5e-3 * s.avg_radius) * c.normal;
+      }
+      drift[i] = 1e-3 * s.avg_radius * Vec3(-e[1], e[0], uniform(-1.0, 1.0)).normalized();
+    }
+    int cold_it = 0, warm_it = 0, failed = 0;
+    start = Clock::now();
+    for (int i = 0; i < nwalls; ++i) {
+      contacts[i] = surface_contact(bodies[i], walls[i], {false, Vec3::Zero()});
+      cold_it += contacts[i].iterations;
+    }
+    const double cold = seconds_since(start) * 1e9 / nwalls;
+    start = Clock::now();
+    for (int k = 0; k < nsteps; ++k)
+      for (int i = 0; i < nwalls; ++i) {
+        Body &b = bodies[i];
+        b.rot = turns[i] * b.rot;
+        b.center += drift[i];
+        contacts[i] = surface_contact(b, walls[i], {true, contacts[i].body_point});
+        warm_it += contacts[i].iterations;
+        failed += contacts[i].status != WallStatus::CONVERGED;
+        acc += contacts[i].overlap;
+      }
+    const double warm = seconds_since(start) * 1e9 / (double(nwalls) * nsteps);
+    std::printf(" %9.0f %6.1f %8.0f %6.2f %6d", cold, double(cold_it) / nwalls, warm,
+                double(warm_it) / (double(nwalls) * nsteps), failed);
+  }
+  std::printf("\n");
+  sink = sink + acc;
+}
+
+void bench_walls_all(int nwalls, int nsteps)
+{
+  std::printf("\nwalls, %d particles, %d persistent steps (plane: ns per contact, + curvature "
+              "at it;\ncylinder inside (R = 5 r) and outside (R = r): new ns, iterations, warm "
+              "ns, iterations, failed)\n",
+              nwalls, nsteps);
+  std::printf("%-16s %8s %8s %9s %6s %8s %6s %6s %9s %6s %8s %6s %6s\n", "shape (n1,n2)", "plane",
+              "+curv", "in new", "iter", "warm", "iter", "fail", "out new", "iter", "warm", "iter",
+              "fail");
+  bench_walls("ellipsoid (2,2)", 2, 2, nwalls, nsteps);
+  bench_walls("(4,4)", 4, 4, nwalls, nsteps);
+  bench_walls("(8,8)", 8, 8, nwalls, nsteps);
+  bench_walls("(4,3)", 4, 3, nwalls, nsteps);
+  bench_walls("(8,2)", 8, 2, nwalls, nsteps);
+}
+
 }    // namespace
 
 int main(int argc, char **argv)
 {
   const int npairs = (argc > 1) ? std::atoi(argv[1]) : 400;
   const int nsteps = (argc > 2) ? std::atoi(argv[2]) : 100;
+  if (argc > 3 && std::string(argv[3]) == "walls") {
+    bench_walls_all(npairs, nsteps);
+    return 0;
+  }
 
   // the per-atom cache of pair granular/superellipsoid is one Particle (a Body and a few
   // more values) and a shape index; one Shape per distinct grain shape
@@ -389,6 +506,7 @@ int main(int argc, char **argv)
     bench_solver("(8,8)", 8, 8, form, npairs, nsteps);
     bench_solver("(4,3)", 4, 3, form, npairs, nsteps);
   }
+  bench_walls_all(npairs, nsteps);
   std::printf("\n(step ns = OBB + warm solve + overlap + contact radius + hertz/viscoelastic/"
               "linear_history force;\n apart ns = warm solve of the pair separated by 1e-3 L, "
               "plane ns = separated_at_guess() from its midway point, rej = share rejected,\n "
