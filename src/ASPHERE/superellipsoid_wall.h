@@ -55,7 +55,7 @@ enum class WallStatus {
 struct WallContact {
   WallStatus status;
   bool touching;         // overlap > 0
-  int iterations;        // steps of surface_contact() (0 for planes)
+  int iterations;        // Newton steps of surface_contact(), all starts (0 for planes)
   double overlap;        // depth of the deepest point beyond the wall (negative: the gap)
   Vec3 point;            // the contact point, the deepest point of the particle (space frame)
   Vec3 branch;           // point - centre (space frame): the lever arm of the wall force
@@ -113,10 +113,10 @@ struct WallSettings {
   int max_iterations = 40;
   double max_step = 0.5;    // step clamp, fraction of the average radius
   double fd_step = 1e-6;    // finite-difference step of the wall's normal field, same unit
-  // a start without guess also tries the 6 axis tips and 8 corner directions of the particle
-  // (14 more oracle calls) and ascends from the `starts` deepest of these 15 points (at most
-  // 4): an elongated or blocky particle on a concave wall of comparable radius can have
-  // several local deepest points
+  // a start without guess also tries the support points along the 6 body axes (the tips) and
+  // the 8 diagonals (the corners of a blocky particle), 14 more oracle calls, and ascends from
+  // the `starts` deepest of these 15 points (at most 4): an elongated or blocky particle on a
+  // concave wall of comparable radius can have several local deepest points
   bool seeds = true;
   int starts = 3;
 };
