@@ -165,6 +165,8 @@ enum class CurvatureMode { MEAN, GAUSSIAN };
 // a = min(ri, rj) when k_i + k_j vanishes. ri, rj: the caller's bounding radii.
 double contact_radius(const Body &bi, const Body &bj, const Overlap &o, CurvatureMode mode,
                       double ri, double rj);
+// the same rule from the curvature sum ksum = 1/R_eff, the overlap and rmin (also for walls)
+double capped_contact_radius(double ksum, double delta, double rmin);
 
 // ---------------------------------------------------------------------------
 
@@ -238,7 +240,6 @@ namespace detail {
   void surface_searches(SurfaceSearch &a, SurfaceSearch &b);
   double inverse_radius(const Vec3 &g, const Mat3 &H, CurvatureMode mode);
   double curvature_sum(const Body &bi, const Body &bj, const Overlap &o, CurvatureMode mode);
-  double capped_contact_radius(double delta, double ksum, double rmin);
 }    // namespace detail
 
 /* ---------------------------------------------------------------------- */
@@ -1093,9 +1094,9 @@ inline double detail::curvature_sum(const Body &bi, const Body &bj, const Overla
   return detail::inverse_radius(gi, Hi, mode) + detail::inverse_radius(gj, Hj, mode);
 }
 
-// sqrt(delta / ksum) capped to rmin and floored at 1e-4 rmin (ksum > 0, finite)
-inline double detail::capped_contact_radius(double delta, double ksum, double rmin)
+inline double capped_contact_radius(double ksum, double delta, double rmin)
 {
+  if (!(ksum > 0.0) || !std::isfinite(ksum)) return rmin;
   const double a = std::sqrt(std::max(delta, 0.0) / ksum);
   return std::max(std::min(a, rmin), 1e-4 * rmin);
 }
@@ -1104,9 +1105,7 @@ inline double contact_radius(const Body &bi, const Body &bj, const Overlap &o, C
                              double ri, double rj)
 {
   const double rmin = std::min(ri, rj);
-  const double ksum = detail::curvature_sum(bi, bj, o, mode);
-  if (!(ksum > 0.0) || !std::isfinite(ksum)) return rmin;
-  return detail::capped_contact_radius(o.delta, ksum, rmin);
+  return capped_contact_radius(detail::curvature_sum(bi, bj, o, mode), o.delta, rmin);
 }
 
 }    // namespace SuperEllipsoid

@@ -236,7 +236,7 @@ inline bool pair_contact_step(const PlacedBody &pi, const PlacedBody &pj, double
     const double ksum = detail::curvature_sum(bi, bj, overlap, set.curvature);
     if (ksum > 0.0 && std::isfinite(ksum)) {
       out.curvature_radius = std::min(1.0 / ksum, rmin);
-      out.contact_radius = detail::capped_contact_radius(out.delta, ksum, rmin);
+      out.contact_radius = capped_contact_radius(ksum, out.delta, rmin);
     }
   }
   return true;
