@@ -30,7 +30,6 @@
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
-#include "neigh_request.h"
 #include "neighbor.h"
 #include "pair_granular_superellipsoid.h"
 #include "update.h"
@@ -77,30 +76,10 @@ ComputeContactAtomSuperellipsoid::~ComputeContactAtomSuperellipsoid()
 
 void ComputeContactAtomSuperellipsoid::init()
 {
-  // the pair style itself, not a sub-style of pair hybrid: its contact() knows every type pair
-  pair =
-      dynamic_cast<PairGranularSuperellipsoid *>(force->pair_match("granular/superellipsoid", 1));
-  if (!pair)
-    error->all(FLERR,
-               "Compute contact/atom/superellipsoid requires pair_style granular/superellipsoid "
-               "(for spherical particles use compute contact/atom)");
-  if (pair != force->pair)
-    error->all(FLERR,
-               "Compute contact/atom/superellipsoid requires pair_style granular/superellipsoid "
-               "as the only pair style, not as a sub-style of pair_style {}",
-               force->pair_style);
+  pair = PairGranularSuperellipsoid::for_compute(lmp, this, "contact/atom");
 
   if (modify->get_compute_by_style("^contact/atom/superellipsoid$").size() > 1 && comm->me == 0)
     error->warning(FLERR, "More than one compute contact/atom/superellipsoid");
-
-  // an occasional half list like the pair's (by size, unless its models act beyond contact),
-  // so that it can be a copy of it
-
-  const NeighRequest *pair_request = neighbor->find_request(pair);
-  if (pair_request && pair_request->get_size())
-    neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_OCCASIONAL);
-  else
-    neighbor->add_request(this, NeighConst::REQ_OCCASIONAL);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -38,7 +38,6 @@
 #include "math_extra.h"
 #include "memory.h"
 #include "neigh_list.h"
-#include "neigh_request.h"
 #include "neighbor.h"
 #include "pair_granular_superellipsoid.h"
 #include "tokenizer.h"
@@ -151,27 +150,7 @@ ComputeFabricSuperellipsoid::~ComputeFabricSuperellipsoid()
 
 void ComputeFabricSuperellipsoid::init()
 {
-  // the pair style itself, not a sub-style of pair hybrid: its contact() knows every type pair
-  pair =
-      dynamic_cast<PairGranularSuperellipsoid *>(force->pair_match("granular/superellipsoid", 1));
-  if (!pair)
-    error->all(FLERR,
-               "Compute fabric/superellipsoid requires pair_style granular/superellipsoid "
-               "(for spherical particles use compute fabric)");
-  if (pair != force->pair)
-    error->all(FLERR,
-               "Compute fabric/superellipsoid requires pair_style granular/superellipsoid as the "
-               "only pair style, not as a sub-style of pair_style {}",
-               force->pair_style);
-
-  // an occasional half list like the pair's (by size, unless its models act beyond contact),
-  // so that it can be a copy of it
-
-  const NeighRequest *pair_request = neighbor->find_request(pair);
-  if (pair_request && pair_request->get_size())
-    neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_OCCASIONAL);
-  else
-    neighbor->add_request(this, NeighConst::REQ_OCCASIONAL);
+  pair = PairGranularSuperellipsoid::for_compute(lmp, this, "fabric");
 }
 
 /* ---------------------------------------------------------------------- */

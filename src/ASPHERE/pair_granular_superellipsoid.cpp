@@ -47,6 +47,7 @@
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
+#include "neigh_request.h"
 #include "neighbor.h"
 #include "update.h"
 
@@ -1464,6 +1465,32 @@ bool PairGranularSuperellipsoid::contact(int i, int j, ContactReport &report)
   s.models = pair_model;
   ContactForces cf;
   return pair_contact(i, j, particle_i, particle_j, history.data(), 0.0, false, s, cf, &report);
+}
+
+/* ---------------------------------------------------------------------- */
+
+PairGranularSuperellipsoid *PairGranularSuperellipsoid::for_compute(LAMMPS *lmp, Compute *compute,
+                                                                    const char *sphere)
+{
+  auto *pair = dynamic_cast<PairGranularSuperellipsoid *>(
+      lmp->force->pair_match("granular/superellipsoid", 1));
+  if (!pair)
+    lmp->error->all(FLERR,
+                    "Compute {} requires pair_style granular/superellipsoid (for spherical "
+                    "particles use compute {})",
+                    compute->style, sphere);
+  if (pair != lmp->force->pair)
+    lmp->error->all(FLERR,
+                    "Compute {} requires pair_style granular/superellipsoid as the only pair "
+                    "style, not as a sub-style of pair_style {}",
+                    compute->style, lmp->force->pair_style);
+
+  const NeighRequest *pair_request = lmp->neighbor->find_request(pair);
+  if (pair_request && pair_request->get_size())
+    lmp->neighbor->add_request(compute, NeighConst::REQ_SIZE | NeighConst::REQ_OCCASIONAL);
+  else
+    lmp->neighbor->add_request(compute, NeighConst::REQ_OCCASIONAL);
+  return pair;
 }
 
 /* ----------------------------------------------------------------------

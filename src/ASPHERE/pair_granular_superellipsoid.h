@@ -80,6 +80,13 @@ class PairGranularSuperellipsoid : public Pair {
   };
   bool contact(int i, int j, ContactReport &report);
 
+  // for a compute of the contacts (its style names it in errors, sphere: the LAMMPS compute
+  // for spheres): the pair style, which must be the only one (not a sub-style of pair hybrid:
+  // contact() knows every type pair), and an occasional neighbor list for the compute like the
+  // pair's own (by size, unless its models act beyond contact), so that it can be a copy of it
+  static PairGranularSuperellipsoid *for_compute(class LAMMPS *lmp, class Compute *compute,
+                                                 const char *sphere);
+
  protected:
   // per type pair: its granular model (owned by models; set by pair_coeff, mixed in init_one),
   // the cutoff given with it, the protocol's settings and the reach beyond contact
@@ -152,8 +159,8 @@ class PairGranularSuperellipsoid : public Pair {
     double *heatflow;
     Granular_NS::GranularModelSuperellipsoid ***models;
     std::vector<std::unique_ptr<Granular_NS::GranularModelSuperellipsoid>> copies;
-    std::vector<Granular_NS::GranularModelSuperellipsoid *> table;     // models of a copy
-    std::vector<Granular_NS::GranularModelSuperellipsoid **> rows;     // its rows
+    std::vector<Granular_NS::GranularModelSuperellipsoid *> table;    // models of a copy
+    std::vector<Granular_NS::GranularModelSuperellipsoid **> rows;    // its rows
   };
   std::vector<LoopScratch> scratch;    // one per thread
   int models_version;                  // counts the inits (the models may change at each)

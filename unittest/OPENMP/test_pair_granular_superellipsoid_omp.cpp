@@ -21,6 +21,7 @@
 #include "input.h"
 #include "lammps.h"
 
+#include "../ASPHERE/lammps_session.h"
 #include "../ASPHERE/pair/dense_packing.h"
 
 #include "gtest/gtest.h"
@@ -36,40 +37,14 @@
 using LAMMPS_NS::LAMMPS;
 using LAMMPS_NS::tagint;
 
-namespace {
-
 bool verbose = false;
 
-LAMMPS *make_lammps()
-{
-    LAMMPS::argv args = {"PairGSEOMP", "-log", "none", "-echo", "screen", "-nocite"};
-    if (!verbose) ::testing::internal::CaptureStdout();
-    auto *lmp = new LAMMPS(args, MPI_COMM_WORLD);
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-    return lmp;
-}
+namespace {
 
-std::string run(LAMMPS *lmp, const std::vector<std::string> &lines)
-{
-    ::testing::internal::CaptureStdout();
-    try {
-        for (const auto &l : lines)
-            lmp->input->one(l);
-    } catch (std::exception &e) {
-        std::cout << ::testing::internal::GetCapturedStdout();
-        throw;
-    }
-    auto out = ::testing::internal::GetCapturedStdout();
-    if (verbose) std::cout << out;
-    return out;
-}
-
-void destroy(LAMMPS *lmp)
-{
-    if (!verbose) ::testing::internal::CaptureStdout();
-    delete lmp;
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-}
+using LammpsSession::destroy;
+using LammpsSession::make_lammps;
+using LammpsSession::run_capture;
+using LammpsSession::solver_statistics;
 
 // per-atom values by ID: x (unwrapped by image flags not needed: no atom leaves), v, f,
 // torque, heatflow
@@ -105,13 +80,6 @@ void compare(const std::map<tagint, std::vector<double>> &a,
             scale[kind]    = std::max(scale[kind], std::fabs(q[c]));
         }
     }
-}
-
-std::string statistics(const std::string &log)
-{
-    std::smatch m;
-    const std::regex line("Pair granular/superellipsoid contact solver: [^\n]*");
-    return std::regex_search(log, m, line) ? m.str() : std::string();
 }
 
 struct Case {
@@ -168,12 +136,12 @@ TEST_P(PairOMP, same_as_plain)
     }
     LAMMPS *plain = make_lammps();
     LAMMPS *omp   = make_lammps();
-    run(plain, commands(c, false));
-    run(omp, commands(c, true));
+    run_capture(plain, commands(c, false));
+    run_capture(omp, commands(c, true));
 
     double diff[5], scale[5];
-    const std::string s0 = statistics(run(plain, {"run 1"}));
-    const std::string s1 = statistics(run(omp, {"run 1"}));
+    const std::string s0 = solver_statistics(run_capture(plain, {"run 1"}));
+    const std::string s1 = solver_statistics(run_capture(omp, {"run 1"}));
     compare(gather(omp), gather(plain), diff, scale);
     ASSERT_GT(scale[2], 1.0);
     EXPECT_LT(diff[2], 1e-12 * scale[2]) << "force";
@@ -185,8 +153,8 @@ TEST_P(PairOMP, same_as_plain)
     EXPECT_FALSE(s0.empty());
     EXPECT_EQ(s0, s1);
 
-    const std::string t0 = statistics(run(plain, {"run 200"}));
-    const std::string t1 = statistics(run(omp, {"run 200"}));
+    const std::string t0 = solver_statistics(run_capture(plain, {"run 200"}));
+    const std::string t1 = solver_statistics(run_capture(omp, {"run 200"}));
     compare(gather(omp), gather(plain), diff, scale);
     if (verbose)
         std::cout << c.name << ": dx " << diff[0] << " dv " << diff[1] << " df " << diff[2] / scale[2]

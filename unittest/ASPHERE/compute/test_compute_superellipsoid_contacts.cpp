@@ -33,6 +33,8 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
+#include "../lammps_session.h"
+
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -50,44 +52,16 @@ using LAMMPS_NS::tagint;
 using Tensors = std::vector<double>; // a fabric compute's vector: 6 per tensor
 using PerAtom = std::map<tagint, double>;
 
-LAMMPS *make_lammps()
-{
-    LAMMPS::argv args = {"ComputeGSE", "-log", "none", "-echo", "screen", "-nocite"};
-    if (!verbose) ::testing::internal::CaptureStdout();
-    auto *lmp = new LAMMPS(args, MPI_COMM_WORLD);
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-    return lmp;
-}
-
-std::string run_capture(LAMMPS *lmp, const std::vector<std::string> &lines)
-{
-    ::testing::internal::CaptureStdout();
-    try {
-        for (const auto &l : lines)
-            lmp->input->one(l);
-    } catch (std::exception &e) {
-        std::cout << ::testing::internal::GetCapturedStdout();
-        throw;
-    }
-    auto out = ::testing::internal::GetCapturedStdout();
-    if (verbose) std::cout << out;
-    return out;
-}
-
-void destroy(LAMMPS *lmp)
-{
-    if (!verbose) ::testing::internal::CaptureStdout();
-    delete lmp;
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-}
+using LammpsSession::destroy;
+using LammpsSession::make_lammps;
+using LammpsSession::run_capture;
 
 bool have_styles(bool need_granular = false)
 {
+    if (!LammpsSession::have_styles(need_granular)) return false;
     LAMMPS *lmp = make_lammps();
-    bool ok     = Info(lmp).has_style("pair", "granular/superellipsoid") &&
-              Info(lmp).has_style("compute", "contact/atom/superellipsoid") &&
-              Info(lmp).has_style("compute", "fabric/superellipsoid");
-    if (need_granular && !Info(lmp).has_style("pair", "granular")) ok = false;
+    const bool ok = Info(lmp).has_style("compute", "contact/atom/superellipsoid") &&
+        Info(lmp).has_style("compute", "fabric/superellipsoid");
     destroy(lmp);
     return ok;
 }

@@ -29,6 +29,8 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
+#include "../lammps_session.h"
+
 #include <cmath>
 #include <cstring>
 #include <mpi.h>
@@ -41,41 +43,11 @@ using LAMMPS_NS::LAMMPS;
 
 namespace {
 
-LAMMPS *make_lammps()
-{
-    LAMMPS::argv args = {"PairGSEModels", "-log", "none", "-echo", "screen", "-nocite"};
-    if (!verbose) ::testing::internal::CaptureStdout();
-    auto *lmp = new LAMMPS(args, MPI_COMM_WORLD);
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-    return lmp;
-}
-
-void run(LAMMPS *lmp, const std::vector<std::string> &lines)
-{
-    if (!verbose) ::testing::internal::CaptureStdout();
-    try {
-        for (const auto &l : lines)
-            lmp->input->one(l);
-    } catch (std::exception &e) {
-        if (!verbose) std::cout << ::testing::internal::GetCapturedStdout();
-        throw;
-    }
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-}
-
-void destroy(LAMMPS *lmp)
-{
-    if (!verbose) ::testing::internal::CaptureStdout();
-    delete lmp;
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-}
+using namespace LammpsSession;
 
 bool have_style()
 {
-    LAMMPS *lmp = make_lammps();
-    bool ok     = LAMMPS_NS::Info(lmp).has_style("pair", "granular/superellipsoid");
-    destroy(lmp);
-    return ok;
+    return have_styles();
 }
 
 // angular velocity of atom ID 2 about a principal axis k: angmom_k / I_k (the body axes

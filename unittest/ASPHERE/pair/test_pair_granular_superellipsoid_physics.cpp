@@ -33,6 +33,7 @@
 
 #include "testing/core.h"
 #include "dense_packing.h"
+#include "../lammps_session.h"
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -53,123 +54,7 @@ using LAMMPS_NS::tagint;
 
 namespace {
 
-using Vec     = std::array<double, 3>;
-using PerAtom = std::map<tagint, Vec>;
-
-LAMMPS *make_lammps()
-{
-    LAMMPS::argv args = {"PairGSE", "-log", "none", "-echo", "screen", "-nocite"};
-    if (!verbose) ::testing::internal::CaptureStdout();
-    auto *lmp = new LAMMPS(args, MPI_COMM_WORLD);
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-    return lmp;
-}
-
-void run(LAMMPS *lmp, const std::vector<std::string> &lines)
-{
-    if (!verbose) ::testing::internal::CaptureStdout();
-    try {
-        for (const auto &l : lines)
-            lmp->input->one(l);
-    } catch (std::exception &e) {
-        if (!verbose) std::cout << ::testing::internal::GetCapturedStdout();
-        throw;
-    }
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-}
-
-std::string run_capture(LAMMPS *lmp, const std::vector<std::string> &lines)
-{
-    ::testing::internal::CaptureStdout();
-    try {
-        for (const auto &l : lines)
-            lmp->input->one(l);
-    } catch (std::exception &e) {
-        // release the capture, so that gtest can report the failure
-        std::cout << ::testing::internal::GetCapturedStdout();
-        throw;
-    }
-    auto out = ::testing::internal::GetCapturedStdout();
-    if (verbose) std::cout << out;
-    return out;
-}
-
-void destroy(LAMMPS *lmp)
-{
-    if (!verbose) ::testing::internal::CaptureStdout();
-    delete lmp;
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-}
-
-// per-atom vector by atom ID (single process: all atoms are local)
-PerAtom gather(LAMMPS *lmp, const std::string &what)
-{
-    double **data = nullptr;
-    auto *atom    = lmp->atom;
-    if (what == "x") data = atom->x;
-    if (what == "v") data = atom->v;
-    if (what == "f") data = atom->f;
-    if (what == "torque") data = atom->torque;
-    if (what == "angmom") data = atom->angmom;
-    if (what == "omega") data = atom->omega;
-    PerAtom out;
-    for (int i = 0; i < atom->nlocal; i++) {
-        Vec v = {data[i][0], data[i][1], data[i][2]};
-        if (what == "x") {
-            // unwrapped, so periodic wrapping does not look like a difference
-            double xu[3];
-            lmp->domain->unmap(atom->x[i], atom->image[i], xu);
-            v = {xu[0], xu[1], xu[2]};
-        }
-        out[atom->tag[i]] = v;
-    }
-    return out;
-}
-
-double max_abs(const PerAtom &a)
-{
-    double m = 0.0;
-    for (const auto &p : a)
-        for (double c : p.second)
-            m = std::max(m, std::fabs(c));
-    return m;
-}
-
-double max_diff(const PerAtom &a, const PerAtom &b)
-{
-    EXPECT_EQ(a.size(), b.size());
-    double m = 0.0;
-    for (const auto &p : a) {
-        auto q = b.find(p.first);
-        if (q == b.end()) return INFINITY;
-        for (int k = 0; k < 3; k++)
-            m = std::max(m, std::fabs(p.second[k] - q->second[k]));
-    }
-    return m;
-}
-
-double compute_scalar(LAMMPS *lmp, const std::string &id)
-{
-    auto *c = lmp->modify->get_compute_by_id(id);
-    return c->compute_scalar();
-}
-
-double variable(LAMMPS *lmp, const std::string &name)
-{
-    char *str    = LAMMPS_NS::utils::strdup("v_" + name);
-    double value = lmp->input->variable->compute_equal(str);
-    delete[] str;
-    return value;
-}
-
-bool have_styles(bool need_granular = false)
-{
-    LAMMPS *lmp = make_lammps();
-    bool ok     = Info(lmp).has_style("pair", "granular/superellipsoid");
-    if (need_granular && !Info(lmp).has_style("pair", "granular")) ok = false;
-    destroy(lmp);
-    return ok;
-}
+using namespace LammpsSession;
 
 // --------------------------------------------------------------------------
 // sphere limit: a = b = c, n1 = n2 = 2 against pair_style granular
