@@ -27,6 +27,7 @@
 #include "library.h"
 #include "version.h"
 
+#include <cstdlib>
 #include <cstring>
 #include <dlfcn.h>
 #include <sstream>
@@ -48,12 +49,17 @@ __attribute__((destructor)) void close_styles_library()
   if (styles_library) dlclose(styles_library);
 }
 
-// this file as the dynamic linker opened it
+// this file as the dynamic linker opened it, links resolved (the styles library lies next to
+// the real file, not next to a link to it)
 std::string this_file()
 {
   Dl_info info;
-  if (dladdr(reinterpret_cast<void *>(&lammpsplugin_init), &info) && info.dli_fname)
-    return info.dli_fname;
+  if (dladdr(reinterpret_cast<void *>(&lammpsplugin_init), &info) && info.dli_fname) {
+    char *real = realpath(info.dli_fname, nullptr);
+    std::string path = real ? real : info.dli_fname;
+    free(real);
+    return path;
+  }
   return "granularsuperellipsoidplugin.so";
 }
 
@@ -114,7 +120,8 @@ extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void *l
 
   // every style with the optional packages (OPENMP: the /omp variants), else those that need
   // only the required ones
-  const bool all = PLUGIN_ALL_STYLES_LIBRARY[0] && missing_packages(PLUGIN_OPTIONAL_PACKAGES).empty();
+  const bool all =
+      PLUGIN_ALL_STYLES_LIBRARY[0] && missing_packages(PLUGIN_OPTIONAL_PACKAGES).empty();
   const std::string styles_file =
       folder_of(file) + "/" + (all ? PLUGIN_ALL_STYLES_LIBRARY : PLUGIN_STYLES_LIBRARY);
   if (!styles_library) {

@@ -142,6 +142,9 @@ int GranularModelSuperellipsoid::parse(char **arg, int iarg, int narg, const std
       if (strcmp(coeff, "poisson") == 0) {
         if (!(value > -1.0 && value <= 0.5))
           error->all(FLERR, "{} {} poisson must be > -1 and <= 0.5, not {}", command, name, word);
+      } else if (strcmp(coeff, "E") == 0) {
+        // the material stiffness divides the pull-off distance and cohesion terms
+        if (!(value > 0.0)) error->all(FLERR, "{} {} E must be > 0, not {}", command, name, word);
       } else if (value < 0.0) {
         error->all(FLERR, "{} {} must be >= 0, not {}", command, coeff, word);
       }

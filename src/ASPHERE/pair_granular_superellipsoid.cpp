@@ -982,12 +982,20 @@ void PairGranularSuperellipsoid::init_style()
                "with fix heat/flow to integrate them)");
   int new_size = PairCache::SIZE;
   for (int k = 0; k < Granular_NS::NSUBMODELS; k++) new_size += size_max[k];
-  if (fix_history && new_size != history_size)
-    error->all(FLERR,
-               "Pair style granular/superellipsoid: the models of pair_coeff need a contact "
-               "history of {} values per pair, the one of the earlier runs has {}; define the "
-               "pair style anew (pair_style command) to change them",
-               new_size, history_size);
+  // other models than in the earlier runs, with another history: it starts afresh (a
+  // pair_style command of the same style keeps this instance, and with it the fix)
+  if (fix_history && new_size != history_size) {
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "Pair style granular/superellipsoid: the models of pair_coeff need a contact "
+                     "history of {} values per pair, the earlier runs' had {}: every contact "
+                     "starts afresh (friction and rolling springs, warm starts)",
+                     new_size, history_size);
+    // a fix of the same ID and style is replaced in its place
+    fix_history = dynamic_cast<FixNeighHistory *>(
+        modify->add_fix(fmt::format("{} all NEIGH_HISTORY {}", id_history, new_size), 0));
+    fix_history->pair = this;
+  }
   history_size = new_size;
   for (auto &m : models) {
     int offset = 0;
@@ -1137,7 +1145,9 @@ void PairGranularSuperellipsoid::check_sizes(const char *where)
     for (int j = i; j <= ntypes; j++) {
       const double d = contact_distance(i, j);
       largest = std::max(largest, d);
-      if (run && d > 0.0 && cutsq[i][j] < d * d) check_cutoff(i, j, sqrt(cutsq[i][j]));
+      // (as a sub-style of pair hybrid only the type pairs it was given: init_one() set them)
+      if (run && d > 0.0 && pair_model[i][j] && cutsq[i][j] < d * d)
+        check_cutoff(i, j, sqrt(cutsq[i][j]));
     }
 
   // shifts c0 a + c1 b + c2 c (box vectors, c_k in {-1, 0, 1}, 0 along non-periodic
@@ -1281,13 +1291,14 @@ void PairGranularSuperellipsoid::finish()
 {
   double all[NSTATS];
   MPI_Allreduce(stats, all, NSTATS, MPI_DOUBLE, MPI_SUM, world);
-  if (comm->me == 0 && all[STAT_SOLVES] > 0.0)
+  if (comm->me == 0)
     utils::logmesg(lmp,
                    "Pair granular/superellipsoid contact solver: {:.0f} midway solves, {:.0f} "
                    "contacts, {:.3f} mean Newton iterations, {:.0f} not converged; {:.0f} of the "
                    "solves rejected by a separating plane, {:.3f} iterations per Newton solve; "
                    "{:.0f} of these rejections proven by the plane of an earlier step\n",
-                   all[STAT_SOLVES], all[STAT_CONTACTS], all[STAT_ITERATIONS] / all[STAT_SOLVES],
+                   all[STAT_SOLVES], all[STAT_CONTACTS],
+                   (all[STAT_SOLVES] > 0.0) ? all[STAT_ITERATIONS] / all[STAT_SOLVES] : 0.0,
                    all[STAT_FAILED], all[STAT_PLANE],
                    (all[STAT_SOLVES] > all[STAT_PLANE])
                        ? all[STAT_ITERATIONS] / (all[STAT_SOLVES] - all[STAT_PLANE])
@@ -1473,7 +1484,7 @@ PairGranularSuperellipsoid *PairGranularSuperellipsoid::for_compute(LAMMPS *lmp,
                                                                     const char *sphere)
 {
   auto *pair = dynamic_cast<PairGranularSuperellipsoid *>(
-      lmp->force->pair_match("granular/superellipsoid", 1));
+      lmp->force->pair_match("^granular/superellipsoid", 0));    // also /omp
   if (!pair)
     lmp->error->all(FLERR,
                     "Compute {} requires pair_style granular/superellipsoid (for spherical "

@@ -219,6 +219,18 @@ def case_plugin_path(args, runner, checks, styles):
     checks.require(listed_styles(out) == styles, f"plugin list shows {listed_styles(out)}, not {styles}")
 
 
+def case_symlink(args, runner, checks, styles):
+    """loaded through a link in another folder: the styles are found next to the real file"""
+    link = os.path.join(args.workdir, "links", PLUGIN)
+    os.makedirs(os.path.dirname(link), exist_ok=True)
+    if os.path.lexists(link):
+        os.remove(link)
+    os.symlink(os.path.join(args.plugin_dir, PLUGIN), link)
+    rc, out = runner.run([f"plugin load {link}", "plugin list"])
+    checks.require(rc == 0, f"lmp exited with status {rc}")
+    checks.require(listed_styles(out) == styles, f"plugin list shows {listed_styles(out)}, not {styles}")
+
+
 def case_unload(args, runner, checks, styles):
     load = f"plugin load {os.path.join(args.plugin_dir, PLUGIN)}"
     rc, out = runner.run([load] + runner.pile(200, "plugin.dump") +
@@ -261,6 +273,7 @@ def case_no_asphere(args, runner, checks, styles):
 
 CASES = {"exports": case_exports, "override": case_override, "bitwise": case_bitwise,
          "load-twice": case_load_twice, "plugin-path": case_plugin_path, "unload": case_unload,
+         "symlink": case_symlink,
          "wrong-version": case_wrong_version, "no-asphere": case_no_asphere}
 
 

@@ -120,14 +120,15 @@ const char *const COEFF_1 =
 const char *const COEFF_2 =
     "hooke 4000.0 20.0 tangential linear_history 1500.0 0.5 0.3 damping mass_velocity";
 
-std::vector<std::string> pile()
+std::vector<std::string> pile(const std::string &suffix = "")
 {
     std::vector<std::string> c = {"units lj", "atom_style ellipsoid superellipsoid",
                                   "atom_modify map array", "comm_modify vel yes"};
+    if (!suffix.empty()) c.emplace_back("package omp 2");
     for (const std::string &line : dense_packing("0 5 0 5 0 4"))
         c.push_back(line);
     for (const std::string &line :
-         {std::string("pair_style granular/superellipsoid"),
+         {std::string("pair_style granular/superellipsoid") + suffix,
           std::string("pair_coeff 1 1 ") + COEFF_1, std::string("pair_coeff 2 2 ") + COEFF_2,
           std::string("timestep 0.0002"), std::string("neighbor 0.3 bin"),
           std::string("neigh_modify every 1 delay 0 check yes"),
@@ -135,6 +136,42 @@ std::vector<std::string> pile()
           std::string("group type2 type 2"), std::string("run 200 post no")})
         c.push_back(line);
     return c;
+}
+
+// every tensor of compute fabric
+const char *const ALL_TENSORS = "contact branch force/normal force/tangential";
+
+// hostile-user finding: the computes refused the /omp variant of the pair style; with it they
+// find the same contacts and fabric
+TEST(ComputeSuperellipsoidContacts, with_the_omp_pair_style)
+{
+    if (!have_styles()) GTEST_SKIP();
+    {
+        LAMMPS *probe = make_lammps();
+        const bool omp = Info(probe).has_style("pair", "granular/superellipsoid/omp");
+        destroy(probe);
+        if (!omp) GTEST_SKIP() << "no OPENMP package";
+    }
+    std::vector<double> values[2];
+    for (int k = 0; k < 2; k++) {
+        LAMMPS *lmp = make_lammps();
+        run_capture(lmp, pile(k ? "/omp" : ""));
+        run_capture(lmp, {"compute ca all contact/atom/superellipsoid",
+                          "compute sa all reduce sum c_ca",
+                          std::string("compute fab all fabric/superellipsoid radius ") + ALL_TENSORS,
+                          "thermo_style custom step c_sa c_fab[1]", "run 0 post no"});
+        auto *sum = lmp->modify->get_compute_by_id("sa");
+        values[k].push_back(sum->compute_scalar());
+        auto *fab = lmp->modify->get_compute_by_id("fab");
+        fab->compute_vector();
+        for (int m = 0; m < fab->size_vector; m++) values[k].push_back(fab->vector[m]);
+        destroy(lmp);
+    }
+    ASSERT_GT(values[0][0], 10.0);
+    ASSERT_EQ(values[0].size(), values[1].size());
+    EXPECT_EQ(values[0][0], values[1][0]);
+    for (size_t m = 1; m < values[0].size(); m++)
+        EXPECT_NEAR(values[1][m], values[0][m], 1e-10 * (1.0 + std::fabs(values[0][m]))) << m;
 }
 
 // (a) the per-atom counts are the pair style's contacts: twice the contacts of its statistics
@@ -276,7 +313,6 @@ BruteFabric brute_fabric(LAMMPS *lmp, const std::string &pair_local)
     return b;
 }
 
-const char *const ALL_TENSORS = "contact branch force/normal force/tangential";
 
 TEST(ComputeSuperellipsoidContacts, fabric_is_the_sum_over_pair_local_contacts)
 {

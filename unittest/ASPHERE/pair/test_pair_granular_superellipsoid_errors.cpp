@@ -420,6 +420,39 @@ TEST_F(PairGranSuperellipsoidErrors, pair_write)
     std::remove("pair_gse_write.table");
 }
 
+// hostile-user findings: a Young's modulus of zero (dmt gave NaN, jkr an infinite cutoff)
+TEST_F(PairGranSuperellipsoidErrors, material_modulus_zero)
+{
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid dmt E must be > 0, not 0.*",
+                 command("pair_coeff * * dmt 0 10 0.3 0.05 tangential mindlin NULL 1.0 0.5"););
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid jkr E must be > 0, not 0.*",
+                 command("pair_coeff * * jkr 0 10 0.3 0.05 tangential mindlin NULL 1.0 0.5"););
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid hertz/material E must be > 0, not "
+                 "-1.*",
+                 command(std::string("pair_coeff * * hertz/material -1 10 0.3") + TANG););
+}
+
+// hostile-user finding: other models between runs need another history size; the same style
+// given again keeps its instance (and its fix neigh/history): a warning, the histories start
+// afresh, and the run goes on
+TEST_F(PairGranSuperellipsoidErrors, models_with_another_history_between_runs)
+{
+    coeff_ok(std::string("* * hooke 1000.0 5.0") + TANG);
+    BEGIN_HIDE_OUTPUT();
+    command("run 0 post no");
+    command("pair_style granular/superellipsoid");
+    command(std::string("pair_coeff * * hooke 1000.0 5.0") + TANG + " rolling sds 100 1 0.1");
+    END_HIDE_OUTPUT();
+    ::testing::internal::CaptureStdout();
+    command("run 0 post no");
+    const std::string out = ::testing::internal::GetCapturedStdout();
+    EXPECT_THAT(out, ::testing::ContainsRegex(
+                         "WARNING: Pair style granular/superellipsoid: the models of pair_coeff "
+                         "need a contact history of 18 values per pair, the earlier runs' had 15: "
+                         "every contact starts afresh"));
+    EXPECT_THAT(out, ::testing::ContainsRegex("Pair granular/superellipsoid contact solver"));
+}
+
 TEST_F(PairGranSuperellipsoidErrors, atom_style)
 {
     for (const char *style : {"sphere", "ellipsoid"}) {

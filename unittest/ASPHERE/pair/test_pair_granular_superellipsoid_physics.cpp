@@ -1198,6 +1198,33 @@ TEST(PairGranSuperellipsoid, virial_periodic_image)
     EXPECT_GT(P0[0] + P0[1] + P0[2], 0.0);
 }
 
+// hostile-user findings: as a sub-style of pair hybrid for some type pairs only (the cutoff
+// check looked at the pairs it does not own); a run without a single midway solve still prints
+// the statistics line (a missing line means another implementation ran)
+TEST(PairGranSuperellipsoid, hybrid_sub_style_and_quiet_runs)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+              "comm_modify vel yes", "region box block -4 4 -4 4 -4 4", "create_box 2 box",
+              "create_atoms 1 single 0.0 0.0 0.0 units box",
+              "create_atoms 1 single 0.9 0.1 0.0 units box",
+              "create_atoms 2 single -2.5 0.0 0.0 units box", "set group all shape 1.0 0.8 0.6",
+              "set group all block 3.0 2.5", "set group all mass 1.0", "velocity all set 0 0 0",
+              "pair_style hybrid granular/superellipsoid zero 1.0",
+              std::string("pair_coeff 1 1 granular/superellipsoid ") + COEFF_HOOKE,
+              "pair_coeff 1 2 zero", "pair_coeff 2 2 zero", "fix 1 all nve/asphere",
+              "timestep 0.0001"});
+    const std::string out = run_capture(lmp, {"run 10 post no"});
+    EXPECT_THAT(out, ::testing::ContainsRegex("midway solves, [1-9][0-9]* contacts"));
+    EXPECT_GT(max_abs(gather(lmp, "f")), 1.0);
+    // apart: no solve at all, and still the statistics line
+    run(lmp, {"set atom 2 x 2.5"});
+    const std::string quiet = run_capture(lmp, {"run 5 post no"});
+    EXPECT_THAT(quiet, ::testing::ContainsRegex("contact solver: 0 midway solves, 0 contacts"));
+    destroy(lmp);
+}
+
 // issue 15, defect 5: with newton off a pair across a periodic boundary was counted twice in
 // the solver statistics (computed by the owners of both atoms), even on one rank
 TEST(PairGranSuperellipsoid, statistics_count_image_pairs_once)
