@@ -117,9 +117,10 @@ Mat3 adjugate_symmetric(const Mat3 &H);
 // ---------------------------------------------------------------------------
 
 namespace detail {
-  // Below this u = |x/a|^n2 + |y/b|^n2 the point is taken to lie on the z axis:
-  // u^(n1/n2 - 2) would overflow (0 * inf) for n1 < n2. The true derivatives there
-  // are the limits 0 (gradient) and the single-axis Hessian n1 (n1-1) |x/a|^(n1-2) / a^2.
+  // Below this u = |x/a|^n2 + |y/b|^n2 the powers of u under- or overflow (u^(n1/n2 - 2),
+  // 0 * inf, for n1 < n2): axis_band() evaluates the terms in x, y there (|x/a| up to 0.03
+  // for n2 = 100), and exactly on the z axis the derivatives are the limits 0 (gradient) and
+  // the single-axis Hessian n1 (n1-1) |x/a|^(n1-2) / a^2.
   static constexpr double AXIS_U = 1e-150;
   // below this f + 1 the point is the centre, where G is not differentiable
   static constexpr double CENTRE_H = 1e-200;
@@ -178,6 +179,8 @@ namespace detail {
   template <int R, int W = -1> double known_root_power(double x, const Exponent &e);
   int blend_variant(const Exponent &xy, const Exponent &z, const Exponent &outer);
   double shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
+  // f + 1 and its derivatives of blended() where u <= AXIS_U off the z axis; pz = |z/c|^(n1-2)
+  double axis_band(const Shape &s, const Vec3 &x, double pz, Vec3 *grad, Mat3 *hess);
   double root_power(double x, const Exponent &e);    // power() for roots 6 and 0, not inlined
   void rotate_derivatives(const Mat3 &rot, const Vec3 &g, const Mat3 &H, Vec3 *grad, Mat3 *hess);
 }    // namespace detail
@@ -409,7 +412,7 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
   const bool simple1 = detail::is_half(n1), simple2 = detail::is_half(n2);
   if (n1 == 2.0 && n2 == 2.0)
     s.kind = ShapeKind::ELLIPSOID;
-  else if (n1 == n2 && detail::is_whole(n1))
+  else if (n1 == n2 && s.pow_z.root == 1)    // separable<true>: pow_z whole (n1 <= 66)
     s.kind = ShapeKind::EQUAL_INTEGER;
   else if (n1 == n2)
     s.kind = ShapeKind::EQUAL;
@@ -530,13 +533,17 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS>
     }
   }
   for (int k = 0; k < N; ++k) {
+    const bool on_axis = u[k] <= AXIS_U;
+    if (on_axis && X[k] + Y[k] > 0.0) {
+      h[k] = axis_band(*s[k], *x[k], pz[k], grad[k], hessian(k) ? hess[k] : nullptr);
+      continue;
+    }
     h[k] = w[k] + pz[k] * Z[k] * Z[k];
     if (!grad[k] && !hessian(k)) continue;
 
     const Shape &sk = *s[k];
     const Vec3 &xk = *x[k];
     const double n1 = sk.n1, n2 = sk.n2;
-    const bool on_axis = u[k] <= AXIS_U;
     const double wu = on_axis ? 0.0 : ((w1[k] < 0.0) ? w[k] / u[k] : w1[k]);
     const double ex = px[k] * xk[0] * sk.inv_half_sq[0];
     const double ey = py[k] * xk[1] * sk.inv_half_sq[1];
@@ -558,6 +565,51 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS>
       H(2, 2) = n1 * (n1 - 1.0) * pz[k] * sk.inv_half_sq[2];
     }
   }
+}
+
+/* ----------------------------------------------------------------------
+   u <= AXIS_U off the z axis (n2 large, n1 < n2: u^e and u^(e-1) lose the x, y terms
+   there, u^(e-2) overflows): with M = max(X, Y) > 0, s = X/M, t = Y/M, v = s^n2 + t^n2
+   in [1, 2] (u = M^n2 v) each term is a power of M (n1 - 2 >= 0) times powers of s, t, v,
+   none of which under- or overflows:
+     w         = M^n1 v^e
+     df/dx     = n1 M^(n1-1) v^(e-1) s^(n2-1) sign(x) / a
+     d2f/dx2   = n1 M^(n1-2) [ (n1 - n2) v^(e-2) s^(2 n2 - 2) + (n2 - 1) v^(e-1) s^(n2-2) ] / a^2
+     d2f/dxdy  = n1 (n1 - n2) M^(n1-2) v^(e-2) s^(n2-1) t^(n2-1) sign(x) sign(y) / (a b)
+   (e = n1/n2), the z terms as in blended(); std::pow throughout (a rare path)
+------------------------------------------------------------------------- */
+
+[[gnu::noinline, gnu::cold]] inline double detail::axis_band(const Shape &s, const Vec3 &x,
+                                                             double pz, Vec3 *grad, Mat3 *hess)
+{
+  using std::pow;
+  const double n1 = s.n1, n2 = s.n2, e = n1 / n2;
+  const double X = std::fabs(x[0]) * s.inv_half[0], Y = std::fabs(x[1]) * s.inv_half[1];
+  const double Z = std::fabs(x[2]) * s.inv_half[2];
+  const double M = std::max(X, Y), sx = X / M, ty = Y / M;
+  const double v = pow(sx, n2) + pow(ty, n2);
+  const double h = pow(M, n1) * pow(v, e) + pz * Z * Z;
+  if (grad) {
+    const double d = n1 * pow(M, n1 - 1.0) * pow(v, e - 1.0);
+    const double gx = d * pow(sx, n2 - 1.0) * sign(x[0]) * s.inv_half[0];
+    const double gy = d * pow(ty, n2 - 1.0) * sign(x[1]) * s.inv_half[1];
+    *grad = Vec3(gx, gy, n1 * pz * x[2] * s.inv_half_sq[2]);
+  }
+  if (hess) {
+    Mat3 &H = *hess;
+    H.setZero();
+    const double m2 = n1 * pow(M, n1 - 2.0), v1 = pow(v, e - 1.0), v2 = pow(v, e - 2.0);
+    H(0, 0) = m2 *
+        ((n1 - n2) * v2 * pow(sx, 2.0 * n2 - 2.0) + (n2 - 1.0) * v1 * pow(sx, n2 - 2.0)) *
+        s.inv_half_sq[0];
+    H(1, 1) = m2 *
+        ((n1 - n2) * v2 * pow(ty, 2.0 * n2 - 2.0) + (n2 - 1.0) * v1 * pow(ty, n2 - 2.0)) *
+        s.inv_half_sq[1];
+    H(0, 1) = H(1, 0) = m2 * (n1 - n2) * v2 * pow(sx, n2 - 1.0) * pow(ty, n2 - 1.0) * sign(x[0]) *
+        sign(x[1]) * s.inv_half[0] * s.inv_half[1];
+    H(2, 2) = n1 * (n1 - 1.0) * pz * s.inv_half_sq[2];
+  }
+  return h;
 }
 
 template <int RXY, int RZ, int WXY, int WZ, int RO, int WO>
@@ -673,8 +725,9 @@ inline double shape_local_general(const Shape &s, const Vec3 &x, Vec3 *grad, Mat
   const double X = std::fabs(x[0]) / a, Y = std::fabs(x[1]) / b, Z = std::fabs(x[2]) / c;
   const double sx = detail::sign(x[0]), sy = detail::sign(x[1]), sz = detail::sign(x[2]);
   const double u = pow(X, n2) + pow(Y, n2);
-  const double f = pow(u, n1 / n2) + pow(Z, n1) - 1.0;
   const bool on_axis = u <= detail::AXIS_U;
+  if (on_axis && X + Y > 0.0) return detail::axis_band(s, x, pow(Z, n1 - 2.0), grad, hess) - 1.0;
+  const double f = pow(u, n1 / n2) + pow(Z, n1) - 1.0;
 
   if (grad) {
     const double du = on_axis ? 0.0 : n1 * pow(u, n1 / n2 - 1.0);

@@ -178,6 +178,79 @@ TEST(SuperellipsoidShape, axis_limits_are_finite)
   }
 }
 
+// near the z axis of a very blocky cross-section (n2 large, n1 < n2) u = |x/a|^n2 + |y/b|^n2
+// is below AXIS_U already at |x/a| = 10^(-150/n2) (0.03 for n2 = 100), where the x, y terms
+// still matter (df/dx ~ n1 |x/a|^(n1-1)): the fast and the general path against the textbook
+// derivatives in long double (whose exponent range holds every power of u down to
+// |x/a| = 1e-20), on both
+// sides of the threshold and along the x axis
+TEST(SuperellipsoidShape, near_axis_band_matches_long_double)
+{
+  const double blocks[][2] = {{2.0, 100.0}, {2.0, 60.0}, {3.0, 100.0}, {2.5, 80.0},
+                              {4.0, 100.0}, {2.0, 10.0}, {4.0, 3.0},   {100.0, 50.0}};
+  Random rng(2100);
+  double worst = 0.0;
+  int band = 0;
+  for (const auto &n : blocks) {
+    const Shape s = make_shape(0.5, 0.4, 0.6, n[0], n[1]);
+    for (double M : {0.2, 0.1, 0.05, 0.03, 0.02, 0.01, 1e-3, 1e-8, 1e-20}) {
+      for (int p = 0; p < 20; ++p) {
+        const double angle = (p == 0) ? 0.0 : rng.uniform(0.0, 6.2832);
+        const double cx = std::cos(angle), sy = std::sin(angle);
+        const double big = std::max(std::fabs(cx), std::fabs(sy));
+        const Vec3 x(M * cx / big * s.half[0], M * sy / big * s.half[1],
+                     rng.uniform(-0.99, 0.99) * s.half[2]);
+        // reference: the formula of shape_local_general() in long double
+        const long double n1 = n[0], n2 = n[1], e = n1 / n2;
+        long double r[3], sg[3];
+        for (int k = 0; k < 3; ++k) {
+          r[k] = std::fabs(static_cast<long double>(x[k])) / s.half[k];
+          sg[k] = (x[k] > 0) ? 1.0L : ((x[k] < 0) ? -1.0L : 0.0L);
+        }
+        const long double u = powl(r[0], n2) + powl(r[1], n2);
+        const long double fr = powl(u, e) + powl(r[2], n1) - 1.0L;
+        Vec3 gr;
+        Mat3 Hr = Mat3::Zero();
+        gr[0] = n1 * powl(u, e - 1) * powl(r[0], n2 - 1) * sg[0] / s.half[0];
+        gr[1] = n1 * powl(u, e - 1) * powl(r[1], n2 - 1) * sg[1] / s.half[1];
+        gr[2] = n1 * powl(r[2], n1 - 1) * sg[2] / s.half[2];
+        for (int k = 0; k < 2; ++k)
+          Hr(k, k) = n1 *
+              ((n1 - n2) * powl(u, e - 2) * powl(r[k], 2 * n2 - 2) +
+               (n2 - 1) * powl(u, e - 1) * powl(r[k], n2 - 2)) /
+              (s.half[k] * s.half[k]);
+        Hr(0, 1) = Hr(1, 0) = n1 * (n1 - n2) * powl(u, e - 2) * powl(r[0], n2 - 1) *
+            powl(r[1], n2 - 1) * sg[0] * sg[1] / (s.half[0] * s.half[1]);
+        Hr(2, 2) = n1 * (n1 - 1) * powl(r[2], n1 - 2) / (s.half[2] * s.half[2]);
+        band += std::pow(M, n[1]) <= detail::AXIS_U;
+        for (int path = 0; path < 2; ++path) {
+          Vec3 g;
+          Mat3 H;
+          const double f =
+              path ? shape_local_general(s, x, &g, &H) : shape_local(s, x, &g, &H);
+          const double ef = std::fabs(f - static_cast<double>(fr)) / (std::fabs(fr) + 1.0);
+          const double eg = mixed_error(g, gr, 1e-300), eH = mixed_error(H, Hr, 1e-300);
+          EXPECT_LT(ef, 1e-13) << n[0] << " " << n[1] << " path " << path << " x "
+                               << x.transpose();
+          EXPECT_LT(eg, 1e-12) << n[0] << " " << n[1] << " path " << path << " x "
+                               << x.transpose();
+          // the Hessian's two terms cancel by up to (n2 - 1)/(n1 - 1) (on the x axis), each
+          // with 2 n2 ulps of the rounding of x/a: 2e-11 at n2 = 100
+          EXPECT_LT(eH, 2e-15 * n[1] * n[1]) << n[0] << " " << n[1] << " path " << path
+                                             << " x " << x.transpose();
+          EXPECT_EQ(shape_local(s, x, nullptr, nullptr), path ? shape_local(s, x, &g, nullptr)
+                                                              : f);
+          worst = std::max({worst, ef, eg, eH});
+        }
+      }
+    }
+  }
+  EXPECT_GT(band, 500);
+  std::printf("[ INFO ] %d points with u <= AXIS_U off the axis: max relative difference to "
+              "long double %.2e\n",
+              band, worst);
+}
+
 // the inline cube root of the rational-exponent fast paths: within 1 ulp of the exact root
 // (cbrtl) from 1e-300 to 1e300 (0.51 over the random samples: it ends in one rounding, the
 // terms before it good to ~1e-18), and of std::cbrt within 1 ulp plus libm's own error (glibc's
@@ -251,7 +324,12 @@ TEST(SuperellipsoidShape, fast_paths_equal_general_path)
       {4.0, 3.0, ShapeKind::INTEGER},         {2.0, 8.0, ShapeKind::INTEGER},
       {8.0, 2.0, ShapeKind::INTEGER},         {6.5, 4.0, ShapeKind::INTEGER},
       {4.0, 2.5, ShapeKind::INTEGER},
-      {2.2, 5.3, ShapeKind::GENERAL},         {7.1, 3.0, ShapeKind::GENERAL}};
+      {2.2, 5.3, ShapeKind::GENERAL},         {7.1, 3.0, ShapeKind::GENERAL},
+      // very blocky: whole powers up to 64 (n = 66), std::pow beyond
+      {66.0, 66.0, ShapeKind::EQUAL_INTEGER}, {67.0, 67.0, ShapeKind::EQUAL},
+      {68.0, 68.0, ShapeKind::EQUAL},         {100.0, 100.0, ShapeKind::EQUAL},
+      {100.0, 50.0, ShapeKind::INTEGER},      {2.0, 100.0, ShapeKind::INTEGER},
+      {99.5, 30.0, ShapeKind::INTEGER}};
   Random rng(777);
   double worst = 0.0;
   for (const Case &c : cases) {
