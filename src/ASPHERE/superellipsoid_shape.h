@@ -53,7 +53,8 @@ struct Shape {
   ShapeKind kind;         // fast path, chosen once by make_shape()
   int blend;              // instance of blended(): 3 root(pow_xy) + root(pow_z) when both roots
                           // are 1 or 2 (4, 5, 7, 8), BLEND_4_3 for (n1, n2) = (4, 3) (every
-                          // power fixed), else -1 (detail::blend_variant)
+                          // power fixed), else -1 (detail::blend_variant); BLEND_BAND for
+                          // n2 > 10
   double avg_radius;      // (a + b + c) / 3, the r of the GEOMETRIC formulation
   double bound_radius;    // radius of a sphere about the centre enclosing the shape
   Vec3 inv_half;          // 1/a, 1/b, 1/c
@@ -150,18 +151,22 @@ namespace detail {
   template <bool WHOLE> double separable(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
   // RXY, RZ: the roots of pow_xy, pow_z when known at compile time (1 or 2), 0: any;
   // WXY, WZ >= 0: their wholes, RO > 0: root and WO whole of pow_outer, known as well
-  template <int RXY, int RZ, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0>
+  // BAND: the terms in x, y exact where u <= AXIS_U off the z axis (axis_band()), for
+  // BLEND_BAND; else the point is taken to lie on the axis there
+  template <int RXY, int RZ, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0, bool BAND = false>
   double blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
   // lanes: N bodies at once, see blended_lanes(); HESS 1: every hess[k] is given, 0: none is,
   // -1: each as it comes
   template <int RXY, int RZ, int N, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0,
-            int HESS = -1>
+            int HESS = -1, bool BAND = false>
   void blended_lanes(const Shape *const s[], const Vec3 *const x[], double h[], Vec3 *const grad[],
                      Mat3 *const hess[]);
   template <int HESS>
   void blended_pair(int blend, const Shape *const s[], const Vec3 *const x[], double h[],
                     Vec3 *const grad[], Mat3 *const hess[]);
   static constexpr int BLEND_4_3 = 10;    // blended<1, 1, 1, 2, 3, 4>: n2 - 2, n1 - 2, n1 / n2
+  // blended<0, 0, ..., BAND>: n2 > 10, where u <= AXIS_U reaches |x/a| > 1e-15
+  static constexpr int BLEND_BAND = 11;
   bool blended_path(const Shape &s);
   // shape_plus_one() of two bodies, interleaved when they take the same blended() instance
   void shape_plus_one_pair(const Shape &si, const Vec3 &xi, Vec3 *gi, Mat3 *Hi, double &hi,
@@ -179,8 +184,10 @@ namespace detail {
   template <int R, int W = -1> double known_root_power(double x, const Exponent &e);
   int blend_variant(const Exponent &xy, const Exponent &z, const Exponent &outer);
   double shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
-  // f + 1 and its derivatives of blended() where u <= AXIS_U off the z axis; pz = |z/c|^(n1-2)
+  // f + 1 and its derivatives of BLEND_BAND where u <= AXIS_U off the z axis; pz = |z/c|^(n1-2)
   double axis_band(const Shape &s, const Vec3 &x, double pz, Vec3 *grad, Mat3 *hess);
+  double near_axis_lane(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
+  double blended_band(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);    // out of line
   double root_power(double x, const Exponent &e);    // power() for roots 6 and 0, not inlined
   void rotate_derivatives(const Mat3 &rot, const Vec3 &g, const Mat3 &H, Vec3 *grad, Mat3 *hess);
 }    // namespace detail
@@ -408,7 +415,8 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
     s.dual_z_inv = {0, 0, 1.0 / q1};
   }
 
-  s.blend = detail::blend_variant(s.pow_xy, s.pow_z, s.pow_outer);
+  s.blend = (n2 > 10.0) ? detail::BLEND_BAND
+                        : detail::blend_variant(s.pow_xy, s.pow_z, s.pow_outer);
   const bool simple1 = detail::is_half(n1), simple2 = detail::is_half(n2);
   if (n1 == 2.0 && n2 == 2.0)
     s.kind = ShapeKind::ELLIPSOID;
@@ -494,7 +502,7 @@ inline int detail::blend_variant(const Exponent &xy, const Exponent &z, const Ex
    the processor; lane k computes exactly what blended() computes for body k
 ------------------------------------------------------------------------- */
 
-template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS>
+template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS, bool BAND>
 [[gnu::always_inline]] inline void detail::blended_lanes(const Shape *const s[],
                                                          const Vec3 *const x[], double h[],
                                                          Vec3 *const grad[], Mat3 *const hess[])
@@ -513,6 +521,16 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS>
     py[k] = known_root_power<RXY, WXY>(Y[k], s[k]->pow_xy);
     pz[k] = known_root_power<RZ, WZ>(Z[k], s[k]->pow_z);
     u[k] = px[k] * X[k] * X[k] + py[k] * Y[k] * Y[k];
+  }
+  // BAND, u <= AXIS_U in a lane (near or on the z axis, rare): each lane by itself, out of line
+  if (BAND) {
+    bool near_axis = false;
+    for (int k = 0; k < N; ++k) near_axis |= u[k] <= AXIS_U;
+    if (near_axis) {
+      for (int k = 0; k < N; ++k)
+        h[k] = near_axis_lane(*s[k], *x[k], grad[k], hessian(k) ? hess[k] : nullptr);
+      return;
+    }
   }
   // w = u^e and w1 = u^(e-1): with e = m/d (d = 2, 3; m >= d) both powers of the same root
   // (r^m, r^(m-d)), and w2 = w1 (1/u) of the Hessian: no division after the root (1/u is
@@ -533,17 +551,13 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS>
     }
   }
   for (int k = 0; k < N; ++k) {
-    const bool on_axis = u[k] <= AXIS_U;
-    if (on_axis && X[k] + Y[k] > 0.0) {
-      h[k] = axis_band(*s[k], *x[k], pz[k], grad[k], hessian(k) ? hess[k] : nullptr);
-      continue;
-    }
     h[k] = w[k] + pz[k] * Z[k] * Z[k];
     if (!grad[k] && !hessian(k)) continue;
 
     const Shape &sk = *s[k];
     const Vec3 &xk = *x[k];
     const double n1 = sk.n1, n2 = sk.n2;
+    const bool on_axis = !BAND && u[k] <= AXIS_U;
     const double wu = on_axis ? 0.0 : ((w1[k] < 0.0) ? w[k] / u[k] : w1[k]);
     const double ex = px[k] * xk[0] * sk.inv_half_sq[0];
     const double ey = py[k] * xk[1] * sk.inv_half_sq[1];
@@ -612,7 +626,34 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS>
   return h;
 }
 
-template <int RXY, int RZ, int WXY, int WZ, int RO, int WO>
+// a lane of BLEND_BAND with u <= AXIS_U, or beside one: the generic instance (the same values)
+// above AXIS_U, axis_band() below it, exactly on the z axis the limits
+[[gnu::noinline, gnu::cold]] inline double detail::near_axis_lane(const Shape &s, const Vec3 &x,
+                                                                  Vec3 *grad, Mat3 *hess)
+{
+  const double X = std::fabs(x[0]) * s.inv_half[0], Y = std::fabs(x[1]) * s.inv_half[1];
+  const double Z = std::fabs(x[2]) * s.inv_half[2];
+  const double px = power(X, s.pow_xy), py = power(Y, s.pow_xy), pz = power(Z, s.pow_z);
+  const double u = px * X * X + py * Y * Y;
+  if (u > AXIS_U) return blended<0, 0>(s, x, grad, hess);
+  if (X + Y > 0.0) return axis_band(s, x, pz, grad, hess);
+  const double n1 = s.n1;
+  if (grad) {
+    const double ex = px * x[0] * s.inv_half_sq[0], ey = py * x[1] * s.inv_half_sq[1];
+    *grad = Vec3(n1 * 0.0 * ex, n1 * 0.0 * ey, n1 * pz * x[2] * s.inv_half_sq[2]);
+  }
+  if (hess) {
+    Mat3 &H = *hess;
+    H.setZero();
+    const double axis = (n1 == 2.0) ? 2.0 : 0.0;    // n1 (n1-1) 0^(n1-2)
+    H(0, 0) = axis * s.inv_half_sq[0];
+    H(1, 1) = axis * s.inv_half_sq[1];
+    H(2, 2) = n1 * (n1 - 1.0) * pz * s.inv_half_sq[2];
+  }
+  return pz * Z * Z;
+}
+
+template <int RXY, int RZ, int WXY, int WZ, int RO, int WO, bool BAND>
 inline double detail::blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess)
 {
   const Shape *const sp[1] = {&s};
@@ -620,8 +661,14 @@ inline double detail::blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *h
   Vec3 *const gp[1] = {grad};
   Mat3 *const hp[1] = {hess};
   double h[1];
-  blended_lanes<RXY, RZ, 1, WXY, WZ, RO, WO>(sp, xp, h, gp, hp);
+  blended_lanes<RXY, RZ, 1, WXY, WZ, RO, WO, -1, BAND>(sp, xp, h, gp, hp);
   return h[0];
+}
+
+[[gnu::noinline]] inline double detail::blended_band(const Shape &s, const Vec3 &x, Vec3 *grad,
+                                                     Mat3 *hess)
+{
+  return blended<0, 0, -1, -1, 0, 0, true>(s, x, grad, hess);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -647,6 +694,8 @@ inline double detail::shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, 
           return blended<2, 2>(s, x, grad, hess);
         case BLEND_4_3:
           return blended<1, 1, 1, 2, 3, 4>(s, x, grad, hess);
+        case BLEND_BAND:
+          return blended_band(s, x, grad, hess);
         default:
           return blended<0, 0>(s, x, grad, hess);
       }
@@ -678,6 +727,9 @@ template <int HESS>
       break;
     case BLEND_4_3:
       blended_lanes<1, 1, 2, 1, 2, 3, 4, HESS>(sp, xp, h, gp, hp);
+      break;
+    case BLEND_BAND:    // each body alone, out of line
+      for (int k = 0; k < 2; ++k) h[k] = blended_band(*sp[k], *xp[k], gp[k], hp[k]);
       break;
     default:
       blended_lanes<0, 0, 2, -1, -1, 0, 0, HESS>(sp, xp, h, gp, hp);
