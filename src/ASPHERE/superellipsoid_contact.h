@@ -31,6 +31,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace SuperEllipsoid {
 
@@ -120,9 +121,11 @@ struct SolverSettings {
 };
 
 // !guess.valid: robust start (centre-weighted point, then continuation from spheres).
-// GEOMETRIC: when the centre of one body lies deep inside the other, min max(r_i G_i, r_j G_j)
-// can sit on the cone point of G at that centre, where Newton cannot converge; the solver
-// then returns the MIDWAY solution (formulation says which one was solved).
+// When the centre of one body lies deep inside the other, GEOMETRIC's min max(r_i G_i, r_j G_j)
+// can sit on the cone point of G at that centre, where Newton cannot converge, and for very
+// blocky bodies MIDWAY's F = gauge^n - 1 is -1 to round-off there (gauge^n underflows): a new
+// contact that fails in one formulation is solved in the other (formulation says which one
+// was solved).
 ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation form,
                               const ContactGuess &guess);
 ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation form,
@@ -199,11 +202,16 @@ namespace detail {
     double angle, value;
     int max_iterations;
     bool eager_hessian;    // trial points evaluated with their Hessians
+    double roundoff;       // value test: |phi_i - phi_j| <= roundoff (1 + |phi|) suffices
   };
 
   struct ObbFrame;
   struct ObbTables;
   template <class T> bool obb_axis_separates(int axis, const Vec3 &a, const Vec3 &b, const T &t);
+  // internal formulation of the continuation of very blocky pairs (see continuation()):
+  // MIDWAY on (F + 1)^root - 1, root = s.pow_radial.value of stage shapes made for it
+  static constexpr Formulation MIDWAY_ROOT = static_cast<Formulation>(2);
+  void root_values(const Shape &s, double h, Vec3 &grad, Mat3 *H, double &phi);
   void scaled_values(const Body &b, Formulation form, double L, double h, const Vec3 &f, Mat3 *H,
                      double &phi, Vec3 &g);
   void evaluate(const Body &bi, const Body &bj, Formulation form, double L, const Vec3 &X,
@@ -211,6 +219,9 @@ namespace detail {
   void evaluate_one(const Body &b, Formulation form, double L, const Vec3 &X, double &phi, Vec3 &g);
   double merit(const PairEval &e, double nu);
   bool converged(const PairEval &e, const Tolerance &tol);
+  double roundoff(const Body &bi, const Body &bj, double L);
+  Tolerance tolerance(double angle, double value, int max_iterations, bool eager_hessian,
+                      double roundoff);
   Mat3 rotate_symmetric(const Mat3 &R, const Mat3 &H, bool block = false);
   bool solve4(Mat4 A, Vec4 b, Vec4 &x);
   bool schur_step(const Mat3 &A, const Vec3 &b, const Vec3 &c, const Vec4 &r, Vec4 &p);
@@ -229,7 +240,14 @@ namespace detail {
   bool better(const Iterate &a, const Iterate &b);
   int automatic_stages(const Shape &si, const Shape &sj);
   bool continuation(const Body &bi, const Body &bj, Formulation form, double L,
-                    const SolverSettings &set, Iterate &best, int &iterations);
+                    const SolverSettings &set, double roundoff, Iterate &best, int &iterations);
+  bool midway_polish(const Body &bi, const Body &bj, double L, const SolverSettings &set,
+                     double roundoff, Iterate &it, int &iterations);
+  bool continuation_stages(const Body &bi, const Body &bj, Formulation form, double L,
+                           const SolverSettings &set, double roundoff, Iterate &cur,
+                           int &iterations);
+  // above this blockiness MIDWAY's continuation solves on (F + 1)^(1/m) - 1 (continuation())
+  static constexpr double ROOT_BLOCKINESS = 10.0;
   bool slab_separates(double d, double hi, double hj, double margin = 1e-12);
   bool plane_separates(const Body &bi, const Body &bj, const Vec3 &n, double *support = nullptr);
   bool kept_plane_rejects(const Body &bi, const Body &bj, const Vec3 &X, double phi_i,
@@ -334,15 +352,37 @@ inline bool obb_separated(const Body &bi, const Body &bj, int &axis_cache)
      J = [ H_i + nu H_j   g_j ; (g_i - g_j)^T   0 ]
 ------------------------------------------------------------------------- */
 
+// MIDWAY_ROOT: phi = h^root - 1, grad phi = c grad f, hess phi = c [ hess f + (root - 1)/h
+// grad f grad f^T ], c = root h^root / h (radial_from_shape() with root for 1/n1); grad and H
+// hold grad f and hess f on entry
+[[gnu::noinline, gnu::cold]] inline void detail::root_values(const Shape &s, double h, Vec3 &grad,
+                                                             Mat3 *H, double &phi)
+{
+  const double root = s.pow_radial.value;
+  if (h <= CENTRE_H) {
+    phi = std::pow(std::max(h, 0.0), root) - 1.0;
+    grad.setZero();
+    if (H) H->setZero();
+    return;
+  }
+  const double gauge = std::pow(h, root), c = root * gauge / h;
+  phi = gauge - 1.0;
+  if (H) *H = c * (*H + ((root - 1.0) / h) * (grad * grad.transpose()));
+  grad *= c;
+}
+
 // phi, g (space frame) and H (body frame, if not null) of one body in units of L from
 // h = f + 1, grad f and hess f (H holds hess f on entry)
-inline void detail::scaled_values(const Body &b, Formulation form, double L, double h,
-                                  const Vec3 &f, Mat3 *H, double &phi, Vec3 &g)
+[[gnu::always_inline]] inline void detail::scaled_values(const Body &b, Formulation form, double L,
+                                                         double h, const Vec3 &f, Mat3 *H,
+                                                         double &phi, Vec3 &g)
 {
   double scale = L;    // d/dy = L d/dX
   Vec3 grad = f;
   if (form == Formulation::MIDWAY) {
     phi = h - 1.0;
+  } else if (form == MIDWAY_ROOT) {
+    root_values(*b.shape, h, grad, H, phi);
   } else {    // radial_local()
     const double c = b.shape->avg_radius / L;
     phi = c * radial_from_shape(*b.shape, h, f, &grad, H);
@@ -384,12 +424,43 @@ inline double detail::merit(const PairEval &e, double nu)
   return std::isfinite(m) ? m : HUGE_VAL;
 }
 
-// gradients anti-parallel and equal values (SPEC.md section 2)
+// gradients anti-parallel and equal values (SPEC.md section 2), the values to the round-off
+// floor where that is larger
 inline bool detail::converged(const PairEval &e, const Tolerance &tol)
 {
-  if (!(std::fabs(e.phi_i - e.phi_j) <= tol.value) || !(e.g_i.dot(e.g_j) < 0.0)) return false;
+  const double dphi = std::fabs(e.phi_i - e.phi_j);
+  if (!(dphi <= tol.value) &&
+      !(dphi <= tol.roundoff * (1.0 + std::max(std::fabs(e.phi_i), std::fabs(e.phi_j)))))
+    return false;
+  if (!(e.g_i.dot(e.g_j) < 0.0)) return false;
   const double sin2 = e.g_i.cross(e.g_j).squaredNorm();
   return sin2 <= tol.angle * tol.angle * e.g_i.squaredNorm() * e.g_j.squaredNorm();
+}
+
+/* ----------------------------------------------------------------------
+   round-off floor of the convergence tests: f + 1 is homogeneous of degree n1, so F
+   carries n1 eps |F + 1| of the rounding of x, and Newton places X only to its ulp,
+   eps |X|; the direction of grad F turns by ~ n eps |X| / L per ulp (curvature n / L
+   near edges). Below 16 eps n (4 + |X_i| / L) (Shape::roundoff; |X| <= |X_i| + 3 L at
+   the midway point of a pair that passed the bounding tests; times 1 + |phi| for the
+   values) neither test can be met: for MIDWAY between blocky bodies far apart F grows
+   as gauge^n (1e6 at n = 50 for a gap of 1/3 of the size), where a fixed value tolerance
+   of 1e-10 is below its ulp. Measured floor: below 2 eps n (1 + |X| / L) (1 + |phi|).
+   Up to n = ROOT_BLOCKINESS the position is left out (4 + 0): the floor stays below the
+   tolerances of 1e-10 for |X| < 3e3 L there, and its cost off the path of common shapes.
+------------------------------------------------------------------------- */
+
+inline double detail::roundoff(const Body &bi, const Body &bj, double L)
+{
+  const double r = std::max(bi.shape->roundoff, bj.shape->roundoff);
+  if (r <= 16.0 * std::numeric_limits<double>::epsilon() * ROOT_BLOCKINESS) return 4.0 * r;
+  return r * (4.0 + bi.center.cwiseAbs().maxCoeff() / L);
+}
+
+inline detail::Tolerance detail::tolerance(double angle, double value, int max_iterations,
+                                           bool eager_hessian, double roundoff)
+{
+  return {std::max(angle, roundoff), value, max_iterations, eager_hessian, roundoff};
 }
 
 // R H R^T of a symmetric H, computing the 6 distinct entries. block: H(0,2) = H(1,2) = 0,
@@ -682,6 +753,14 @@ inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, 
    of centres, spheres of the average radii, exact), then morph both bodies to
    their true shape in K stages (half axes and exponents interpolated linearly),
    solving each stage loosely from the previous one and the last one fully.
+   MIDWAY with a blockiness above ROOT_BLOCKINESS: F + 1 = gauge^n1, so a stage
+   multiplies the mismatch F_i / F_j left by the last (to 2e3 at n = 100) and Newton on
+   F can stall (nu -> 0 where |grad F_i| dominates |r|). The stages then solve on phi = (F + 1)^(1/m) - 1, m = min(n1_i,
+   n1_j): the same midway point (one increasing map of both values), and convex, as
+   the gauge^(n1/m) - 1 of each (n1/m >= 1; it is G for equal n1); Newton on F polishes
+   the result from there (nu by least squares from the gradients). For unlike n1 (100
+   and 2: gauge_i^50 on i) that can still stall: the fallbacks are the stages of
+   GEOMETRIC (r G, no power of the gauge), polished on F, then the stages on F.
 ------------------------------------------------------------------------- */
 
 inline int detail::automatic_stages(const Shape &si, const Shape &sj)
@@ -691,11 +770,53 @@ inline int detail::automatic_stages(const Shape &si, const Shape &sj)
       std::max(si.half.maxCoeff() / si.half.minCoeff(), sj.half.maxCoeff() / sj.half.minCoeff());
   int k = 1 + static_cast<int>(std::ceil((nmax - 2.0) / 2.0));
   if (aspect > 2.0) ++k;
-  return std::min(k, 6);
+  // very blocky: more, smaller stages (Newton drifts along a near-flat face whose edge the
+  // last stage moved too far)
+  return std::min(k, (nmax > ROOT_BLOCKINESS) ? 9 : 6);
 }
 
 inline bool detail::continuation(const Body &bi, const Body &bj, Formulation form, double L,
-                                 const SolverSettings &set, Iterate &best, int &iterations)
+                                 const SolverSettings &set, double roundoff, Iterate &best,
+                                 int &iterations)
+{
+  const Shape &si = *bi.shape, &sj = *bj.shape;
+  const double nmax = std::max(std::max(si.n1, si.n2), std::max(sj.n1, sj.n2));
+  if (form == Formulation::MIDWAY && nmax > ROOT_BLOCKINESS) {
+    continuation_stages(bi, bj, MIDWAY_ROOT, L, set, roundoff, best, iterations);
+    if (midway_polish(bi, bj, L, set, roundoff, best, iterations)) return true;
+    Iterate other;
+    continuation_stages(bi, bj, Formulation::GEOMETRIC, L, set, roundoff, other, iterations);
+    const bool ok = midway_polish(bi, bj, L, set, roundoff, other, iterations);
+    if (ok || better(other, best)) best = other;
+    if (ok) return true;
+    if (continuation_stages(bi, bj, form, L, set, roundoff, other, iterations)) {
+      best = other;
+      return true;
+    }
+    if (better(other, best)) best = other;
+    return false;
+  }
+  return continuation_stages(bi, bj, form, L, set, roundoff, best, iterations);
+}
+
+// Newton on F from a point of another objective, nu by least squares from the gradients there
+inline bool detail::midway_polish(const Body &bi, const Body &bj, double L,
+                                  const SolverSettings &set, double roundoff, Iterate &it,
+                                  int &iterations)
+{
+  evaluate(bi, bj, Formulation::MIDWAY, L, it.point, it.e, true);
+  const double nu = -it.e.g_i.dot(it.e.g_j) / it.e.g_j.squaredNorm();
+  if (nu > 0.0 && std::isfinite(nu)) it.nu = nu;
+  it.merit = merit(it.e, it.nu);
+  const Tolerance full =
+      tolerance(set.angle_tol, set.value_tol, set.max_iterations, true, roundoff);
+  return newton(bi, bj, Formulation::MIDWAY, L, set.max_step, full, it, iterations);
+}
+
+// form: MIDWAY, GEOMETRIC or MIDWAY_ROOT
+inline bool detail::continuation_stages(const Body &bi, const Body &bj, Formulation form, double L,
+                                        const SolverSettings &set, double roundoff, Iterate &cur,
+                                        int &iterations)
 {
   const Shape &si = *bi.shape, &sj = *bj.shape;
   const double ri = si.avg_radius, rj = sj.avg_radius;
@@ -703,8 +824,7 @@ inline bool detail::continuation(const Body &bi, const Body &bj, Formulation for
   const double dist = D.norm();
   const Vec3 e = (dist > 0.0) ? Vec3(D / dist) : Vec3(1.0, 0.0, 0.0);
 
-  Iterate cur;
-  if (form == Formulation::MIDWAY) {
+  if (form != Formulation::GEOMETRIC) {
     cur.point = bi.center + (ri / (ri + rj) * dist) * e;
     cur.nu = rj / ri;
   } else {
@@ -713,8 +833,12 @@ inline bool detail::continuation(const Body &bi, const Body &bj, Formulation for
   }
 
   const int stages = (set.stages > 0) ? set.stages : automatic_stages(si, sj);
-  const Tolerance loose = {1e-3, 1e-3, 8, true};
-  const Tolerance full = {set.angle_tol, set.value_tol, set.max_iterations, true};
+  const Tolerance loose = tolerance(1e-3, 1e-3, 8, true, roundoff);
+  // very blocky: twice the iterations for the last stage, which may still have a face of the
+  // true shape to cross
+  const double nmax = std::max(std::max(si.n1, si.n2), std::max(sj.n1, sj.n2));
+  const int last = (nmax > ROOT_BLOCKINESS) ? 2 * set.max_iterations : set.max_iterations;
+  const Tolerance full = tolerance(set.angle_tol, set.value_tol, last, true, roundoff);
   bool ok = false;
   for (int k = 1; k <= stages; ++k) {
     const double t = static_cast<double>(k) / stages;
@@ -722,13 +846,13 @@ inline bool detail::continuation(const Body &bi, const Body &bj, Formulation for
       const Vec3 h = (1.0 - t) * Vec3::Constant(s.avg_radius) + t * s.half;
       return make_shape(h[0], h[1], h[2], 2.0 + t * (s.n1 - 2.0), 2.0 + t * (s.n2 - 2.0), false);
     };
-    const Shape mi = (k == stages) ? si : morph(si), mj = (k == stages) ? sj : morph(sj);
+    Shape mi = (k == stages) ? si : morph(si), mj = (k == stages) ? sj : morph(sj);
+    if (form == MIDWAY_ROOT) mi.pow_radial = mj.pow_radial = {0, 0, 1.0 / std::min(mi.n1, mj.n1)};
     const Body b1 = {&mi, bi.center, bi.rot}, b2 = {&mj, bj.center, bj.rot};
     evaluate(b1, b2, form, L, cur.point, cur.e, true);
     cur.merit = merit(cur.e, cur.nu);
     ok = newton(b1, b2, form, L, set.max_step, (k == stages) ? full : loose, cur, iterations);
   }
-  best = cur;
   return ok;
 }
 
@@ -738,7 +862,6 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
                                      const ContactGuess &guess, const SolverSettings &set)
 {
   const double L = std::min(bi.shape->avg_radius, bj.shape->avg_radius);
-  const detail::Tolerance full = {set.angle_tol, set.value_tol, set.max_iterations, false};
   int iterations = 0;
 
   detail::Iterate warm;
@@ -797,17 +920,21 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
     sol.box_separated = true;
     return sol;
   }
+  const double roundoff = detail::roundoff(bi, bj, L);
+  const detail::Tolerance full =
+      detail::tolerance(set.angle_tol, set.value_tol, set.max_iterations, false, roundoff);
   if (warm_start && detail::newton(bi, bj, form, L, set.max_step, full, warm, iterations))
     return detail::finish(bi, bj, L, warm, true, iterations, form);
 
   detail::Iterate cold;
-  const bool ok = detail::continuation(bi, bj, form, L, set, cold, iterations);
+  const bool ok = detail::continuation(bi, bj, form, L, set, roundoff, cold, iterations);
   if (ok) return detail::finish(bi, bj, L, cold, true, iterations, form);
-  if (form == Formulation::GEOMETRIC) {
-    ContactSolution midway = solve_contact(bi, bj, Formulation::MIDWAY, {false, {}, 0.0}, set);
-    midway.iterations += iterations;
-    if (midway.status != ContactStatus::NOT_CONVERGED) return midway;
-  }
+  // the other formulation, from scratch (see the declaration)
+  const Formulation other = (form == Formulation::GEOMETRIC) ? Formulation::MIDWAY
+                                                             : Formulation::GEOMETRIC;
+  detail::Iterate alt;
+  if (detail::continuation(bi, bj, other, L, set, roundoff, alt, iterations))
+    return detail::finish(bi, bj, L, alt, true, iterations, other);
   const detail::Iterate &best = detail::better(warm, cold) ? warm : cold;
   return detail::finish(bi, bj, L, best, false, iterations, form);
 }

@@ -47,6 +47,10 @@ struct Exponent {
 
 enum class ShapeKind { ELLIPSOID, EQUAL_INTEGER, EQUAL, INTEGER, GENERAL };
 
+// largest n1, n2 supported: every solve of the kernel test blockiness_sweep converges up to
+// here; beyond it random new contacts start to fail (4e-4 of them for n in [100, 120])
+static constexpr double MAX_BLOCKINESS = 100.0;
+
 struct Shape {
   Vec3 half;              // half axes a, b, c (= LAMMPS bonus shape[])
   double n1, n2;          // blockiness
@@ -68,6 +72,9 @@ struct Shape {
   // relative error bound of detail::support_lanes<N, true> (fast cube roots): their value
   // times 1 + support_slack is an upper bound of the support function
   double support_slack;
+  // 16 eps max(n1, n2): relative round-off of f + 1 per unit of |x| / a (the contact solver's
+  // convergence floor, detail::roundoff() in superellipsoid_contact.h)
+  double roundoff;
 };
 
 // rigid placement of a shape; rot maps body to space (columns = body axes)
@@ -429,6 +436,7 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
   else
     s.kind = ShapeKind::GENERAL;
   s.support_slack = detail::support_slack(s);
+  s.roundoff = 16.0 * std::numeric_limits<double>::epsilon() * std::max(n1, n2);
   return s;
 }
 

@@ -1251,3 +1251,215 @@ TEST(SuperellipsoidContact, aligned_flat_faces)
   EXPECT_EQ(converged, solves);
   EXPECT_EQ(warm_converged, solves);
 }
+
+/* ----------------------------------------------------------------------
+   very blocky shapes, up to MAX_BLOCKINESS (issue 15): every solve of a sweep of
+   blockiness (n1 = n2 and n1 != n2, both bodies alike and, for random poses, unlike)
+   x orientation class (face-face, edge-face, corner-face, edge-edge of cubes, random
+   poses of random half axes) x size ratio 1 to 10 (either body the small one) x
+   overlap 1e-4, 1e-2, 0.1 L and gap 1e-4, 1e-2 L along the line of centres (L the
+   smaller average radius) x MIDWAY and GEOMETRIC, new contacts and five warm-started
+   steps (both bodies turned by 2e-3 rad, j slid by 1e-3 L, the projections kept)
+   converges, with the verdict proven independently of the solver:
+   - a gap along the line of centres separates (closed-form support functions), and
+     cubes of n1 = n2 (or aligned faces) placed with their supports on the line of
+     centres overlap there (support points of both on it);
+   - otherwise the solver's verdict is proven: a touching X0 inside both bodies (general
+     path), a separated one by the plane normal to its normal (closed-form supports); what
+     neither proves is decided by the ellipsoid method
+------------------------------------------------------------------------- */
+
+namespace {
+
+struct SweepRow {
+  long solves = 0, failed = 0, iterations = 0, worst = 0;
+  void add(const ContactSolution &s)
+  {
+    ++solves;
+    failed += s.status == ContactStatus::NOT_CONVERGED;
+    iterations += s.iterations;
+    worst = std::max(worst, static_cast<long>(s.iterations));
+  }
+};
+
+}    // namespace
+
+TEST(SuperellipsoidContact, blockiness_sweep)
+{
+  const double blocks[][2] = {{2, 2},     {3, 3},     {4, 4},      {8, 8},     {16, 16},
+                              {30, 30},   {50, 50},   {66, 66},    {67, 67},   {68, 68},
+                              {80, 80},   {99.5, 99.5}, {100, 100}, {4, 3},    {30, 60},
+                              {2, 100},   {100, 2},   {3, 100},    {100, 50},  {50, 100}};
+  const int nblocks = sizeof(blocks) / sizeof(blocks[0]);
+  ASSERT_EQ(blocks[12][0], MAX_BLOCKINESS);
+  const char *const classes[] = {"face-face", "edge-face", "corner-face", "edge-edge", "random"};
+  const Vec3 z = Vec3::UnitZ(), diagonal = Vec3::Ones().normalized();
+  Random rng(15);
+  std::vector<SweepRow> cold(nblocks * 5), warm(nblocks * 5);
+  int wrong = 0, proven = 0, references = 0, chords = 0, exact = 0, reported = 0;
+  double worst_chord = 0.0, worst_exact = 0.0;
+
+  for (int b = 0; b < nblocks; ++b) {
+    for (int c = 0; c < 5; ++c) {
+      for (double ratio : {1.0, 2.0, 5.0, 10.0}) {
+        for (double depth : {1e-4, 1e-2, 0.1, -1e-4, -1e-2}) {
+          for (int variant = 0; variant < ((c == 4) ? 4 : 2); ++variant) {
+            // odd variants: i the small body, and for the cubes both turned by 0.02 rad
+            const double si_n1 = blocks[b][0], si_n2 = blocks[b][1];
+            double sj_n1 = si_n1, sj_n2 = si_n2;
+            Vec3 half_i = Vec3::Constant(0.5), half_j = Vec3::Constant(0.5);
+            Mat3 ri, rj;
+            Vec3 e = z;
+            switch (c) {
+              case 0:
+                ri = rj = Mat3::Identity();
+                break;
+              case 1:
+                ri = axis_rotation(Vec3::UnitX(), M_PI / 4);
+                rj = Mat3::Identity();
+                break;
+              case 2:
+                ri = align(diagonal, z);
+                rj = Mat3::Identity();
+                break;
+              case 3:
+                ri = axis_rotation(Vec3::UnitX(), M_PI / 4);
+                rj = axis_rotation(Vec3::UnitY(), M_PI / 4);
+                break;
+              default:
+                ri = rng.rotation();
+                rj = rng.rotation();
+                e = rng.unit();
+                half_i = rng.half_axes(2.0, 0.5);
+                half_j = rng.half_axes(2.0, 0.5);
+                if (rng.uniform() < 0.5) {    // unlike blockiness
+                  const int o = rng.integer(0, nblocks - 1);
+                  sj_n1 = blocks[o][0];
+                  sj_n2 = blocks[o][1];
+                }
+            }
+            if (variant == 1 && c < 4) {
+              ri = axis_rotation(rng.unit(), 0.02) * ri;
+              rj = axis_rotation(rng.unit(), 0.02) * rj;
+            }
+            (variant % 2 ? half_i : half_j) /= ratio;
+            const Shape si = make_shape(half_i[0], half_i[1], half_i[2], si_n1, si_n2);
+            const Shape sj = make_shape(half_j[0], half_j[1], half_j[2], sj_n1, sj_n2);
+            const double L = std::min(si.avg_radius, sj.avg_radius), delta = depth * L;
+            Body bi = {&si, Vec3(0.3, -0.2, 0.1), ri}, bj = {&sj, bi.center, rj};
+            // j along e at the distance where the projections onto e overlap by delta
+            const auto place = [&] {
+              const double d = support_local(si, bi.rot.transpose() * e) +
+                  support_local(sj, bj.rot.transpose() * (-e)) - delta;
+              bj.center += (d - e.dot(bj.center - bi.center)) * e;
+            };
+            place();
+            // verdicts known from the construction (variant 0 only for the overlaps), and for
+            // random poses by the ellipsoid method (on r G: its verdict is that of F)
+            const bool symmetric = variant == 0 && c < 4 && (c == 0 || si_n1 == si_n2);
+            int known = (depth < 0.0) ? 0 : (symmetric ? 1 : -1);
+            if (c == 4 && known < 0) {
+              const Reference ref = minimise_max(bi, bj, Formulation::GEOMETRIC, 1e-12 * L);
+              ++references;
+              if (ref.hi < 0.0) known = 1;
+              if (ref.lo > 0.0) known = 0;
+            }
+            for (int form_index = 0; form_index < 2; ++form_index) {
+              const Formulation form = form_index ? Formulation::GEOMETRIC : Formulation::MIDWAY;
+              Body ti = bi, tj = bj;
+              ContactSolution prev;
+              for (int step = 0; step <= 5; ++step) {
+                ContactSolution sol;
+                if (step == 0) {
+                  sol = solve_contact(ti, tj, form, NEW_CONTACT);
+                  cold[5 * b + c].add(sol);
+                } else {
+                  ti.rot = axis_rotation(rng.unit(), 2e-3) * ti.rot;
+                  tj.rot = axis_rotation(rng.unit(), 2e-3) * tj.rot;
+                  const Vec3 slide = 1e-3 * L * rng.unit();
+                  tj.center += slide - slide.dot(e) * e;
+                  const double d = support_local(si, ti.rot.transpose() * e) +
+                      support_local(sj, tj.rot.transpose() * (-e)) - delta;
+                  tj.center += (d - e.dot(tj.center - ti.center)) * e;
+                  SolverSettings set;    // as the pair style solves
+                  set.plane_rejection = true;
+                  ContactGuess guess = {prev.status != ContactStatus::NOT_CONVERGED, prev.point,
+                                        prev.nu, prev.touching};
+                  sol = solve_contact(ti, tj, form, guess, set);
+                  warm[5 * b + c].add(sol);
+                }
+                prev = sol;
+                ASSERT_TRUE(finite(sol));
+                if (sol.status == ContactStatus::NOT_CONVERGED && reported++ < 10)
+                  ADD_FAILURE() << "not converged: (" << si_n1 << "," << si_n2 << ")/(" << sj_n1
+                                << "," << sj_n2 << ") " << classes[c] << " ratio " << ratio
+                                << " depth " << depth << " variant " << variant << " form "
+                                << form_index << " step " << step << ", " << sol.iterations
+                                << " iterations";
+                // the truth
+                int truth = (step == 0 || depth < 0.0) ? known : -1;    // 1 touching, 0 not
+                bool proof;
+                if (sol.touching) {
+                  proof = phi(ti, Formulation::MIDWAY, sol.point, nullptr) < 0.0 &&
+                      phi(tj, Formulation::MIDWAY, sol.point, nullptr) < 0.0;
+                } else {
+                  const Vec3 &n = sol.normal;
+                  proof = support(ti, n) + support(tj, -n) < n.dot(tj.center - ti.center);
+                }
+                proven += proof;
+                if (truth < 0 && !proof) {
+                  ++references;
+                  const Reference ref = minimise_max(ti, tj, Formulation::GEOMETRIC, 1e-12 * L);
+                  if (ref.hi < 0.0) truth = 1;
+                  if (ref.lo > 0.0) truth = 0;
+                }
+                if (truth >= 0 && sol.touching != (truth == 1)) {
+                  ++wrong;
+                  ADD_FAILURE() << "verdict " << sol.touching << ", truth " << truth << ": ("
+                                << si_n1 << "," << si_n2 << ") " << classes[c] << " ratio "
+                                << ratio << " depth " << depth << " variant " << variant
+                                << " form " << form_index << " step " << step;
+                }
+                if (!sol.touching || sol.status == ContactStatus::NOT_CONVERGED) continue;
+                // the overlap along the normal: the chords by bisection, and the prescribed
+                // one where the support points are unique and on the line of centres
+                const Overlap o = compute_overlap(ti, tj, sol);
+                const double chord = chord_bisection(ti, sol.point, sol.normal) +
+                    chord_bisection(tj, sol.point, -sol.normal);
+                EXPECT_NEAR(o.delta, chord, 1e-9 * L);
+                worst_chord = std::max(worst_chord, std::fabs(o.delta - chord) / L);
+                ++chords;
+                if (symmetric && step == 0 && (c == 2 || c == 3)) {
+                  EXPECT_NEAR(o.delta, delta, 1e-6 * delta) << classes[c];
+                  worst_exact = std::max(worst_exact, std::fabs(o.delta / delta - 1.0));
+                  ++exact;
+                }
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+
+  long failed = 0, solves = 0;
+  std::printf("[ INFO ] blockiness sweep: new contacts | warm starts (solves, not converged, "
+              "mean and max iterations)\n");
+  for (int b = 0; b < nblocks; ++b)
+    for (int c = 0; c < 5; ++c) {
+      const SweepRow &r = cold[5 * b + c], &w = warm[5 * b + c];
+      std::printf("[ INFO ]   (%4g,%4g) %-11s %4ld %2ld %5.1f %3ld | %4ld %2ld %5.2f %3ld\n",
+                  blocks[b][0], blocks[b][1], classes[c], r.solves, r.failed,
+                  static_cast<double>(r.iterations) / r.solves, r.worst, w.solves, w.failed,
+                  static_cast<double>(w.iterations) / w.solves, w.worst);
+      failed += r.failed + w.failed;
+      solves += r.solves + w.solves;
+    }
+  std::printf("[ INFO ] blockiness sweep: %ld solves, %ld not converged, %d wrong verdicts; %d "
+              "verdicts proven by a point inside both or a separating plane, %d by the ellipsoid "
+              "method; %d chords within %.1e L of bisection, %d prescribed overlaps within %.1e\n",
+              solves, failed, wrong, proven, references, chords, worst_chord, exact, worst_exact);
+  EXPECT_EQ(failed, 0);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(exact, 100);
+}
