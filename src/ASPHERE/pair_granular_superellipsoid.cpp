@@ -104,10 +104,15 @@ void angular_velocity(const SuperEllipsoid::Body &body, const double *angmom, co
   omega[2] = wspace[2];
 }
 
-inline bool bad_particle(const AtomVecEllipsoid::BonusSuper &bonus)
+// 0: fine, 1: not a convex superellipsoid (shape <= 0 or n < 2), 2: n beyond
+// SuperEllipsoid::MAX_BLOCKINESS (the range the contact solver supports)
+inline int bad_particle(const AtomVecEllipsoid::BonusSuper &bonus)
 {
-  return !(bonus.shape[0] > 0.0 && bonus.shape[1] > 0.0 && bonus.shape[2] > 0.0 &&
-           bonus.block[0] >= 2.0 && bonus.block[1] >= 2.0);
+  if (!(bonus.shape[0] > 0.0 && bonus.shape[1] > 0.0 && bonus.shape[2] > 0.0 &&
+        bonus.block[0] >= 2.0 && bonus.block[1] >= 2.0))
+    return 1;
+  const double nmax = SuperEllipsoid::MAX_BLOCKINESS;
+  return (bonus.block[0] <= nmax && bonus.block[1] <= nmax) ? 0 : 2;
 }
 
 }    // namespace
@@ -642,7 +647,8 @@ void PairGranularSuperellipsoid::gather_bodies()
 
 /* ----------------------------------------------------------------------
    every owned particle must be a superellipsoid with positive half axes and
-   n1, n2 >= 2 (convex); collective, so every rank reports the same error
+   2 <= n1, n2 <= MAX_BLOCKINESS (convex, within the solver's range); collective,
+   so every rank reports the same error (the first kind found of bad_particle())
 ------------------------------------------------------------------------- */
 
 void PairGranularSuperellipsoid::check_particles(const char *where)
@@ -651,21 +657,24 @@ void PairGranularSuperellipsoid::check_particles(const char *where)
   int *ellipsoid = atom->ellipsoid;
   tagint *tag = atom->tag;
 
-  bigint nbad = 0;
-  tagint first = MAXTAGINT;
+  bigint nbad[2] = {0, 0};
+  tagint first[2] = {MAXTAGINT, MAXTAGINT};
   for (int i = 0; i < atom->nlocal; i++) {
-    if ((ellipsoid[i] < 0) || bad_particle(bonus[ellipsoid[i]])) {
-      nbad++;
-      if (tag[i] < first) first = tag[i];
+    const int why = (ellipsoid[i] < 0) ? 1 : bad_particle(bonus[ellipsoid[i]]);
+    if (why) {
+      nbad[why - 1]++;
+      if (tag[i] < first[why - 1]) first[why - 1] = tag[i];
     }
   }
 
-  bigint nbad_all;
-  MPI_Allreduce(&nbad, &nbad_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  if (nbad_all == 0) return;
+  bigint nbad_kind[2];
+  MPI_Allreduce(nbad, nbad_kind, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (nbad_kind[0] == 0 && nbad_kind[1] == 0) return;
+  const int kind = (nbad_kind[0] > 0) ? 0 : 1;
+  const bigint nbad_all = nbad_kind[kind];
 
   tagint first_all;
-  MPI_Allreduce(&first, &first_all, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  MPI_Allreduce(&first[kind], &first_all, 1, MPI_LMP_TAGINT, MPI_MIN, world);
 
   // shape (half axes) and blockiness of the first offending atom, from its owner
   double values[5] = {0.0, 0.0, 0.0, 0.0, 0.0}, values_all[5];
@@ -680,6 +689,12 @@ void PairGranularSuperellipsoid::check_particles(const char *where)
     }
   MPI_Allreduce(values, values_all, 5, MPI_DOUBLE, MPI_SUM, world);
 
+  if (kind == 1)
+    error->all(FLERR,
+               "Pair style granular/superellipsoid supports blockiness 2 <= n1, n2 <= {} ({}): {} "
+               "particle(s) beyond it, first atom ID {} with block {} {}",
+               SuperEllipsoid::MAX_BLOCKINESS, where, nbad_all, first_all, values_all[3],
+               values_all[4]);
   error->all(FLERR,
              "Pair style granular/superellipsoid requires every particle to be a superellipsoid "
              "with positive shape and blockiness n1, n2 >= 2 ({}): {} particle(s) violate it, "

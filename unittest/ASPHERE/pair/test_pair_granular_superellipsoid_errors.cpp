@@ -237,6 +237,35 @@ TEST_F(PairGranSuperellipsoidErrors, blockiness)
     std::remove(data.c_str());
 }
 
+TEST_F(PairGranSuperellipsoidErrors, blockiness_too_large)
+{
+    // the contact solver supports 2 <= n1, n2 <= MAX_BLOCKINESS = 100: 100 runs, beyond is
+    // refused at init
+    coeff_ok(std::string("* * hooke 1000.0 5.0") + TANG);
+    BEGIN_HIDE_OUTPUT();
+    command("set group all block 100 100");
+    command("run 0 post no");
+    command("set atom 2 block 150 3");
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid supports blockiness 2 <= n1, n2 <= "
+                 "100 \\(init\\): 1 particle\\(s\\) beyond it, first atom ID 2 with block 150 3.*",
+                 command("run 0 post no"););
+}
+
+TEST_F(PairGranSuperellipsoidErrors, blockiness_too_large_later)
+{
+    // a particle made blockier than 100 during a run: caught at the next reneighboring
+    coeff_ok(std::string("* * hooke 1000.0 5.0") + TANG);
+    BEGIN_HIDE_OUTPUT();
+    command("set group all block 4 100");
+    command("neigh_modify every 1 delay 0 check no");
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid supports blockiness 2 <= n1, n2 <= "
+                 "100 \\(run\\): 1 particle\\(s\\) beyond it, first atom ID 1 with block 4 "
+                 "100.5.*",
+                 command("run 4 pre no post no every 2 \"set atom 1 block 4 100.5\""););
+}
+
 TEST_F(PairGranSuperellipsoidErrors, arriving_later)
 {
     // fix deposit adds an atom without shape during the run: caught at the next reneighboring
