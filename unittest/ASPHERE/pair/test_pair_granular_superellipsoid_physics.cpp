@@ -644,6 +644,122 @@ TEST(PairGranSuperellipsoid, restitution_mass_velocity)
 }
 
 // --------------------------------------------------------------------------
+// very blocky cubes (issue 15): a damped collision at 1 m/s, one cube turned by "set quat 1 1 1
+// 30", up to MAX_BLOCKINESS = 100. Every solve converges, the kinetic energy (translational and
+// rotational) never grows, and the contact is found on the step the gap closes
+// --------------------------------------------------------------------------
+
+struct CubeCollision {
+    int not_converged, solves, first_contact;
+    double e0, e1, max_penetration, fx_end;
+};
+
+// the support point of a cube of n1 = n2 = n (half size 0.5) turned by R along -x:
+// h = ||a d||_q, x_k = a sign(d_k) (|a d_k| / h)^(q-1), q = n / (n - 1), d = R^T (-e_x)
+void cube_support(double n, const double R[3][3], double &h, double X[3])
+{
+    const double q = n / (n - 1.0), a = 0.5;
+    double d[3], x[3];
+    h = 0.0;
+    for (int k = 0; k < 3; k++) {
+        d[k] = -R[0][k];
+        h += std::pow(std::fabs(a * d[k]), q);
+    }
+    h = std::pow(h, 1.0 / q);
+    for (int k = 0; k < 3; k++)
+        x[k] = std::copysign(a * std::pow(std::fabs(a * d[k]) / h, q - 1.0), d[k]);
+    for (int i = 0; i < 3; i++)
+        X[i] = R[i][0] * x[0] + R[i][1] * x[1] + R[i][2] * x[2];
+}
+
+// cube 1 face on at the origin, cube 2 turned by "set quat 1 1 1 30" (the quaternion
+// (cos 15, sin 15 (1, 1, 1)) normalised: 49.8 degrees about (1,1,1)), its support point along
+// -x placed on the line through the centre of cube 1's face (both supports on one line along
+// x, whose plane x = 0.5 they share: they touch when the gap along x closes), 0.01 away;
+// relative speed 1. The penetration is h_1 + h_2 - (x_2 - x_1) along x
+CubeCollision cube_collision(double n)
+{
+    const double half = 15.0 * M_PI / 180.0;
+    double q[4] = {std::cos(half), std::sin(half), std::sin(half), std::sin(half)};
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (double &qk : q)
+        qk /= norm;
+    const double w = q[0], x = q[1], y = q[2], z = q[3];
+    const double R[3][3] = {{w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                            {2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)},
+                            {2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z}};
+    double h2, X[3];
+    cube_support(n, R, h2, X);
+    const double h1 = 0.5, gap = 0.01, dt = 1.0e-5;
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+              "comm_modify vel yes", "boundary f f f", "region box block -3 3 -3 3 -3 3",
+              "create_box 1 box", "create_atoms 1 single 0.0 0.0 0.0 units box",
+              fmt::format("create_atoms 1 single {:.17g} {:.17g} {:.17g} units box",
+                          h1 + h2 + gap, -X[1], -X[2]),
+              "set group all mass 1.0", "set group all shape 1.0 1.0 1.0",
+              fmt::format("set group all block {} {}", n, n), "set atom 2 quat 1 1 1 30",
+              "velocity all set 0 0 0", "set atom 1 vx 0.5", "set atom 2 vx -0.5",
+              "pair_style granular/superellipsoid",
+              "pair_coeff * * hooke 1.0e5 20.0 tangential linear_history 2.0e4 0.5 0.3 damping "
+              "mass_velocity",
+              fmt::format("timestep {}", dt), "fix 1 all nve/asphere",
+              "compute rot all erotate/asphere", "compute kin all ke",
+              fmt::format("variable pen equal {:.17g}-(x[2]-x[1])", h1 + h2),
+              "variable fx equal fx[1]", "thermo_style custom step v_pen v_fx c_kin c_rot",
+              "thermo_modify format float %.17g norm no", "thermo 1"});
+    const std::string out = run_capture(lmp, {"run 2500"});
+    CubeCollision r{};
+    r.first_contact = -1;
+    const std::string num = " +([-+.0-9e]+)";
+    const std::regex row("\\n *([0-9]+)" + num + num + num + num);
+    bool first = true;
+    for (auto it = std::sregex_iterator(out.begin(), out.end(), row); it != std::sregex_iterator();
+         ++it) {
+        const int step   = std::stoi((*it)[1]);
+        const double pen = std::stod((*it)[2]), fx = std::stod((*it)[3]);
+        const double e   = std::stod((*it)[4]) + std::stod((*it)[5]);
+        if (first) r.e0 = e;
+        first = false;
+        r.e1  = e;
+        if (fx != 0.0 && r.first_contact < 0) r.first_contact = step;
+        r.max_penetration = std::max(r.max_penetration, pen);
+        r.fx_end          = fx;
+    }
+    std::smatch m;
+    const std::regex stats("([0-9]+) midway solves, [0-9]+ contacts, [0-9.]+ mean Newton "
+                           "iterations, ([0-9]+) not converged");
+    EXPECT_TRUE(std::regex_search(out, m, stats)) << "n " << n;
+    r.solves        = m.empty() ? -1 : std::stoi(m[1]);
+    r.not_converged = m.empty() ? -1 : std::stoi(m[2]);
+    destroy(lmp);
+    return r;
+}
+
+TEST(PairGranSuperellipsoid, blocky_cubes_collision)
+{
+    if (!have_styles()) GTEST_SKIP();
+    for (double n : {8.0, 30.0, 50.0, 68.0, 100.0}) {
+        const CubeCollision r = cube_collision(n);
+        if (verbose)
+            std::cout << "n " << n << ": " << r.solves << " solves, " << r.not_converged
+                      << " not converged, contact from step " << r.first_contact
+                      << ", max penetration " << r.max_penetration << ", E " << r.e0 << " -> "
+                      << r.e1 << "\n";
+        EXPECT_EQ(r.not_converged, 0) << "n " << n;
+        EXPECT_GT(r.solves, 0) << "n " << n;
+        // the gap of 0.01 closes at step 1000 (relative speed 1, dt 1e-5)
+        EXPECT_GE(r.first_contact, 1000) << "n " << n;
+        EXPECT_LE(r.first_contact, 1002) << "n " << n;
+        // hooke, m_eff 0.5: at most 1 / sqrt(2e5) = 2.2e-3 deep; 1% of the size is late
+        EXPECT_LT(r.max_penetration, 0.01) << "n " << n;
+        EXPECT_LE(r.e1, r.e0) << "n " << n;
+        EXPECT_GT(r.e1, 0.5 * r.e0) << "n " << n;    // damped, not stopped (e ~ 0.93)
+        EXPECT_EQ(r.fx_end, 0.0) << "n " << n;      // apart again
+    }
+}
+
+// --------------------------------------------------------------------------
 // a block sliding on a frozen floor decelerates at mu g
 // --------------------------------------------------------------------------
 
