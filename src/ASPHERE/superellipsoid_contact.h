@@ -755,12 +755,13 @@ inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, 
    solving each stage loosely from the previous one and the last one fully.
    MIDWAY with a blockiness above ROOT_BLOCKINESS: F + 1 = gauge^n1, so a stage
    multiplies the mismatch F_i / F_j left by the last (to 2e3 at n = 100) and Newton on
-   F can stall (nu -> 0 where |grad F_i| dominates |r|). The stages then solve on phi = (F + 1)^(1/m) - 1, m = min(n1_i,
-   n1_j): the same midway point (one increasing map of both values), and convex, as
-   the gauge^(n1/m) - 1 of each (n1/m >= 1; it is G for equal n1); Newton on F polishes
-   the result from there (nu by least squares from the gradients). For unlike n1 (100
-   and 2: gauge_i^50 on i) that can still stall: the fallbacks are the stages of
-   GEOMETRIC (r G, no power of the gauge), polished on F, then the stages on F.
+   F can stall (nu -> 0 where |grad F_i| dominates |r|). The stages then solve on
+   phi = (F + 1)^(1/m) - 1, m = min(n1_i, n1_j): the same midway point (one increasing
+   map of both values), and convex, as the gauge^(n1/m) - 1 of each (n1/m >= 1; it is G
+   for equal n1); Newton on F polishes the result from there (nu by least squares from
+   the gradients). For unlike n1 (100 and 2: gauge_i^50 on i) that can still stall: the
+   fallbacks are the stages of GEOMETRIC (r G, no power of the gauge), polished on F,
+   then the stages on F.
 ------------------------------------------------------------------------- */
 
 inline int detail::automatic_stages(const Shape &si, const Shape &sj)

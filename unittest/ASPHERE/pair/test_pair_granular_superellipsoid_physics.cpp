@@ -680,37 +680,51 @@ void cube_support(double n, const double R[3][3], double &h, double X[3])
 CubeCollision cube_collision(double n)
 {
     const double half = 15.0 * M_PI / 180.0;
-    double q[4] = {std::cos(half), std::sin(half), std::sin(half), std::sin(half)};
+    double q[4]       = {std::cos(half), std::sin(half), std::sin(half), std::sin(half)};
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     for (double &qk : q)
         qk /= norm;
     const double w = q[0], x = q[1], y = q[2], z = q[3];
-    const double R[3][3] = {{w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)},
-                            {2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)},
-                            {2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z}};
+    const double R[3][3] = {
+        {w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)},
+        {2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)},
+        {2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z}};
     double h2, X[3];
     cube_support(n, R, h2, X);
     const double h1 = 0.5, gap = 0.01, dt = 1.0e-5;
     LAMMPS *lmp = make_lammps();
-    run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-              "comm_modify vel yes", "boundary f f f", "region box block -3 3 -3 3 -3 3",
-              "create_box 1 box", "create_atoms 1 single 0.0 0.0 0.0 units box",
-              fmt::format("create_atoms 1 single {:.17g} {:.17g} {:.17g} units box",
-                          h1 + h2 + gap, -X[1], -X[2]),
-              "set group all mass 1.0", "set group all shape 1.0 1.0 1.0",
-              fmt::format("set group all block {} {}", n, n), "set atom 2 quat 1 1 1 30",
-              "velocity all set 0 0 0", "set atom 1 vx 0.5", "set atom 2 vx -0.5",
+    run(lmp, {"units lj",
+              "atom_style ellipsoid superellipsoid",
+              "atom_modify map array",
+              "comm_modify vel yes",
+              "boundary f f f",
+              "region box block -3 3 -3 3 -3 3",
+              "create_box 1 box",
+              "create_atoms 1 single 0.0 0.0 0.0 units box",
+              fmt::format("create_atoms 1 single {:.17g} {:.17g} {:.17g} units box", h1 + h2 + gap,
+                          -X[1], -X[2]),
+              "set group all mass 1.0",
+              "set group all shape 1.0 1.0 1.0",
+              fmt::format("set group all block {} {}", n, n),
+              "set atom 2 quat 1 1 1 30",
+              "velocity all set 0 0 0",
+              "set atom 1 vx 0.5",
+              "set atom 2 vx -0.5",
               "pair_style granular/superellipsoid",
               "pair_coeff * * hooke 1.0e5 20.0 tangential linear_history 2.0e4 0.5 0.3 damping "
               "mass_velocity",
-              fmt::format("timestep {}", dt), "fix 1 all nve/asphere",
-              "compute rot all erotate/asphere", "compute kin all ke",
+              fmt::format("timestep {}", dt),
+              "fix 1 all nve/asphere",
+              "compute rot all erotate/asphere",
+              "compute kin all ke",
               fmt::format("variable pen equal {:.17g}-(x[2]-x[1])", h1 + h2),
-              "variable fx equal fx[1]", "thermo_style custom step v_pen v_fx c_kin c_rot",
-              "thermo_modify format float %.17g norm no", "thermo 1"});
+              "variable fx equal fx[1]",
+              "thermo_style custom step v_pen v_fx c_kin c_rot",
+              "thermo_modify format float %.17g norm no",
+              "thermo 1"});
     const std::string out = run_capture(lmp, {"run 2500"});
     CubeCollision r{};
-    r.first_contact = -1;
+    r.first_contact       = -1;
     const std::string num = " +([-+.0-9e]+)";
     const std::regex row("\\n *([0-9]+)" + num + num + num + num);
     bool first = true;
@@ -718,7 +732,7 @@ CubeCollision cube_collision(double n)
          ++it) {
         const int step   = std::stoi((*it)[1]);
         const double pen = std::stod((*it)[2]), fx = std::stod((*it)[3]);
-        const double e   = std::stod((*it)[4]) + std::stod((*it)[5]);
+        const double e = std::stod((*it)[4]) + std::stod((*it)[5]);
         if (first) r.e0 = e;
         first = false;
         r.e1  = e;
@@ -754,8 +768,8 @@ TEST(PairGranSuperellipsoid, blocky_cubes_collision)
         // hooke, m_eff 0.5: at most 1 / sqrt(2e5) = 2.2e-3 deep; 1% of the size is late
         EXPECT_LT(r.max_penetration, 0.01) << "n " << n;
         EXPECT_LE(r.e1, r.e0) << "n " << n;
-        EXPECT_GT(r.e1, 0.5 * r.e0) << "n " << n;    // damped, not stopped (e ~ 0.93)
-        EXPECT_EQ(r.fx_end, 0.0) << "n " << n;      // apart again
+        EXPECT_GT(r.e1, 0.5 * r.e0) << "n " << n; // damped, not stopped (e ~ 0.93)
+        EXPECT_EQ(r.fx_end, 0.0) << "n " << n;    // apart again
     }
 }
 
