@@ -209,9 +209,10 @@ namespace detail {
   struct ObbTables;
   template <class T> bool obb_axis_separates(int axis, const Vec3 &a, const Vec3 &b, const T &t);
   // internal formulation of the continuation of very blocky pairs (see continuation()):
-  // MIDWAY on (F + 1)^root - 1, root = s.pow_radial.value of stage shapes made for it
+  // MIDWAY on (F + 1)^root - 1, root = s.pow_radial.value of stage shapes made for it;
+  // newton() evaluates MIDWAY and maps the values with root_form()
   static constexpr Formulation MIDWAY_ROOT = static_cast<Formulation>(2);
-  void root_values(const Shape &s, double h, Vec3 &grad, Mat3 *H, double &phi);
+  void root_form(const Body &bi, const Body &bj, PairEval &e);
   void scaled_values(const Body &b, Formulation form, double L, double h, const Vec3 &f, Mat3 *H,
                      double &phi, Vec3 &g);
   void evaluate(const Body &bi, const Body &bj, Formulation form, double L, const Vec3 &X,
@@ -352,37 +353,44 @@ inline bool obb_separated(const Body &bi, const Body &bj, int &axis_cache)
      J = [ H_i + nu H_j   g_j ; (g_i - g_j)^T   0 ]
 ------------------------------------------------------------------------- */
 
-// MIDWAY_ROOT: phi = h^root - 1, grad phi = c grad f, hess phi = c [ hess f + (root - 1)/h
-// grad f grad f^T ], c = root h^root / h (radial_from_shape() with root for 1/n1); grad and H
-// hold grad f and hess f on entry
-[[gnu::noinline, gnu::cold]] inline void detail::root_values(const Shape &s, double h, Vec3 &grad,
-                                                             Mat3 *H, double &phi)
+// MIDWAY values (phi = F, g, H as scaled_values()) mapped to MIDWAY_ROOT of each body:
+// phi = h^root - 1 (h = F + 1), g' = c g, H' = c [ H + (root - 1)/h g_b g_b^T ] with
+// c = root h^root / h and g_b = R^T g in the body frame (as radial_from_shape() with root
+// for 1/n1); std::pow, a cold path
+[[gnu::noinline, gnu::cold]] inline void detail::root_form(const Body &bi, const Body &bj,
+                                                           PairEval &e)
 {
-  const double root = s.pow_radial.value;
-  if (h <= CENTRE_H) {
-    phi = std::pow(std::max(h, 0.0), root) - 1.0;
-    grad.setZero();
-    if (H) H->setZero();
-    return;
+  const Body *const b[2] = {&bi, &bj};
+  double *const phi[2] = {&e.phi_i, &e.phi_j};
+  Vec3 *const g[2] = {&e.g_i, &e.g_j};
+  Mat3 *const H[2] = {&e.H_i, &e.H_j};
+  for (int k = 0; k < 2; ++k) {
+    const double root = b[k]->shape->pow_radial.value, h = *phi[k] + 1.0;
+    if (h <= CENTRE_H) {
+      *phi[k] = std::pow(std::max(h, 0.0), root) - 1.0;
+      g[k]->setZero();
+      if (e.hessian) H[k]->setZero();
+      continue;
+    }
+    const double gauge = std::pow(h, root), c = root * gauge / h;
+    *phi[k] = gauge - 1.0;
+    if (e.hessian) {
+      const Vec3 gb = b[k]->rot.transpose() * *g[k];
+      *H[k] = c * (*H[k] + ((root - 1.0) / h) * (gb * gb.transpose()));
+    }
+    *g[k] *= c;
   }
-  const double gauge = std::pow(h, root), c = root * gauge / h;
-  phi = gauge - 1.0;
-  if (H) *H = c * (*H + ((root - 1.0) / h) * (grad * grad.transpose()));
-  grad *= c;
 }
 
 // phi, g (space frame) and H (body frame, if not null) of one body in units of L from
 // h = f + 1, grad f and hess f (H holds hess f on entry)
-[[gnu::always_inline]] inline void detail::scaled_values(const Body &b, Formulation form, double L,
-                                                         double h, const Vec3 &f, Mat3 *H,
-                                                         double &phi, Vec3 &g)
+inline void detail::scaled_values(const Body &b, Formulation form, double L, double h,
+                                  const Vec3 &f, Mat3 *H, double &phi, Vec3 &g)
 {
   double scale = L;    // d/dy = L d/dX
   Vec3 grad = f;
   if (form == Formulation::MIDWAY) {
     phi = h - 1.0;
-  } else if (form == MIDWAY_ROOT) {
-    root_values(*b.shape, h, grad, H, phi);
   } else {    // radial_local()
     const double c = b.shape->avg_radius / L;
     phi = c * radial_from_shape(*b.shape, h, f, &grad, H);
@@ -576,16 +584,24 @@ inline Vec4 detail::newton_step(const Mat3 &A, const PairEval &e, double nu, dou
    most are not the last, with them. Returns true when converged.
 ------------------------------------------------------------------------- */
 
-inline bool detail::newton(const Body &bi, const Body &bj, Formulation form, double L,
-                           double max_step, const Tolerance &tol, Iterate &cur, int &iterations)
+// noclone, and the continuation's functions noipa: one body of newton() for warm and cold solves,
+// the cold paths out of the inliner's budget for the unit (a clone of newton() for the
+// continuation's constants cost the pair loop the inlining of shape_plus_one(), +1.3%)
+[[gnu::noclone]] inline bool detail::newton(const Body &bi, const Body &bj, Formulation form,
+                                            double L, double max_step, const Tolerance &tol,
+                                            Iterate &cur, int &iterations)
 {
   double lambda = 0.0;
   Iterate trial;
+  const Formulation eval_form = (form == MIDWAY_ROOT) ? Formulation::MIDWAY : form;
   for (int it = 0;; ++it) {
     if (converged(cur.e, tol)) return true;
     if (it == tol.max_iterations) return false;
     ++iterations;
-    if (!cur.e.hessian) evaluate(bi, bj, form, L, cur.point, cur.e, true);
+    if (!cur.e.hessian) {
+      evaluate(bi, bj, eval_form, L, cur.point, cur.e, true);
+      if (form == MIDWAY_ROOT) root_form(bi, bj, cur.e);
+    }
 
     const bool block = (form == Formulation::MIDWAY);
     const Mat3 A = rotate_symmetric(bi.rot, cur.e.H_i, block) +
@@ -611,7 +627,8 @@ inline bool detail::newton(const Body &bi, const Body &bj, Formulation form, dou
     for (int ls = 0; ls < 12 && !accepted; ++ls, t *= 0.5) {
       trial.point = cur.point + (t * L) * p.head<3>();
       trial.nu = cur.nu + t * p[3];
-      evaluate(bi, bj, form, L, trial.point, trial.e, tol.eager_hessian);
+      evaluate(bi, bj, eval_form, L, trial.point, trial.e, tol.eager_hessian);
+      if (form == MIDWAY_ROOT) root_form(bi, bj, trial.e);
       trial.merit = merit(trial.e, trial.nu);
       accepted = trial.merit <= cur.merit + 1e-4 * t * slope;
     }
@@ -776,9 +793,9 @@ inline int detail::automatic_stages(const Shape &si, const Shape &sj)
   return std::min(k, (nmax > ROOT_BLOCKINESS) ? 9 : 6);
 }
 
-inline bool detail::continuation(const Body &bi, const Body &bj, Formulation form, double L,
-                                 const SolverSettings &set, double roundoff, Iterate &best,
-                                 int &iterations)
+[[gnu::noipa]] inline bool detail::continuation(const Body &bi, const Body &bj, Formulation form,
+                                                double L, const SolverSettings &set,
+                                                double roundoff, Iterate &best, int &iterations)
 {
   const Shape &si = *bi.shape, &sj = *bj.shape;
   const double nmax = std::max(std::max(si.n1, si.n2), std::max(sj.n1, sj.n2));
@@ -801,9 +818,9 @@ inline bool detail::continuation(const Body &bi, const Body &bj, Formulation for
 }
 
 // Newton on F from a point of another objective, nu by least squares from the gradients there
-inline bool detail::midway_polish(const Body &bi, const Body &bj, double L,
-                                  const SolverSettings &set, double roundoff, Iterate &it,
-                                  int &iterations)
+[[gnu::noipa]] inline bool detail::midway_polish(const Body &bi, const Body &bj, double L,
+                                                 const SolverSettings &set, double roundoff,
+                                                 Iterate &it, int &iterations)
 {
   evaluate(bi, bj, Formulation::MIDWAY, L, it.point, it.e, true);
   const double nu = -it.e.g_i.dot(it.e.g_j) / it.e.g_j.squaredNorm();
@@ -815,9 +832,10 @@ inline bool detail::midway_polish(const Body &bi, const Body &bj, double L,
 }
 
 // form: MIDWAY, GEOMETRIC or MIDWAY_ROOT
-inline bool detail::continuation_stages(const Body &bi, const Body &bj, Formulation form, double L,
-                                        const SolverSettings &set, double roundoff, Iterate &cur,
-                                        int &iterations)
+[[gnu::noipa]] inline bool detail::continuation_stages(const Body &bi, const Body &bj,
+                                                       Formulation form, double L,
+                                                       const SolverSettings &set, double roundoff,
+                                                       Iterate &cur, int &iterations)
 {
   const Shape &si = *bi.shape, &sj = *bj.shape;
   const double ri = si.avg_radius, rj = sj.avg_radius;
@@ -850,7 +868,8 @@ inline bool detail::continuation_stages(const Body &bi, const Body &bj, Formulat
     Shape mi = (k == stages) ? si : morph(si), mj = (k == stages) ? sj : morph(sj);
     if (form == MIDWAY_ROOT) mi.pow_radial = mj.pow_radial = {0, 0, 1.0 / std::min(mi.n1, mj.n1)};
     const Body b1 = {&mi, bi.center, bi.rot}, b2 = {&mj, bj.center, bj.rot};
-    evaluate(b1, b2, form, L, cur.point, cur.e, true);
+    evaluate(b1, b2, (form == MIDWAY_ROOT) ? Formulation::MIDWAY : form, L, cur.point, cur.e, true);
+    if (form == MIDWAY_ROOT) root_form(b1, b2, cur.e);
     cur.merit = merit(cur.e, cur.nu);
     ok = newton(b1, b2, form, L, set.max_step, (k == stages) ? full : loose, cur, iterations);
   }

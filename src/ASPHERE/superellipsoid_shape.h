@@ -57,8 +57,8 @@ struct Shape {
   ShapeKind kind;         // fast path, chosen once by make_shape()
   int blend;              // instance of blended(): 3 root(pow_xy) + root(pow_z) when both roots
                           // are 1 or 2 (4, 5, 7, 8), BLEND_4_3 for (n1, n2) = (4, 3) (every
-                          // power fixed), else -1 (detail::blend_variant); BLEND_BAND for
-                          // n2 > 10
+                          // power fixed), else -1, the generic one (detail::blend_variant; -1
+                          // for n2 > 10 too, see axis_band)
   double avg_radius;      // (a + b + c) / 3, the r of the GEOMETRIC formulation
   double bound_radius;    // radius of a sphere about the centre enclosing the shape
   Vec3 inv_half;          // 1/a, 1/b, 1/c
@@ -158,22 +158,18 @@ namespace detail {
   template <bool WHOLE> double separable(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
   // RXY, RZ: the roots of pow_xy, pow_z when known at compile time (1 or 2), 0: any;
   // WXY, WZ >= 0: their wholes, RO > 0: root and WO whole of pow_outer, known as well
-  // BAND: the terms in x, y exact where u <= AXIS_U off the z axis (axis_band()), for
-  // BLEND_BAND; else the point is taken to lie on the axis there
-  template <int RXY, int RZ, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0, bool BAND = false>
+  template <int RXY, int RZ, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0>
   double blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
   // lanes: N bodies at once, see blended_lanes(); HESS 1: every hess[k] is given, 0: none is,
   // -1: each as it comes
   template <int RXY, int RZ, int N, int WXY = -1, int WZ = -1, int RO = 0, int WO = 0,
-            int HESS = -1, bool BAND = false>
+            int HESS = -1>
   void blended_lanes(const Shape *const s[], const Vec3 *const x[], double h[], Vec3 *const grad[],
                      Mat3 *const hess[]);
   template <int HESS>
   void blended_pair(int blend, const Shape *const s[], const Vec3 *const x[], double h[],
                     Vec3 *const grad[], Mat3 *const hess[]);
   static constexpr int BLEND_4_3 = 10;    // blended<1, 1, 1, 2, 3, 4>: n2 - 2, n1 - 2, n1 / n2
-  // blended<0, 0, ..., BAND>: n2 > 10, where u <= AXIS_U reaches |x/a| > 1e-15
-  static constexpr int BLEND_BAND = 11;
   bool blended_path(const Shape &s);
   // shape_plus_one() of two bodies, interleaved when they take the same blended() instance
   void shape_plus_one_pair(const Shape &si, const Vec3 &xi, Vec3 *gi, Mat3 *Hi, double &hi,
@@ -191,10 +187,15 @@ namespace detail {
   template <int R, int W = -1> double known_root_power(double x, const Exponent &e);
   int blend_variant(const Exponent &xy, const Exponent &z, const Exponent &outer);
   double shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
-  // f + 1 and its derivatives of BLEND_BAND where u <= AXIS_U off the z axis; pz = |z/c|^(n1-2)
+  // f + 1 and its derivatives of the generic blended() instance where u <= AXIS_U off the z
+  // axis; pz = |z/c|^(n1-2)
   double axis_band(const Shape &s, const Vec3 &x, double pz, Vec3 *grad, Mat3 *hess);
   double near_axis_lane(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
-  double blended_band(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);    // out of line
+  // the generic instance out of line (std::pow and the near-axis test stay out of the callers)
+  double blended_generic(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
+  template <int HESS>
+  void blended_generic_pair(const Shape *const s[], const Vec3 *const x[], double h[],
+                            Vec3 *const grad[], Mat3 *const hess[]);
   double root_power(double x, const Exponent &e);    // power() for roots 6 and 0, not inlined
   void rotate_derivatives(const Mat3 &rot, const Vec3 &g, const Mat3 &H, Vec3 *grad, Mat3 *hess);
 }    // namespace detail
@@ -422,8 +423,8 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
     s.dual_z_inv = {0, 0, 1.0 / q1};
   }
 
-  s.blend = (n2 > 10.0) ? detail::BLEND_BAND
-                        : detail::blend_variant(s.pow_xy, s.pow_z, s.pow_outer);
+  // n2 > 10: the generic instance, whose terms in x, y stay exact near the z axis
+  s.blend = (n2 > 10.0) ? -1 : detail::blend_variant(s.pow_xy, s.pow_z, s.pow_outer);
   const bool simple1 = detail::is_half(n1), simple2 = detail::is_half(n2);
   if (n1 == 2.0 && n2 == 2.0)
     s.kind = ShapeKind::ELLIPSOID;
@@ -510,7 +511,7 @@ inline int detail::blend_variant(const Exponent &xy, const Exponent &z, const Ex
    the processor; lane k computes exactly what blended() computes for body k
 ------------------------------------------------------------------------- */
 
-template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS, bool BAND>
+template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS>
 [[gnu::always_inline]] inline void detail::blended_lanes(const Shape *const s[],
                                                          const Vec3 *const x[], double h[],
                                                          Vec3 *const grad[], Mat3 *const hess[])
@@ -530,7 +531,10 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS, boo
     pz[k] = known_root_power<RZ, WZ>(Z[k], s[k]->pow_z);
     u[k] = px[k] * X[k] * X[k] + py[k] * Y[k] * Y[k];
   }
-  // BAND, u <= AXIS_U in a lane (near or on the z axis, rare): each lane by itself, out of line
+  // the generic instance (BAND), u <= AXIS_U in a lane (near or on the z axis, rare): each lane
+  // by itself, out of line. The fixed instances (n2 <= 10, where that is |x/a| < 1e-15) take
+  // the point to lie on the axis there
+  constexpr bool BAND = (RXY == 0 && RZ == 0);
   if (BAND) {
     bool near_axis = false;
     for (int k = 0; k < N; ++k) near_axis |= u[k] <= AXIS_U;
@@ -634,8 +638,8 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS, boo
   return h;
 }
 
-// a lane of BLEND_BAND with u <= AXIS_U, or beside one: the generic instance (the same values)
-// above AXIS_U, axis_band() below it, exactly on the z axis the limits
+// a lane of the generic instance with u <= AXIS_U, or beside one: that instance (the same
+// values) above AXIS_U, axis_band() below it, exactly on the z axis the limits
 [[gnu::noinline, gnu::cold]] inline double detail::near_axis_lane(const Shape &s, const Vec3 &x,
                                                                   Vec3 *grad, Mat3 *hess)
 {
@@ -661,7 +665,7 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS, boo
   return pz * Z * Z;
 }
 
-template <int RXY, int RZ, int WXY, int WZ, int RO, int WO, bool BAND>
+template <int RXY, int RZ, int WXY, int WZ, int RO, int WO>
 inline double detail::blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess)
 {
   const Shape *const sp[1] = {&s};
@@ -669,14 +673,22 @@ inline double detail::blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *h
   Vec3 *const gp[1] = {grad};
   Mat3 *const hp[1] = {hess};
   double h[1];
-  blended_lanes<RXY, RZ, 1, WXY, WZ, RO, WO, -1, BAND>(sp, xp, h, gp, hp);
+  blended_lanes<RXY, RZ, 1, WXY, WZ, RO, WO>(sp, xp, h, gp, hp);
   return h[0];
 }
 
-[[gnu::noinline]] inline double detail::blended_band(const Shape &s, const Vec3 &x, Vec3 *grad,
-                                                     Mat3 *hess)
+[[gnu::noinline]] inline double detail::blended_generic(const Shape &s, const Vec3 &x, Vec3 *grad,
+                                                        Mat3 *hess)
 {
-  return blended<0, 0, -1, -1, 0, 0, true>(s, x, grad, hess);
+  return blended<0, 0>(s, x, grad, hess);
+}
+
+template <int HESS>
+[[gnu::noinline]] inline void detail::blended_generic_pair(const Shape *const s[],
+                                                           const Vec3 *const x[], double h[],
+                                                           Vec3 *const grad[], Mat3 *const hess[])
+{
+  blended_lanes<0, 0, 2, -1, -1, 0, 0, HESS>(s, x, h, grad, hess);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -702,10 +714,8 @@ inline double detail::shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, 
           return blended<2, 2>(s, x, grad, hess);
         case BLEND_4_3:
           return blended<1, 1, 1, 2, 3, 4>(s, x, grad, hess);
-        case BLEND_BAND:
-          return blended_band(s, x, grad, hess);
         default:
-          return blended<0, 0>(s, x, grad, hess);
+          return blended_generic(s, x, grad, hess);
       }
   }
 }
@@ -736,11 +746,8 @@ template <int HESS>
     case BLEND_4_3:
       blended_lanes<1, 1, 2, 1, 2, 3, 4, HESS>(sp, xp, h, gp, hp);
       break;
-    case BLEND_BAND:    // each body alone, out of line
-      for (int k = 0; k < 2; ++k) h[k] = blended_band(*sp[k], *xp[k], gp[k], hp[k]);
-      break;
     default:
-      blended_lanes<0, 0, 2, -1, -1, 0, 0, HESS>(sp, xp, h, gp, hp);
+      blended_generic_pair<HESS>(sp, xp, h, gp, hp);
   }
 }
 

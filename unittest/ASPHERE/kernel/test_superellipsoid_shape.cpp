@@ -180,10 +180,11 @@ TEST(SuperellipsoidShape, axis_limits_are_finite)
 
 // near the z axis of a very blocky cross-section (n2 large, n1 < n2) u = |x/a|^n2 + |y/b|^n2
 // is below AXIS_U already at |x/a| = 10^(-150/n2) (0.03 for n2 = 100), where the x, y terms
-// still matter (df/dx ~ n1 |x/a|^(n1-1)): the fast (BLEND_BAND) and the general path against
-// the textbook derivatives in long double (whose exponent range holds every power of u down
-// to |x/a| = 1e-20), on both sides of the threshold and along the x axis; the other shapes
-// above the threshold (below it their fast path takes the point to lie on the axis)
+// still matter (df/dx ~ n1 |x/a|^(n1-1)): the fast path (the generic blended() instance for
+// n2 > 10) and the general path against the textbook derivatives in long double (whose
+// exponent range holds every power of u down to |x/a| = 1e-20), on both sides of the
+// threshold and along the x axis; the fixed instances above the threshold (below it they take
+// the point to lie on the axis)
 TEST(SuperellipsoidShape, near_axis_band_matches_long_double)
 {
   const double blocks[][2] = {{2.0, 100.0}, {2.0, 60.0}, {3.0, 100.0}, {2.5, 80.0}, {4.0, 100.0},
@@ -193,9 +194,9 @@ TEST(SuperellipsoidShape, near_axis_band_matches_long_double)
   int band = 0;
   for (const auto &n : blocks) {
     const Shape s = make_shape(0.5, 0.4, 0.6, n[0], n[1]);
-    EXPECT_EQ(s.blend == detail::BLEND_BAND, n[1] > 10.0);
+    if (n[1] > 10.0) EXPECT_EQ(s.blend, -1);
     for (double M : {0.2, 0.1, 0.05, 0.03, 0.02, 0.01, 1e-3, 1e-8, 1e-20}) {
-      if (s.blend != detail::BLEND_BAND && std::pow(M, n[1]) <= detail::AXIS_U) continue;
+      if (s.blend != -1 && std::pow(M, n[1]) <= detail::AXIS_U) continue;
       for (int p = 0; p < 20; ++p) {
         const double angle = (p == 0) ? 0.0 : rng.uniform(0.0, 6.2832);
         const double cx = std::cos(angle), sy = std::sin(angle);
