@@ -47,13 +47,18 @@ struct Exponent {
 
 enum class ShapeKind { ELLIPSOID, EQUAL_INTEGER, EQUAL, INTEGER, GENERAL };
 
+// largest n1, n2 supported: every solve of the kernel test blockiness_sweep converges up to
+// here; beyond it random new contacts start to fail (4e-4 of them for n in [100, 120])
+static constexpr double MAX_BLOCKINESS = 100.0;
+
 struct Shape {
   Vec3 half;              // half axes a, b, c (= LAMMPS bonus shape[])
   double n1, n2;          // blockiness
   ShapeKind kind;         // fast path, chosen once by make_shape()
   int blend;              // instance of blended(): 3 root(pow_xy) + root(pow_z) when both roots
                           // are 1 or 2 (4, 5, 7, 8), BLEND_4_3 for (n1, n2) = (4, 3) (every
-                          // power fixed), else -1 (detail::blend_variant)
+                          // power fixed), else -1, the generic one (detail::blend_variant; -1
+                          // for n2 > 10 too, see axis_band)
   double avg_radius;      // (a + b + c) / 3, the r of the GEOMETRIC formulation
   double bound_radius;    // radius of a sphere about the centre enclosing the shape
   Vec3 inv_half;          // 1/a, 1/b, 1/c
@@ -69,6 +74,9 @@ struct Shape {
   // relative error bound of detail::support_lanes<N, true> (fast cube roots): their value
   // times 1 + support_slack is an upper bound of the support function
   double support_slack;
+  // 16 eps max(n1, n2): relative round-off of f + 1 per unit of |x| / a (the contact solver's
+  // convergence floor, detail::roundoff() in superellipsoid_contact.h)
+  double roundoff;
 };
 
 // rigid placement of a shape; rot maps body to space (columns = body axes)
@@ -119,9 +127,10 @@ Mat3 adjugate_symmetric(const Mat3 &H);
 // ---------------------------------------------------------------------------
 
 namespace detail {
-  // Below this u = |x/a|^n2 + |y/b|^n2 the point is taken to lie on the z axis:
-  // u^(n1/n2 - 2) would overflow (0 * inf) for n1 < n2. The true derivatives there
-  // are the limits 0 (gradient) and the single-axis Hessian n1 (n1-1) |x/a|^(n1-2) / a^2.
+  // Below this u = |x/a|^n2 + |y/b|^n2 the powers of u under- or overflow (u^(n1/n2 - 2),
+  // 0 * inf, for n1 < n2): axis_band() evaluates the terms in x, y there (|x/a| up to 0.03
+  // for n2 = 100), and exactly on the z axis the derivatives are the limits 0 (gradient) and
+  // the single-axis Hessian n1 (n1-1) |x/a|^(n1-2) / a^2.
   static constexpr double AXIS_U = 1e-150;
   // below this f + 1 the point is the centre, where G is not differentiable
   static constexpr double CENTRE_H = 1e-200;
@@ -180,6 +189,15 @@ namespace detail {
   template <int R, int W = -1> double known_root_power(double x, const Exponent &e);
   int blend_variant(const Exponent &xy, const Exponent &z, const Exponent &outer);
   double shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
+  // f + 1 and its derivatives of the generic blended() instance where u <= AXIS_U off the z
+  // axis; pz = |z/c|^(n1-2)
+  double axis_band(const Shape &s, const Vec3 &x, double pz, Vec3 *grad, Mat3 *hess);
+  double near_axis_lane(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
+  // the generic instance out of line (std::pow and the near-axis test stay out of the callers)
+  double blended_generic(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
+  template <int HESS>
+  void blended_generic_pair(const Shape *const s[], const Vec3 *const x[], double h[],
+                            Vec3 *const grad[], Mat3 *const hess[]);
   double root_power(double x, const Exponent &e);    // power() for roots 6 and 0, not inlined
   void rotate_derivatives(const Mat3 &rot, const Vec3 &g, const Mat3 &H, Vec3 *grad, Mat3 *hess);
 }    // namespace detail
@@ -411,7 +429,8 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
     s.support_z = {0, 0, 1.0 / (n1 - 1.0)};
   }
 
-  s.blend = detail::blend_variant(s.pow_xy, s.pow_z, s.pow_outer);
+  // n2 > 10: the generic instance, whose terms in x, y stay exact near the z axis
+  s.blend = (n2 > 10.0) ? -1 : detail::blend_variant(s.pow_xy, s.pow_z, s.pow_outer);
   const bool simple1 = detail::is_half(n1), simple2 = detail::is_half(n2);
   if (n1 == 2.0 && n2 == 2.0)
     s.kind = ShapeKind::ELLIPSOID;
@@ -424,6 +443,7 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
   else
     s.kind = ShapeKind::GENERAL;
   s.support_slack = detail::support_slack(s);
+  s.roundoff = 16.0 * std::numeric_limits<double>::epsilon() * std::max(n1, n2);
   return s;
 }
 
@@ -517,6 +537,19 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS>
     pz[k] = known_root_power<RZ, WZ>(Z[k], s[k]->pow_z);
     u[k] = px[k] * X[k] * X[k] + py[k] * Y[k] * Y[k];
   }
+  // the generic instance (BAND), u <= AXIS_U in a lane (near or on the z axis, rare): each lane
+  // by itself, out of line. The fixed instances (n2 <= 10, where that is |x/a| < 1e-15) take
+  // the point to lie on the axis there
+  constexpr bool BAND = (RXY == 0 && RZ == 0);
+  if (BAND) {
+    bool near_axis = false;
+    for (int k = 0; k < N; ++k) near_axis |= u[k] <= AXIS_U;
+    if (near_axis) {
+      for (int k = 0; k < N; ++k)
+        h[k] = near_axis_lane(*s[k], *x[k], grad[k], hessian(k) ? hess[k] : nullptr);
+      return;
+    }
+  }
   // w = u^e and w1 = u^(e-1): with e = m/d (d = 2, 3; m >= d) both powers of the same root
   // (r^m, r^(m-d)), and w2 = w1 (1/u) of the Hessian: no division after the root (1/u is
   // issued beside it)
@@ -542,7 +575,7 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS>
     const Shape &sk = *s[k];
     const Vec3 &xk = *x[k];
     const double n1 = sk.n1, n2 = sk.n2;
-    const bool on_axis = u[k] <= AXIS_U;
+    const bool on_axis = !BAND && u[k] <= AXIS_U;
     const double wu = on_axis ? 0.0 : ((w1[k] < 0.0) ? w[k] / u[k] : w1[k]);
     const double ex = px[k] * xk[0] * sk.inv_half_sq[0];
     const double ey = py[k] * xk[1] * sk.inv_half_sq[1];
@@ -566,6 +599,78 @@ template <int RXY, int RZ, int N, int WXY, int WZ, int RO, int WO, int HESS>
   }
 }
 
+/* ----------------------------------------------------------------------
+   u <= AXIS_U off the z axis (n2 large, n1 < n2: u^e and u^(e-1) lose the x, y terms
+   there, u^(e-2) overflows): with M = max(X, Y) > 0, s = X/M, t = Y/M, v = s^n2 + t^n2
+   in [1, 2] (u = M^n2 v) each term is a power of M (n1 - 2 >= 0) times powers of s, t, v,
+   none of which under- or overflows:
+     w         = M^n1 v^e
+     df/dx     = n1 M^(n1-1) v^(e-1) s^(n2-1) sign(x) / a
+     d2f/dx2   = n1 M^(n1-2) [ (n1 - n2) v^(e-2) s^(2 n2 - 2) + (n2 - 1) v^(e-1) s^(n2-2) ] / a^2
+     d2f/dxdy  = n1 (n1 - n2) M^(n1-2) v^(e-2) s^(n2-1) t^(n2-1) sign(x) sign(y) / (a b)
+   (e = n1/n2), the z terms as in blended(); std::pow throughout (a rare path)
+------------------------------------------------------------------------- */
+
+[[gnu::noinline, gnu::cold]] inline double detail::axis_band(const Shape &s, const Vec3 &x,
+                                                             double pz, Vec3 *grad, Mat3 *hess)
+{
+  using std::pow;
+  const double n1 = s.n1, n2 = s.n2, e = n1 / n2;
+  const double X = std::fabs(x[0]) * s.inv_half[0], Y = std::fabs(x[1]) * s.inv_half[1];
+  const double Z = std::fabs(x[2]) * s.inv_half[2];
+  const double M = std::max(X, Y), sx = X / M, ty = Y / M;
+  const double v = pow(sx, n2) + pow(ty, n2);
+  const double h = pow(M, n1) * pow(v, e) + pz * Z * Z;
+  if (grad) {
+    const double d = n1 * pow(M, n1 - 1.0) * pow(v, e - 1.0);
+    const double gx = d * pow(sx, n2 - 1.0) * sign(x[0]) * s.inv_half[0];
+    const double gy = d * pow(ty, n2 - 1.0) * sign(x[1]) * s.inv_half[1];
+    *grad = Vec3(gx, gy, n1 * pz * x[2] * s.inv_half_sq[2]);
+  }
+  if (hess) {
+    Mat3 &H = *hess;
+    H.setZero();
+    const double m2 = n1 * pow(M, n1 - 2.0), v1 = pow(v, e - 1.0), v2 = pow(v, e - 2.0);
+    H(0, 0) = m2 *
+        ((n1 - n2) * v2 * pow(sx, 2.0 * n2 - 2.0) + (n2 - 1.0) * v1 * pow(sx, n2 - 2.0)) *
+        s.inv_half_sq[0];
+    H(1, 1) = m2 *
+        ((n1 - n2) * v2 * pow(ty, 2.0 * n2 - 2.0) + (n2 - 1.0) * v1 * pow(ty, n2 - 2.0)) *
+        s.inv_half_sq[1];
+    H(0, 1) = H(1, 0) = m2 * (n1 - n2) * v2 * pow(sx, n2 - 1.0) * pow(ty, n2 - 1.0) * sign(x[0]) *
+        sign(x[1]) * s.inv_half[0] * s.inv_half[1];
+    H(2, 2) = n1 * (n1 - 1.0) * pz * s.inv_half_sq[2];
+  }
+  return h;
+}
+
+// a lane of the generic instance with u <= AXIS_U, or beside one: that instance (the same
+// values) above AXIS_U, axis_band() below it, exactly on the z axis the limits
+[[gnu::noinline, gnu::cold]] inline double detail::near_axis_lane(const Shape &s, const Vec3 &x,
+                                                                  Vec3 *grad, Mat3 *hess)
+{
+  const double X = std::fabs(x[0]) * s.inv_half[0], Y = std::fabs(x[1]) * s.inv_half[1];
+  const double Z = std::fabs(x[2]) * s.inv_half[2];
+  const double px = power(X, s.pow_xy), py = power(Y, s.pow_xy), pz = power(Z, s.pow_z);
+  const double u = px * X * X + py * Y * Y;
+  if (u > AXIS_U) return blended<0, 0>(s, x, grad, hess);
+  if (X + Y > 0.0) return axis_band(s, x, pz, grad, hess);
+  const double n1 = s.n1;
+  if (grad) {
+    const double ex = px * x[0] * s.inv_half_sq[0], ey = py * x[1] * s.inv_half_sq[1];
+    *grad = Vec3(n1 * 0.0 * ex, n1 * 0.0 * ey, n1 * pz * x[2] * s.inv_half_sq[2]);
+  }
+  if (hess) {
+    Mat3 &H = *hess;
+    H.setZero();
+    const double axis = (n1 == 2.0) ? 2.0 : 0.0;    // n1 (n1-1) 0^(n1-2)
+    H(0, 0) = axis * s.inv_half_sq[0];
+    H(1, 1) = axis * s.inv_half_sq[1];
+    H(2, 2) = n1 * (n1 - 1.0) * pz * s.inv_half_sq[2];
+  }
+  return pz * Z * Z;
+}
+
 template <int RXY, int RZ, int WXY, int WZ, int RO, int WO>
 inline double detail::blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess)
 {
@@ -576,6 +681,20 @@ inline double detail::blended(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *h
   double h[1];
   blended_lanes<RXY, RZ, 1, WXY, WZ, RO, WO>(sp, xp, h, gp, hp);
   return h[0];
+}
+
+[[gnu::noinline]] inline double detail::blended_generic(const Shape &s, const Vec3 &x, Vec3 *grad,
+                                                        Mat3 *hess)
+{
+  return blended<0, 0>(s, x, grad, hess);
+}
+
+template <int HESS>
+[[gnu::noinline]] inline void detail::blended_generic_pair(const Shape *const s[],
+                                                           const Vec3 *const x[], double h[],
+                                                           Vec3 *const grad[], Mat3 *const hess[])
+{
+  blended_lanes<0, 0, 2, -1, -1, 0, 0, HESS>(s, x, h, grad, hess);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -602,7 +721,7 @@ inline double detail::shape_plus_one(const Shape &s, const Vec3 &x, Vec3 *grad, 
         case BLEND_4_3:
           return blended<1, 1, 1, 2, 3, 4>(s, x, grad, hess);
         default:
-          return blended<0, 0>(s, x, grad, hess);
+          return blended_generic(s, x, grad, hess);
       }
   }
 }
@@ -634,7 +753,7 @@ template <int HESS>
       blended_lanes<1, 1, 2, 1, 2, 3, 4, HESS>(sp, xp, h, gp, hp);
       break;
     default:
-      blended_lanes<0, 0, 2, -1, -1, 0, 0, HESS>(sp, xp, h, gp, hp);
+      blended_generic_pair<HESS>(sp, xp, h, gp, hp);
   }
 }
 
@@ -679,8 +798,9 @@ inline double shape_local_general(const Shape &s, const Vec3 &x, Vec3 *grad, Mat
   const double X = std::fabs(x[0]) / a, Y = std::fabs(x[1]) / b, Z = std::fabs(x[2]) / c;
   const double sx = detail::sign(x[0]), sy = detail::sign(x[1]), sz = detail::sign(x[2]);
   const double u = pow(X, n2) + pow(Y, n2);
-  const double f = pow(u, n1 / n2) + pow(Z, n1) - 1.0;
   const bool on_axis = u <= detail::AXIS_U;
+  if (on_axis && X + Y > 0.0) return detail::axis_band(s, x, pow(Z, n1 - 2.0), grad, hess) - 1.0;
+  const double f = pow(u, n1 / n2) + pow(Z, n1) - 1.0;
 
   if (grad) {
     const double du = on_axis ? 0.0 : n1 * pow(u, n1 / n2 - 1.0);
