@@ -12,25 +12,33 @@
 ------------------------------------------------------------------------- */
 
 /* ----------------------------------------------------------------------
-   The contact protocol of a pair of superellipsoids: one time step of one
-   pair whose bounding spheres overlap, from the pair's cache (kept by the
-   caller between steps, e.g. in fix neigh/history) to its contact geometry.
-   It owns the solver's policy: the oriented bounding box test with its cached
-   axis (deferred for boxes that intersected at the last test), separating
-   planes kept within an epoch, the warm start of the midway solve, the
-   overlap (or the gap, for models acting beyond contact) and the curvature.
-   Callers (pair style, its /omp variant, computes) only gather bodies, call
-   pair_contact_step() and apply forces.
+   The contact protocol of superellipsoids: one time step of one pair whose
+   bounding spheres overlap, or of one particle and one wall face in reach,
+   from the contact's cache (kept by the caller between steps: fix
+   neigh/history for pairs, the wall fix's per-atom history for walls) to its
+   contact geometry. It owns the solver's policy: for pairs the oriented
+   bounding box test with its cached axis (deferred for boxes that intersected
+   at the last test), separating planes kept within an epoch and the warm
+   start of the midway solve; for curved walls the warm start of the ascent;
+   for both the overlap (or the gap, for models acting beyond contact), the
+   curvature radius and the contact radius (contact_radii(), one rule).
+   Callers (pair style, wall fixes, their /omp variants, computes) only gather
+   bodies, call pair_contact_step() or wall_plane_step() / wall_surface_step()
+   and apply forces.
 
-   Conventions (those of superellipsoid_contact.h): n points from body i to
-   body j, the contact point X0 is the midway point; the cache always belongs
-   to the pair in one order (the caller's body i first).
+   Conventions (those of superellipsoid_contact.h and superellipsoid_wall.h):
+   for pairs n points from body i to body j, the contact point X0 is the
+   midway point, the cache always belongs to the pair in one order (the
+   caller's body i first); for walls the normal m points from the wall into
+   the particle, the contact point is the particle's deepest point beyond the
+   wall, and the wall's surface point of the contact is that point + delta m.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_SUPERELLIPSOID_PROTOCOL_H
 #define LMP_SUPERELLIPSOID_PROTOCOL_H
 
 #include "superellipsoid_contact.h"
+#include "superellipsoid_wall.h"
 
 #include <algorithm>
 #include <cmath>
@@ -94,6 +102,14 @@ struct PairContact {
   double contact_radius;
 };
 
+// the curvature radius and the contact radius of a contact (pair or wall) from its curvature
+// sum ksum (1 / R), its overlap delta and the cap (the smaller bounding radius; a wall's is
+// infinite): R capped at cap (flat faces: R would be infinite; pull-off and rolling radius stay
+// bounded), the contact radius capped_contact_radius(ksum, delta, cap) of the uncapped R; both
+// cap when the sum is not positive (flat on flat, or a particle flatter than a concave wall)
+void contact_radii(double ksum, double delta, double cap, double &curvature_radius,
+                   double &contact_radius);
+
 // one step of a pair whose bounding spheres overlap; cache: its PairCache::SIZE doubles
 // (read, and written as settings.update says). Returns out.geometry.
 bool pair_contact_step(const PlacedBody &i, const PlacedBody &j, double *cache,
@@ -102,11 +118,89 @@ bool pair_contact_step(const PlacedBody &i, const PlacedBody &j, double *cache,
 // zero the cache (bounding spheres apart: nothing about the pair is worth keeping)
 void forget_pair(double *cache);
 
+/* ----------------------------------------------------------------------
+   Walls: one face of a wall (a plane, or a curved face known through an oracle, see
+   superellipsoid_wall.h) and one particle whose bounding sphere reaches it (the caller's
+   test). The cache of a particle's contact with the face lives in the wall fix's per-atom
+   history, the model's history after it.
+------------------------------------------------------------------------- */
+
+// the doubles of a particle's cache for one wall face; all zero for a contact never seen (or
+// forgotten)
+struct WallCache {
+  enum : int {
+    POINT = 0,    // body-frame contact point of the last ascent that found it (3), all zero =
+                  // none: the warm start of a curved face (planes need none)
+    TOUCH = 3,    // 1 if in contact at the last step (beyond contact too)
+    SIZE = 4
+  };
+};
+
+struct WallStepSettings {
+  CurvatureMode curvature = CurvatureMode::MEAN;
+  bool curvature_needed = true;    // curvature radius and contact radius of a contact
+  // the cache advances (false in the setup of a run); TOUCH is written in either case
+  bool update = true;
+  // the caller's force model acts beyond contact: a separated particle that was in contact at
+  // the last step gets its gap
+  bool beyond_contact = false;
+  WallSettings surface;    // the ascent on curved faces
+};
+
+struct WallStep {
+  // statistics: an ascent was made (curved faces), it found the deepest point (planes: always;
+  // OFF_FACE counts as found: the ascent reached the face's end, the point is on the face),
+  // it stopped at the face's end, its Newton steps
+  bool solved, converged, off_face;
+  int iterations;
+  bool was_touching;    // TOUCH as found in the cache
+  bool touching;        // overlap > 0
+  // delta, curvature and contact radius are set: touching, or (beyond_contact) separated after
+  // a converged step of a particle that was in contact at the last step
+  bool geometry;
+  WallContact contact;    // point, branch, normal m (from the wall into the particle), wall point
+  double delta;           // overlap along m; negative: the gap
+  // contact_radii() of 1/R = k_p + 1/R_w (wall_curvature_sum()) with the particle's bounding
+  // radius as cap (the wall's is infinite): a sphere's R is LAMMPS' r R_w / (r + R_w) on a plane
+  // (R = r) and outside a convex face, capped at r inside a concave one; the contact radius
+  // sqrt(R delta) of the uncapped R in every case
+  double curvature_radius, contact_radius;
+};
+
+// one step of a particle in reach of the plane through point with unit normal (into the
+// particle's side), exact (plane_contact()); cache: its WallCache::SIZE doubles (read, and
+// written as settings.update says). Returns out.geometry.
+bool wall_plane_step(const PlacedBody &p, const Vec3 &point, const Vec3 &normal, double *cache,
+                     const WallStepSettings &settings, WallStep &out);
+// the same for a curved face given by an oracle (surface_contact()), warm started from the
+// contact point of the last step (in the body frame); an ascent that did not converge is no
+// warm start for the next step
+template <class Surface>
+bool wall_surface_step(const PlacedBody &p, const Surface &surface, double *cache,
+                       const WallStepSettings &settings, WallStep &out);
+
+// zero the cache (the face out of the particle's reach)
+void forget_wall(double *cache);
+
+namespace detail {
+  bool wall_step_geometry(const PlacedBody &p, double *cache, const WallStepSettings &set,
+                          WallStep &out);
+}
+
 /* ---------------------------------------------------------------------- */
 
 inline void forget_pair(double *cache)
 {
   std::fill(cache, cache + PairCache::SIZE, 0.0);
+}
+
+inline void contact_radii(double ksum, double delta, double cap, double &curvature_radius,
+                          double &contact_radius)
+{
+  curvature_radius = contact_radius = cap;
+  if (!(ksum > 0.0) || !std::isfinite(ksum)) return;
+  curvature_radius = std::min(1.0 / ksum, cap);
+  contact_radius = capped_contact_radius(ksum, delta, cap);
 }
 
 inline bool pair_contact_step(const PlacedBody &pi, const PlacedBody &pj, double *cache,
@@ -232,14 +326,74 @@ inline bool pair_contact_step(const PlacedBody &pi, const PlacedBody &pj, double
 
   const double rmin = std::min(pi.radius, pj.radius);
   out.curvature_radius = out.contact_radius = rmin;
-  if (set.curvature_needed) {
-    const double ksum = detail::curvature_sum(bi, bj, overlap, set.curvature);
-    if (ksum > 0.0 && std::isfinite(ksum)) {
-      out.curvature_radius = std::min(1.0 / ksum, rmin);
-      out.contact_radius = capped_contact_radius(ksum, out.delta, rmin);
-    }
-  }
+  if (set.curvature_needed)
+    contact_radii(detail::curvature_sum(bi, bj, overlap, set.curvature), out.delta, rmin,
+                  out.curvature_radius, out.contact_radius);
   return true;
+}
+
+/* ----------------------------------------------------------------------
+   walls
+------------------------------------------------------------------------- */
+
+inline void forget_wall(double *cache)
+{
+  std::fill(cache, cache + WallCache::SIZE, 0.0);
+}
+
+// the part of a wall step after the contact point: contact or (beyond contact) gap, TOUCH,
+// curvature radius and contact radius (the pair's rule, contact_radii())
+inline bool detail::wall_step_geometry(const PlacedBody &p, double *cache,
+                                       const WallStepSettings &set, WallStep &out)
+{
+  const WallContact &c = out.contact;
+  out.touching = c.touching;
+  out.geometry = false;
+  const bool in_reach = set.beyond_contact && out.was_touching;
+  if (!c.touching && !(in_reach && out.converged)) {
+    cache[WallCache::TOUCH] = 0.0;
+    return false;
+  }
+  out.geometry = true;
+  out.delta = c.touching ? c.overlap : std::min(c.overlap, 0.0);
+  cache[WallCache::TOUCH] = c.touching ? 1.0 : 0.0;
+  out.curvature_radius = out.contact_radius = p.radius;
+  if (set.curvature_needed)
+    contact_radii(
+        wall_curvature_sum(surface_inverse_radius(p.body, c.point, set.curvature), c.wall_radius),
+        out.delta, p.radius, out.curvature_radius, out.contact_radius);
+  return true;
+}
+
+inline bool wall_plane_step(const PlacedBody &p, const Vec3 &point, const Vec3 &normal,
+                            double *cache, const WallStepSettings &set, WallStep &out)
+{
+  out.solved = out.off_face = false;
+  out.converged = true;
+  out.iterations = 0;
+  out.was_touching = cache[WallCache::TOUCH] != 0.0;
+  out.contact = plane_contact(p.body, point, normal);
+  return detail::wall_step_geometry(p, cache, set, out);
+}
+
+template <class Surface>
+inline bool wall_surface_step(const PlacedBody &p, const Surface &surface, double *cache,
+                              const WallStepSettings &set, WallStep &out)
+{
+  using C = WallCache;
+  out.was_touching = cache[C::TOUCH] != 0.0;
+  WallGuess guess;
+  guess.point = Vec3(cache[C::POINT], cache[C::POINT + 1], cache[C::POINT + 2]);
+  guess.valid = guess.point != Vec3::Zero();
+  out.contact = surface_contact(p.body, surface, guess, set.surface);
+  out.solved = true;
+  out.iterations = out.contact.iterations;
+  out.off_face = out.contact.status == WallStatus::OFF_FACE;
+  out.converged = out.contact.status == WallStatus::CONVERGED || out.off_face;
+  if (set.update)
+    for (int k = 0; k < 3; k++)
+      cache[C::POINT + k] = out.converged ? out.contact.body_point[k] : 0.0;
+  return detail::wall_step_geometry(p, cache, set, out);
 }
 
 }    // namespace SuperEllipsoid

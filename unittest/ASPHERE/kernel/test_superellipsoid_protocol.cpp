@@ -203,3 +203,129 @@ TEST(SuperellipsoidProtocol, cache_read_only_and_forgotten)
   forget_pair(cache.data());
   for (int k = 0; k < PairCache::SIZE; ++k) EXPECT_EQ(cache[k], 0.0) << k;
 }
+
+// ---- walls
+
+namespace {
+
+// inside (concave) or outside (convex) of an infinite cylinder along z through the origin, of
+// radius R: LAMMPS' signed mean radius -+2R
+struct Cylinder {
+  double R;
+  bool inside;
+  mutable int calls = 0;
+  SurfacePoint operator()(const Vec3 &X) const
+  {
+    ++calls;
+    Vec3 u(X[0], X[1], 0.0);
+    u.normalize();
+    return {true, Vec3(R * u[0], R * u[1], X[2]), inside ? Vec3(-u) : u,
+            inside ? -2.0 * R : 2.0 * R};
+  }
+};
+
+}    // namespace
+
+// a sphere on a plane: overlap r - d, lever arm -r m, the curvature radius r (LAMMPS' Reff of a
+// flat wall), contact radius sqrt(r delta); apart by a gap: nothing, or with beyond_contact
+// after a contact the gap (TOUCH cleared, the caller's model sets it again)
+TEST(SuperellipsoidProtocol, wall_plane_sphere_limit)
+{
+  const double r = 0.6;
+  const Shape s = make_shape(r, r, r, 2.0, 2.0);
+  const Vec3 m = Vec3(0.2, -0.4, 0.9).normalized(), P(0.3, 0.1, -0.2);
+  Random rng(3);
+  for (double d : {0.59, 0.5, 0.6 + 1e-3}) {
+    const PlacedBody p = placed(s, P + d * m, rng.rotation());
+    for (bool beyond : {false, true}) {
+      std::vector<double> cache(WallCache::SIZE, 0.0);
+      cache[WallCache::TOUCH] = 1.0;
+      WallStepSettings set;
+      set.beyond_contact = beyond;
+      WallStep c;
+      const bool geometry = wall_plane_step(p, P, m, cache.data(), set, c);
+      EXPECT_TRUE(c.was_touching);
+      EXPECT_FALSE(c.solved);
+      EXPECT_EQ(c.touching, d < r);
+      EXPECT_EQ(geometry, d < r || beyond) << d;
+      EXPECT_EQ(cache[WallCache::TOUCH], d < r ? 1.0 : 0.0);
+      if (!geometry) continue;
+      EXPECT_NEAR(c.delta, r - d, 1e-15);
+      EXPECT_LT((c.contact.normal - m).norm(), 1e-15);
+      EXPECT_LT((c.contact.branch + r * m).norm(), 1e-15);
+      EXPECT_LT((c.contact.wall_point - (p.body.center - d * m)).norm(), 1e-15);
+      EXPECT_NEAR(c.curvature_radius, r, 1e-14);
+      if (d < r) EXPECT_NEAR(c.contact_radius, std::sqrt(r * (r - d)), 1e-14);
+    }
+  }
+}
+
+// a sphere inside and outside a cylinder: 1/R = 1/r + 1/R_w (LAMMPS' Reff r R_w / (r + R_w)),
+// capped at r inside (R > r there), contact radius sqrt(R delta) of the uncapped R; the cache
+// then holds the body-frame contact point, from which the next step starts (fewer oracle
+// calls, the same contact); update = false leaves the cache as it was
+TEST(SuperellipsoidProtocol, wall_surface_sphere_limit_and_cache)
+{
+  const double r = 0.5, R = 3.0, d = 0.45;
+  const Shape s = make_shape(r, r, r, 2.0, 2.0);
+  Random rng(5);
+  for (bool inside : {true, false}) {
+    Cylinder wall{R, inside};
+    const double rho = inside ? R - d : R + d;
+    const Vec3 e = Vec3(0.6, 0.8, 0.0);
+    const PlacedBody p = placed(s, Vec3(rho * e[0], rho * e[1], 0.7), rng.rotation());
+    std::vector<double> cache(WallCache::SIZE, 0.0);
+    WallStepSettings set;
+    WallStep c;
+    ASSERT_TRUE(wall_surface_step(p, wall, cache.data(), set, c));
+    const int cold_calls = wall.calls;
+    EXPECT_TRUE(c.solved && c.converged && c.touching && !c.was_touching);
+    EXPECT_NEAR(c.delta, r - d, 1e-14);
+    const Vec3 m = inside ? Vec3(-e) : e;
+    EXPECT_LT((c.contact.normal - m).norm(), 1e-12);
+    const double Rw = inside ? -2.0 * R : 2.0 * R, reff = r * Rw / (r + Rw);
+    EXPECT_NEAR(c.curvature_radius, std::min(reff, r), 1e-12);
+    EXPECT_NEAR(c.contact_radius, std::sqrt(reff * (r - d)), 1e-12);
+    const Vec3 cached(cache[WallCache::POINT], cache[WallCache::POINT + 1],
+                      cache[WallCache::POINT + 2]);
+    EXPECT_LT((cached - c.contact.body_point).norm(), 1e-15);
+    EXPECT_EQ(cache[WallCache::TOUCH], 1.0);
+
+    // warm: the same contact from the cache, with fewer calls of the oracle
+    wall.calls = 0;
+    WallStep warm;
+    ASSERT_TRUE(wall_surface_step(p, wall, cache.data(), set, warm));
+    EXPECT_TRUE(warm.was_touching);
+    EXPECT_NEAR(warm.delta, c.delta, 1e-14);
+    EXPECT_LT(wall.calls, cold_calls);
+
+    // read only
+    const std::vector<double> before = cache;
+    set.update = false;
+    PlacedBody moved = p;
+    moved.body.center[2] += 0.1;
+    moved.body.rot = rng.rotation();
+    wall_surface_step(moved, wall, cache.data(), set, warm);
+    for (int k = 0; k < WallCache::SIZE; ++k) EXPECT_EQ(cache[k], before[k]) << k;
+    forget_wall(cache.data());
+    for (int k = 0; k < WallCache::SIZE; ++k) EXPECT_EQ(cache[k], 0.0) << k;
+  }
+}
+
+// a rounded cube flat on a plane: the curvature sum vanishes, both radii are the cap (the
+// bounding radius); curvature_needed = false leaves them at the cap too
+TEST(SuperellipsoidProtocol, wall_flat_face_caps)
+{
+  const Shape s = make_shape(0.5, 0.5, 0.5, 8.0, 8.0);
+  const PlacedBody p = placed(s, Vec3(0.0, 0.0, 0.49), Mat3::Identity());
+  for (bool needed : {true, false}) {
+    std::vector<double> cache(WallCache::SIZE, 0.0);
+    WallStepSettings set;
+    set.curvature_needed = needed;
+    WallStep c;
+    ASSERT_TRUE(wall_plane_step(p, Vec3::Zero(), Vec3::UnitZ(), cache.data(), set, c));
+    EXPECT_NEAR(c.delta, 0.01, 1e-15);
+    EXPECT_EQ(c.curvature_radius, s.bound_radius);
+    EXPECT_EQ(c.contact_radius, s.bound_radius);
+  }
+}
