@@ -50,6 +50,7 @@
 #include "neighbor.h"
 #include "update.h"
 
+#include "superellipsoid_atoms.h"
 #include "superellipsoid_protocol.h"
 #include "superellipsoid_shape.h"
 
@@ -75,99 +76,12 @@ constexpr int MAX_WARNINGS = 10;    // warnings per run and rank about failed so
 constexpr int SVECTOR_GRANULAR = 12;
 constexpr int SVECTOR_GEOMETRY = 7;
 
-bool same_shape(const AtomVecEllipsoid::BonusSuper &bonus, const SuperEllipsoid::Shape &shape)
-{
-  return shape.half[0] == bonus.shape[0] && shape.half[1] == bonus.shape[1] &&
-      shape.half[2] == bonus.shape[2] && shape.n1 == bonus.block[0] && shape.n2 == bonus.block[1];
-}
-
-// place a shape: centre and rotation (body -> space) from the quaternion
-
-void place_body(const AtomVecEllipsoid::BonusSuper &bonus, const double *x,
-                const SuperEllipsoid::Shape &shape, SuperEllipsoid::Body &body)
-{
-  double rot[3][3];
-  MathExtra::quat_to_mat(bonus.quat, rot);
-  body.shape = &shape;
-  body.center = Vec3(x[0], x[1], x[2]);
-  for (int a = 0; a < 3; a++)
-    for (int b = 0; b < 3; b++) body.rot(a, b) = rot[a][b];
-}
-
-// space-frame angular velocity from angular momentum and principal inertia,
-// the same operation as MathExtra::mq_to_omega(), reusing the rotation matrix
-
-void angular_velocity(const SuperEllipsoid::Body &body, const double *angmom, const double *inertia,
-                      double *omega)
-{
-  const Vec3 wbody = body.rot.transpose() * Vec3(angmom[0], angmom[1], angmom[2]);
-  Vec3 w;
-  for (int a = 0; a < 3; a++) w[a] = (inertia[a] == 0.0) ? 0.0 : wbody[a] / inertia[a];
-  const Vec3 wspace = body.rot * w;
-  omega[0] = wspace[0];
-  omega[1] = wspace[1];
-  omega[2] = wspace[2];
-}
-
-inline bool bad_particle(const AtomVecEllipsoid::BonusSuper &bonus)
-{
-  return !(bonus.shape[0] > 0.0 && bonus.shape[1] > 0.0 && bonus.shape[2] > 0.0 &&
-           bonus.block[0] >= 2.0 && bonus.block[1] >= 2.0);
-}
-
-// velocity of a particle's material point at branch vector r: v + omega x r
-inline void point_velocity(const double *v, const double *omega, const double *r, double *out)
-{
-  double w[3];
-  MathExtra::cross3(omega, r, w);
-  MathExtra::add3(v, w, out);
-}
+using SuperellipsoidAtoms::angular_velocity;
+using SuperellipsoidAtoms::bad_particle;
+using SuperellipsoidAtoms::place_body;
+using SuperellipsoidAtoms::point_velocity;
 
 }    // namespace
-
-/* ----------------------------------------------------------------------
-   the distinct kernel shapes (half axes and blockiness) of owned + ghost
-   atoms, each built once, and every atom's index into them. An atom's index
-   from the last step is kept while it still names the atom's shape (atoms
-   move between slots when the lists are rebuilt: then the previous atom's
-   shape, then the hash, are tried). Started afresh when atoms leaving have
-   made it much larger than the atoms present.
-------------------------------------------------------------------------- */
-
-struct LAMMPS_NS::ShapeTable {
-  struct KeyHash {
-    size_t operator()(const std::array<double, 5> &k) const
-    {
-      size_t h = 0;
-      for (double v : k) h = h * 1000003u ^ std::hash<double>()(v);
-      return h;
-    }
-  };
-  std::vector<SuperEllipsoid::Shape> shapes;
-  std::unordered_map<std::array<double, 5>, int, KeyHash> index_of;
-  std::vector<int> atom_index;
-
-  int find(const AtomVecEllipsoid::BonusSuper &bonus, int i)
-  {
-    const int last = atom_index[i];
-    if (last >= 0 && last < (int) shapes.size() && same_shape(bonus, shapes[last])) return last;
-    if (i > 0 && same_shape(bonus, shapes[atom_index[i - 1]])) return atom_index[i - 1];
-    const std::array<double, 5> key = {bonus.shape[0], bonus.shape[1], bonus.shape[2],
-                                       bonus.block[0], bonus.block[1]};
-    const auto found = index_of.find(key);
-    if (found != index_of.end()) return found->second;
-    shapes.push_back(SuperEllipsoid::make_shape(key[0], key[1], key[2], key[3], key[4]));
-    index_of.emplace(key, (int) shapes.size() - 1);
-    return (int) shapes.size() - 1;
-  }
-
-  void clear()
-  {
-    shapes.clear();
-    index_of.clear();
-    std::fill(atom_index.begin(), atom_index.end(), -1);
-  }
-};
 
 /* ----------------------------------------------------------------------
    what the pair loop reads of an owned or ghost atom, packed
