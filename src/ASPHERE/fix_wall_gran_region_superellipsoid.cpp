@@ -1,0 +1,296 @@
+// clang-format off
+/* ----------------------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   Copyright (2003) Sandia Corporation.  Under the terms of Contract
+   DE-AC04-94AL85000 with Sandia Corporation, the U.S. Government retains
+   certain rights in this software.  This software is distributed under
+   the GNU General Public License.
+
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+// clang-format on
+
+/* ----------------------------------------------------------------------
+   Region walls of superellipsoid particles: the region adapter of
+   superellipsoid_wall.h. Per particle, the faces that Region::surface()
+   reports for its centre (cutoff: the bounding radius, plus the reach of a
+   model acting beyond contact), each with its own contact and history slot
+   (keyed by iwall, as fix wall/gran/region):
+   - radius-0 faces (planes, the faces of blocks and prisms, the caps of
+     cylinders and cones, the edges and corners of an obstacle): the plane
+     through the centre's nearest point S_c normal to m_c = (X_c - S_c)/r,
+     exact on a face (wall_plane_step());
+   - curved faces: the deepest point by the kernel's ascent
+     (wall_surface_step()) with RegionFace as the oracle.
+   The wall's velocity is the region's (Region::velocity_contact()) at the
+   wall point of the contact.
+------------------------------------------------------------------------- */
+
+#include "fix_wall_gran_region_superellipsoid.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "region.h"
+#include "update.h"
+
+#include "superellipsoid_atoms.h"
+#include "superellipsoid_protocol.h"
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+using namespace LAMMPS_NS;
+using SuperEllipsoid::SurfacePoint;
+using SuperEllipsoid::Vec3;
+using SuperEllipsoid::WallStep;
+
+namespace {
+
+constexpr double BIG = 1.0e20;
+
+/* ----------------------------------------------------------------------
+   one curved face of a region as the kernel's oracle: for X on either side,
+   the nearest point S of the face, the unit normal m there into the
+   particles' side, the face's radius (that of the centre's contact: only
+   reported). Only curved contacts (radius != 0) belong to a curved face: on
+   the particles' side the region's curved contact of the same iwall,
+   m = (X - S)/|X - S|; beyond the wall the nearest curved contact of the
+   other side (the region's interior flag flipped, as region union does for
+   its sub-regions), m = (S - X)/|S - X|. A point beyond a flat face next to
+   the curved one (a cap) has no such contact: not found, the ascent stays on
+   the face. A region with open faces reports both sides at once: m then
+   points as m_c does. X on the surface (|X - S| = 0) is asked again, moved
+   by shift along m_c.
+------------------------------------------------------------------------- */
+
+struct RegionFace {
+  Region *region;
+  int iwall;
+  Vec3 normal;      // m_c, at the centre's nearest point
+  double radius;    // of the centre's contact
+  double shift;     // a round-off length of the particle
+
+  // the region's curved contact nearest to X: of face iwall if iwall >= 0
+  const Region::Contact *nearest(const Vec3 &X, int wall) const
+  {
+    const int n = region->surface(X[0], X[1], X[2], BIG);
+    const Region::Contact *best = nullptr;
+    for (int k = 0; k < n; k++) {
+      const Region::Contact &c = region->contact[k];
+      if ((wall >= 0 && c.iwall != wall) || c.radius == 0.0) continue;
+      if (!best || c.r < best->r) best = &c;
+    }
+    return best;
+  }
+
+  SurfacePoint operator()(const Vec3 &X) const
+  {
+    SurfacePoint out = {false, X, normal, radius};
+    for (int attempt = 0; attempt < 2; attempt++) {
+      const Vec3 Y = attempt ? Vec3(X + shift * normal) : X;
+      double side = 1.0;
+      const Region::Contact *c = nearest(Y, iwall);
+      if (!c) {
+        region->interior ^= 1;
+        c = nearest(Y, -1);
+        region->interior ^= 1;
+        side = -1.0;
+      }
+      if (!c) return out;
+      const Vec3 del(c->delx, c->dely, c->delz);
+      const double r = del.norm();
+      if (!(r > 0.0)) continue;
+      out.point = Y - del;
+      out.normal = (side / r) * del;
+      if (region->openflag && out.normal.dot(normal) < 0.0) out.normal = -out.normal;
+      out.found = true;
+      return out;
+    }
+    return out;
+  }
+};
+
+}    // namespace
+
+// a face in reach of a particle's centre: the region's contact for the centre, the step
+struct FixWallGranRegionSuperellipsoid::Face {
+  Region::Contact contact;
+  WallStep step;
+};
+
+/* ---------------------------------------------------------------------- */
+
+FixWallGranRegionSuperellipsoid::FixWallGranRegionSuperellipsoid(LAMMPS *lmp, int narg,
+                                                                 char **arg) :
+    FixWallGranSuperellipsoid(lmp, narg, arg),
+    region(nullptr), faces(nullptr)
+{
+  motion_resetflag = 0;
+  region = domain->get_region_by_id(idregion);
+  faces = new Face[tmax];
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixWallGranRegionSuperellipsoid::~FixWallGranRegionSuperellipsoid()
+{
+  delete[] faces;
+}
+
+/* ----------------------------------------------------------------------
+   the region again (it may have been redefined between runs), its motion
+   reset if it changed or if the restart file's does not fit it (as fix
+   wall/gran/region)
+------------------------------------------------------------------------- */
+
+void FixWallGranRegionSuperellipsoid::init()
+{
+  FixWallGranSuperellipsoid::init();
+
+  Region *now = domain->get_region_by_id(idregion);
+  if (!now) error->all(FLERR, "{}: region {} does not exist", command, idregion);
+  if (now != region) {
+    if (now->tmax != tmax)
+      error->all(FLERR,
+                 "{}: region {} was redefined with {} faces a particle can touch, not {}; define "
+                 "the fix anew",
+                 command, idregion, now->tmax, tmax);
+    region = now;
+    if (comm->me == 0)
+      error->warning(FLERR, "{}: region {} changed between runs, resetting its motion", command,
+                     idregion);
+    region->reset_vel();
+  }
+  if (motion_resetflag) {
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "{}: region {} is inconsistent with the restart file, resetting its motion",
+                     command, idregion);
+    region->reset_vel();
+    motion_resetflag = 0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   owned particles of the group whose centre lies beyond the region's surface
+------------------------------------------------------------------------- */
+
+int FixWallGranRegionSuperellipsoid::count_beyond()
+{
+  if (region->dynamic_check()) region->prematch();
+  int n = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & groupbit) && !region->match(atom->x[i][0], atom->x[i][1], atom->x[i][2]))
+      n++;
+  return n;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
+{
+  prepare_step();
+
+  // the region's motion now; set_velocity() also moves its previous position to this step
+  const int dynamic = region->dynamic_check();
+  if (dynamic) {
+    region->prematch();
+    region->set_velocity();
+  }
+
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+
+  Particle p;
+  std::vector<int> iwall(tmax);
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+
+    // the faces in reach of the bounding sphere; a centre beyond the surface: no contact
+    int nc = 0;
+    if (region->match(x[i][0], x[i][1], x[i][2])) {
+      nc = region->surface(x[i][0], x[i][1], x[i][2], radius[i] + reach(i));
+      if (nc > tmax)
+        error->one(FLERR, "{}: atom {} is in reach of {} faces of region {}, at most {} expected",
+                   command, atom->tag[i], nc, idregion, tmax);
+    } else {
+      stats[STAT_BEYOND] += 1.0;
+    }
+    for (int k = 0; k < nc; k++) {
+      faces[k].contact = region->contact[k];
+      iwall[k] = region->contact[k].iwall;
+    }
+    const int *slot = match_slots(i, iwall.data(), nc);
+    if (nc == 0) continue;
+
+    // the contact geometry of each face (the oracle's calls overwrite region->contact)
+    gather(i, p);
+    const Vec3 centre(x[i][0], x[i][1], x[i][2]);
+    bool curved = false;
+    for (int k = 0; k < nc; k++) {
+      const Region::Contact &rc = faces[k].contact;
+      WallStep &c = faces[k].step;
+      double *cache = &history[i][slot[k] * slot_size];
+      const Vec3 del(rc.delx, rc.dely, rc.delz);
+      const double r = del.norm();
+      if (!(r > 0.0)) {    // the centre on the surface: no normal
+        c.solved = c.geometry = false;
+        continue;
+      }
+      const Vec3 m = del / r;
+      if (rc.radius == 0.0) {
+        SuperEllipsoid::wall_plane_step(p.placed, centre - del, m, cache, *settings, c);
+      } else {
+        const RegionFace face = {region, rc.iwall, m, rc.radius,
+                                 1e-12 * p.placed.body.shape->avg_radius};
+        SuperEllipsoid::wall_surface_step(p.placed, face, cache, *settings, c);
+        curved = true;
+      }
+    }
+    if (dynamic && curved) region->surface(x[i][0], x[i][1], x[i][2], radius[i] + reach(i));
+
+    // forces, the wall's velocity at the wall point of each contact
+    double deepest = -BIG;
+    for (int k = 0; k < nc; k++) {
+      WallStep &c = faces[k].step;
+      double *cache = &history[i][slot[k] * slot_size];
+      double vwall[3] = {0.0, 0.0, 0.0};
+      if (dynamic && c.geometry) {
+        // velocity_contact() takes the wall point as x - del of contact k
+        const Region::Contact &rc = faces[k].contact;
+        double xq[3] = {c.contact.wall_point[0] + rc.delx, c.contact.wall_point[1] + rc.dely,
+                        c.contact.wall_point[2] + rc.delz};
+        region->velocity_contact(vwall, xq, k);
+      }
+      contact(i, p, c, vwall, cache, 0, deepest);
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   restart files: the region's motion, as fix wall/gran/region (the wiggle of
+   the plane fix has no meaning here)
+------------------------------------------------------------------------- */
+
+void FixWallGranRegionSuperellipsoid::write_restart(FILE *fp)
+{
+  if (comm->me) return;
+  int len = 0;
+  region->length_restart_string(len);
+  fwrite(&len, sizeof(int), 1, fp);
+  region->write_restart(fp);
+}
+
+void FixWallGranRegionSuperellipsoid::restart(char *buf)
+{
+  int n = 0;
+  if (!region->restart(buf, n)) motion_resetflag = 1;
+}

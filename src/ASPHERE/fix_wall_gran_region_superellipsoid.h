@@ -1,0 +1,52 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   Copyright (2003) Sandia Corporation.  Under the terms of Contract
+   DE-AC04-94AL85000 with Sandia Corporation, the U.S. Government retains
+   certain rights in this software.  This software is distributed under
+   the GNU General Public License.
+
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(wall/gran/region/superellipsoid,FixWallGranRegionSuperellipsoid);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_WALL_GRAN_REGION_SUPERELLIPSOID_H
+#define LMP_FIX_WALL_GRAN_REGION_SUPERELLIPSOID_H
+
+#include "fix_wall_gran_superellipsoid.h"
+
+namespace LAMMPS_NS {
+
+// fix wall/gran/region of superellipsoid particles: the faces of any LAMMPS region with
+// surfaces (moving, rotating, of variable shape), one contact per face and particle
+class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
+ public:
+  FixWallGranRegionSuperellipsoid(class LAMMPS *, int, char **);
+  ~FixWallGranRegionSuperellipsoid() override;
+  void init() override;
+  void post_force(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+ protected:
+  class Region *region;
+  int motion_resetflag;    // the restart file's motion of the region does not fit it
+
+  // per face in reach of the particle's centre: the region's contact and the kernel's step
+  struct Face;
+  Face *faces;
+
+  int count_beyond() override;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
