@@ -95,7 +95,7 @@ endforeach()
 register_yaml_tests(test_dem_05 "${DEM_DIR}/tests/dem05-granular-oblique-3d.yaml" Host "${DEM_DIR}/tests")
 
 # ---- our own tests
-foreach(_dir ASPHERE/kernel ASPHERE/pair ASPHERE/compute OPENMP plugin examples)
+foreach(_dir ASPHERE/kernel ASPHERE/pair ASPHERE/compute ASPHERE/fix OPENMP plugin examples)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt")
     add_subdirectory(${_dir})
   endif()

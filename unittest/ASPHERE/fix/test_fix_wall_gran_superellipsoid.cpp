@@ -1,0 +1,621 @@
+/* ----------------------------------------------------------------------
+   LAMMPS - Large-scale Atomic/Molecular Massively Parallel Simulator
+   https://www.lammps.org/, Sandia National Laboratories
+   LAMMPS development team: developers@lammps.org
+
+   Copyright (2003) Sandia Corporation.  Under the terms of Contract
+   DE-AC04-94AL85000 with Sandia Corporation, the U.S. Government retains
+   certain rights in this software.  This software is distributed under
+   the GNU General Public License.
+
+   See the README file in the top-level LAMMPS directory.
+------------------------------------------------------------------------- */
+
+// fix wall/gran/superellipsoid and wall/gran/region/superellipsoid in LAMMPS runs: the sphere
+// limit against fix wall/gran and wall/gran/region, analytic solutions (resting, rebound,
+// sliding, rocking), the wall's load, history through sorting and exchange, errors.
+
+#include "atom.h"
+#include "domain.h"
+#include "fix.h"
+#include "info.h"
+#include "input.h"
+#include "lammps.h"
+#include "modify.h"
+#include "update.h"
+
+#include "wall_test_utils.h"
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <mpi.h>
+#include <string>
+#include <utility>
+#include <vector>
+
+using namespace WallTest;
+using ::testing::ContainsRegex;
+using ::testing::HasSubstr;
+
+namespace {
+
+bool have_styles()
+{
+    LAMMPS *lmp = make_lammps();
+    bool ok     = LAMMPS_NS::Info(lmp).has_style("fix", "wall/gran/superellipsoid") &&
+              LAMMPS_NS::Info(lmp).has_style("fix", "wall/gran");
+    destroy(lmp);
+    return ok;
+}
+
+// --------------------------------------------------------------------------
+// sphere limit: spheres (shape D D D, block 2 2) against atom_style sphere with fix
+// wall/gran (granular syntax) or wall/gran/region, the same coefficients, spinning
+// --------------------------------------------------------------------------
+
+enum class Geometry { PLANES, CYLINDER, CONE, SPHERE_OUT, ROTATING_CYLINDER };
+
+// overlap of particle k with its wall at the start: -0.02 (a gap) to 0.04
+double overlap_of(int k)
+{
+    return 0.03 * sin(1.7 * k + 0.3) + 0.01;
+}
+
+// 12 to 16 spheres of diameter 1, each near a wall (some near two), none touching another
+std::vector<std::array<double, 3>> positions(Geometry g)
+{
+    std::vector<std::array<double, 3>> p;
+    const double r = 0.5;
+    switch (g) {
+        case Geometry::PLANES:
+            for (int k = 0; k < 12; k++) {
+                const double z = (k % 2) ? 4.0 - r + overlap_of(k) : r - overlap_of(k);
+                p.push_back({-3.0 + 2.0 * (k % 4), -2.0 + 2.0 * (k / 4), z});
+            }
+            break;
+        case Geometry::CYLINDER:
+        case Geometry::ROTATING_CYLINDER:
+            // radius 3, z from 0 to 4: on the side, some on a cap as well (an edge)
+            for (int k = 0; k < 12; k++) {
+                const double t = 2.0 * M_PI * k / 12, rho = 3.0 - r + overlap_of(k);
+                const double z = (k % 3 == 0) ? r - overlap_of(k + 5)
+                                              : ((k % 3 == 1) ? 2.0 : 4.0 - r + overlap_of(k + 7));
+                p.push_back({rho * cos(t), rho * sin(t), z});
+            }
+            break;
+        case Geometry::CONE: {
+            // radius 1.5 + z / 2 from z = 0 to 4: half angle atan(1/2)
+            const double ca = 2.0 / sqrt(5.0);
+            for (int k = 0; k < 16; k++) {
+                const double z = (k < 8) ? 1.5 : 2.9, t = 2.0 * M_PI * (k % 8) / 8 + 0.3 * (k >= 8);
+                const double rho = 1.5 + 0.5 * z - (r - overlap_of(k)) / ca;
+                p.push_back({rho * cos(t), rho * sin(t), z});
+            }
+            break;
+        }
+        case Geometry::SPHERE_OUT:
+            // outside a ball of radius 1.5 centred at (0, 0, 2): Fibonacci directions
+            for (int k = 0; k < 12; k++) {
+                const double cz = 1.0 - (2.0 * k + 1.0) / 12, s = sqrt(1.0 - cz * cz);
+                const double phi = k * M_PI * (3.0 - sqrt(5.0)), d = 1.5 + r - overlap_of(k);
+                p.push_back({d * s * cos(phi), d * s * sin(phi), 2.0 + d * cz});
+            }
+            break;
+    }
+    return p;
+}
+
+std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &model,
+                                     const std::string &extra)
+{
+    std::vector<std::string> c = {
+        "units lj",
+        ours ? "atom_style ellipsoid superellipsoid" : "atom_style sphere",
+        "atom_modify map array",
+        "comm_modify vel yes",
+        g == Geometry::PLANES ? "boundary p p f" : "boundary f f f",
+        "region box block -5 5 -5 5 -1 5",
+        "create_box 1 box",
+    };
+    for (const auto &x : positions(g))
+        c.push_back(fmt::format("create_atoms 1 single {:.17g} {:.17g} {:.17g} units box", x[0],
+                                x[1], x[2]));
+    c.emplace_back("set group all mass 1.0");
+    if (ours) {
+        c.emplace_back("set group all shape 1.0 1.0 1.0");
+        c.emplace_back("set group all block 2.0 2.0");
+    } else {
+        c.emplace_back("set group all diameter 1.0");
+        c.emplace_back("set group all mass 1.0");
+    }
+    c.emplace_back("velocity all create 2.0 4928459 loop geom");
+    c.emplace_back("timestep 0.0005");
+    c.emplace_back(ours ? "fix 1 all nve/asphere" : "fix 1 all nve/sphere");
+
+    const std::string style    = ours ? "wall/gran/superellipsoid" : "wall/gran";
+    const std::string rstyle   = ours ? "wall/gran/region/superellipsoid" : "wall/gran/region";
+    const std::string granular = ours ? "" : "granular ";
+    switch (g) {
+        case Geometry::PLANES:
+            c.push_back(
+                fmt::format("fix w all {} {}{} zplane 0.0 4.0 {}", style, granular, model, extra));
+            break;
+        case Geometry::CYLINDER:
+            c.emplace_back("region wall cylinder z 0 0 3.0 0.0 4.0 side in units box");
+            break;
+        case Geometry::ROTATING_CYLINDER:
+            c.emplace_back("variable theta equal 3.0*step*dt");
+            c.emplace_back("region wall cylinder z 0 0 3.0 0.0 4.0 side in units box rotate "
+                           "v_theta 0.3 -0.2 0 0 0 1");
+            break;
+        case Geometry::CONE:
+            c.emplace_back("region wall cone z 0 0 1.5 3.5 0.0 4.0 side in units box");
+            break;
+        case Geometry::SPHERE_OUT:
+            c.emplace_back("region wall sphere 0 0 2.0 1.5 side out units box");
+            break;
+    }
+    if (g != Geometry::PLANES)
+        c.push_back(
+            fmt::format("fix w all {} {}{} region wall {}", rstyle, granular, model, extra));
+
+    // a force of 30 pressing every particle on its wall: the contacts persist, slide and roll
+    c.emplace_back("variable rho atom sqrt(x*x+y*y)");
+    c.emplace_back("variable updown atom 30.0*(2*(z>2.0)-1)");
+    switch (g) {
+        case Geometry::PLANES:
+            c.emplace_back("variable fx atom 0.0");
+            c.emplace_back("variable fy atom 0.0");
+            c.emplace_back("variable fz atom v_updown");
+            break;
+        case Geometry::SPHERE_OUT:
+            c.emplace_back("variable d atom sqrt(x*x+y*y+(z-2.0)^2)");
+            c.emplace_back("variable fx atom -30.0*x/v_d");
+            c.emplace_back("variable fy atom -30.0*y/v_d");
+            c.emplace_back("variable fz atom -30.0*(z-2.0)/v_d");
+            break;
+        default:
+            c.emplace_back("variable fx atom 30.0*x/v_rho");
+            c.emplace_back("variable fy atom 30.0*y/v_rho");
+            c.emplace_back(g == Geometry::CONE ? "variable fz atom 0.0"
+                                               : "variable fz atom v_updown");
+    }
+    c.emplace_back("fix push all addforce v_fx v_fy v_fz");
+    return c;
+}
+
+struct SphereCase {
+    const char *name;
+    Geometry geometry;
+    const char *model;
+    const char *extra;
+};
+
+void PrintTo(const SphereCase &c, std::ostream *os)
+{
+    *os << c.name;
+}
+
+class SphereLimit : public ::testing::TestWithParam<SphereCase> {};
+
+const char *const HOOKE =
+    "hooke 2000.0 20.0 tangential linear_history 800.0 0.5 0.4 damping mass_velocity";
+const char *const HERTZ   = "hertz/material 1.0e5 0.5 0.3 tangential mindlin NULL 1.0 0.4 damping "
+                            "viscoelastic limit_damping";
+const char *const ROLLING = "hertz/material 1.0e5 20.0 0.3 tangential mindlin NULL 1.0 0.4 rolling "
+                            "sds 500.0 5.0 0.2 twisting marshall";
+
+TEST_P(SphereLimit, forces_torques_trajectory)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const SphereCase &p = GetParam();
+    LAMMPS *sph         = make_lammps();
+    LAMMPS *ell         = make_lammps();
+    run(sph, wall_system(false, p.geometry, p.model, p.extra));
+    run(ell, wall_system(true, p.geometry, p.model, p.extra));
+    set_spins(sph);
+    set_spins(ell);
+
+    run(sph, {"run 0 post no"});
+    run(ell, {"run 0 post no"});
+    const double fscale = max_abs(gather(sph, "f"));
+    const double tscale = max_abs(gather(sph, "torque"));
+    ASSERT_GT(fscale, 1.0);
+    ASSERT_GT(tscale, 1.0e-2);
+    const double df0 = max_diff(gather(sph, "f"), gather(ell, "f"));
+    const double dt0 = max_diff(gather(sph, "torque"), gather(ell, "torque"));
+    EXPECT_LT(df0, 1.0e-10 * fscale);
+    EXPECT_LT(dt0, 1.0e-10 * tscale);
+
+    run(sph, {"run 200 post no"});
+    run(ell, {"run 200 post no"});
+    const double fscale1 = max_abs(gather(sph, "f"));
+    ASSERT_GT(fscale1, 1.0);
+    const double df = max_diff(gather(sph, "f"), gather(ell, "f"));
+    const double dx = max_diff(gather(sph, "x"), gather(ell, "x"));
+    const double dv = max_diff(gather(sph, "v"), gather(ell, "v"));
+    const double dw = max_diff(gather(sph, "spin"), gather(ell, "spin"));
+    EXPECT_LT(dx, 1.0e-9);
+    EXPECT_LT(dv, 1.0e-9);
+    EXPECT_LT(dw, 1.0e-9);
+    EXPECT_LT(df, 1.0e-9 * fscale1);
+    if (verbose())
+        std::cout << p.name << ": |f| " << fscale << " |t| " << tscale << "; run 0: df/|f| "
+                  << df0 / fscale << " dt/|t| " << dt0 / tscale << "; 200 steps: df/|f| "
+                  << df / fscale << " dx " << dx << " dv " << dv << " domega " << dw << "\n";
+    destroy(sph);
+    destroy(ell);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    FixWallGranSuperellipsoid, SphereLimit,
+    ::testing::Values(
+        SphereCase{"planes_hooke", Geometry::PLANES, HOOKE, ""},
+        SphereCase{"planes_hertz", Geometry::PLANES, HERTZ, ""},
+        SphereCase{"planes_rolling_twisting", Geometry::PLANES, ROLLING, ""},
+        SphereCase{"planes_wiggle_normal", Geometry::PLANES, HOOKE, "wiggle z 0.05 0.3"},
+        SphereCase{"planes_wiggle_tangential", Geometry::PLANES, HERTZ, "wiggle x 0.1 0.2"},
+        SphereCase{"planes_shear", Geometry::PLANES, HOOKE, "shear y 1.5"},
+        SphereCase{"cylinder_hooke", Geometry::CYLINDER, HOOKE, ""},
+        SphereCase{"cylinder_hertz", Geometry::CYLINDER, HERTZ, ""},
+        SphereCase{"cone_hooke", Geometry::CONE, HOOKE, ""},
+        SphereCase{"cone_hertz", Geometry::CONE, HERTZ, ""},
+        SphereCase{"sphere_outside_rolling", Geometry::SPHERE_OUT, ROLLING, ""},
+        SphereCase{"rotating_cylinder_hooke", Geometry::ROTATING_CYLINDER, HOOKE, ""},
+        SphereCase{"rotating_cylinder_hertz", Geometry::ROTATING_CYLINDER, HERTZ, ""}),
+    [](const ::testing::TestParamInfo<SphereCase> &info) {
+        return std::string(info.param.name);
+    });
+
+// inside a concave face the curvature radius is capped at the particle's bounding radius r (the
+// pair style's rule: a wall's own is infinite), where fix wall/gran/region has
+// Reff = r R_w / (r + R_w) > r (R_w = -2R for a cylinder of radius R). Only the models that read
+// Reff itself differ (rolling, dmt, jkr): the contact radius sqrt(Reff delta) (hertz, mindlin,
+// viscoelastic) is that of the uncapped Reff. A spinning sphere on the side of a cylinder at
+// run 0, rolling sds below its Coulomb limit: the rolling torque gamma Reff^2 (omega x n) x n
+// of ours is (r / Reff)^2 times LAMMPS', all else equal
+TEST(FixWallGranSuperellipsoid, concave_rolling_radius_capped)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const double r = 0.5, R = 2.99, Reff = r * (-2.0 * R) / (r - 2.0 * R);
+    const std::string base =
+        "hooke 2000.0 20.0 tangential linear_history 800.0 0.5 0.4 damping mass_velocity";
+    auto torque = [&](bool ours, const std::string &model) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj", ours ? "atom_style ellipsoid superellipsoid" : "atom_style sphere",
+                  "atom_modify map array", "boundary f f f", "region box block -5 5 -5 5 -1 5",
+                  "create_box 1 box", "create_atoms 1 single 2.0 1.5 2.0 units box",
+                  "set group all mass 1.0",
+                  ours ? "set group all shape 1.0 1.0 1.0" : "set group all diameter 1.0",
+                  ours ? "set group all block 2.0 2.0" : "set group all mass 1.0",
+                  "region wall cylinder z 0 0 2.99 0.0 4.0 side in units box",
+                  fmt::format("fix w all {} {}{} region wall",
+                              ours ? "wall/gran/region/superellipsoid" : "wall/gran/region",
+                              ours ? "" : "granular ", model)});
+        set_spins(lmp);
+        run(lmp, {"run 0 post no"});
+        const Vec t = gather(lmp, "torque").at(1), f = gather(lmp, "f").at(1);
+        destroy(lmp);
+        return std::make_pair(t, f);
+    };
+    const std::string rolling = base + " rolling sds 500.0 1.0 0.2";
+    const auto none           = torque(false, base);
+    const auto theirs         = torque(false, rolling);
+    const auto ours           = torque(true, rolling);
+    const double ratio        = (r / Reff) * (r / Reff);
+    double worst = 0.0, size = 0.0;
+    for (int k = 0; k < 3; k++) {
+        const double roll_theirs = theirs.first[k] - none.first[k];
+        const double roll_ours   = ours.first[k] - none.first[k];
+        worst                    = std::max(worst, std::fabs(roll_ours - ratio * roll_theirs));
+        size                     = std::max(size, std::fabs(roll_theirs));
+        EXPECT_NEAR(ours.second[k], theirs.second[k], 1e-12 * 20.0);
+    }
+    ASSERT_GT(size, 1e-3);
+    EXPECT_LT(worst, 1e-12 * size);
+    if (verbose())
+        std::cout << "rolling torque " << size << ", ours/LAMMPS " << ratio << ", deviation "
+                  << worst / size << "\n";
+}
+
+// --------------------------------------------------------------------------
+// analytic solutions
+// --------------------------------------------------------------------------
+
+std::vector<std::string> one_particle(const std::string &shape, const std::string &block, double z,
+                                      const std::string &boundary = "p p f")
+{
+    return {"units lj",
+            "atom_style ellipsoid superellipsoid",
+            "atom_modify map array",
+            "boundary " + boundary,
+            "region box block -3 3 -3 3 -1 4",
+            "create_box 1 box",
+            fmt::format("create_atoms 1 single 0.1 -0.2 {:.17g} units box", z),
+            "set group all mass 1.0",
+            "set group all shape " + shape,
+            "set group all block " + block,
+            "fix 1 all nve/asphere"};
+}
+
+// a rounded cube (n = 8) at rest on a plane, at its equilibrium overlap m g / kn: the face's
+// support point is its centre, the contact carries the weight exactly (the wall's load is the
+// weight, the net force and torque vanish) and nothing drifts in 10^5 steps
+TEST(FixWallGranSuperellipsoid, rounded_cube_rests)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const double kn = 1.0e5, m = 1.0, g = 1.0, z0 = 0.5 - m * g / kn;
+    LAMMPS *lmp = make_lammps();
+    auto lines  = one_particle("1.0 1.0 1.0", "8.0 8.0", z0);
+    lines.insert(lines.end(),
+                 {"fix g all gravity 1.0 vector 0 0 -1",
+                  fmt::format("fix w all wall/gran/superellipsoid hooke {} 50.0 tangential "
+                              "linear_history 50000.0 0.5 0.5 damping mass_velocity zplane 0.0 "
+                              "NULL contacts",
+                              kn),
+                  "timestep 0.0001", "run 100000 post no"});
+    run(lmp, lines);
+    const auto *atom = lmp->atom;
+    EXPECT_NEAR(fix_vector(lmp, "w", 2), -m * g, 1e-12);
+    EXPECT_EQ(fix_vector(lmp, "w", 0), 0.0);
+    EXPECT_EQ(fix_vector(lmp, "w", 1), 0.0);
+    for (int k = 3; k < 6; k++)
+        EXPECT_EQ(fix_vector(lmp, "w", k), 0.0); // no hi wall
+    for (int k = 0; k < 3; k++) {
+        EXPECT_LT(std::fabs(atom->f[0][k]), 1e-12);
+        EXPECT_EQ(atom->torque[0][k], 0.0);
+        EXPECT_EQ(atom->angmom[0][k], 0.0);
+    }
+    EXPECT_EQ(atom->x[0][0], 0.1);
+    EXPECT_EQ(atom->x[0][1], -0.2);
+    EXPECT_NEAR(atom->x[0][2], z0, 1e-12);
+    // the contacts array: one contact, its force, the wall point below the centre, the radius
+    double **contacts = lmp->modify->get_fix_by_id("w")->array_atom;
+    EXPECT_EQ(contacts[0][0], 1.0);
+    EXPECT_NEAR(contacts[0][3], m * g, 1e-12);
+    EXPECT_EQ(contacts[0][4], 0.1);
+    EXPECT_EQ(contacts[0][5], -0.2);
+    EXPECT_NEAR(contacts[0][6], 0.0, 1e-15);
+    EXPECT_EQ(contacts[0][7], atom->radius[0]);
+    destroy(lmp);
+}
+
+// an ellipsoid (half axes 1, 0.5, 0.5) dropped on a plane, tip-on (long axis vertical) and
+// side-on: with hooke and mass_velocity the contact is a damped linear oscillator of mass
+// m_eff = m (the wall is infinitely heavy), m d'' + eta_n0 m d' + kn d = 0, which leaves after
+// half a period with e = exp(-pi zeta / sqrt(1 - zeta^2)), zeta = eta_n0 / (2 sqrt(kn / m));
+// the contact point is on the axis: no spin
+TEST(FixWallGranSuperellipsoid, ellipsoid_rebound_restitution)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const double kn = 1.0e4, eta = 20.0, m = 1.0, v0 = 1.0;
+    const double zeta    = eta / (2.0 * sqrt(kn / m));
+    const double e_exact = exp(-M_PI * zeta / sqrt(1.0 - zeta * zeta));
+    for (bool tip : {true, false}) {
+        const double h = tip ? 1.0 : 0.5;
+        LAMMPS *lmp    = make_lammps();
+        auto lines     = one_particle("2.0 1.0 1.0", "2.0 2.0", h + 0.005);
+        lines.insert(lines.end(),
+                     {tip ? "set group all quat 0 1 0 90" : "set group all quat 0 0 1 30",
+                      fmt::format("velocity all set 0.0 0.0 {}", -v0),
+                      fmt::format("fix w all wall/gran/superellipsoid hooke {} {} tangential "
+                                  "linear_history 5000.0 0.0 0.0 damping mass_velocity zplane 0.0 "
+                                  "NULL",
+                                  kn, eta),
+                      "timestep 0.00001", "run 5000 post no"});
+        run(lmp, lines);
+        const double e = lmp->atom->v[0][2] / v0;
+        if (verbose())
+            std::cout << (tip ? "tip-on" : "side-on") << ": e " << e << " exact " << e_exact
+                      << "\n";
+        EXPECT_NEAR(e, e_exact, 2.0e-4 * e_exact);
+        EXPECT_GT(lmp->atom->x[0][2], h + 0.005); // left the wall
+        for (int k = 0; k < 3; k++)
+            EXPECT_LT(std::fabs(lmp->atom->angmom[0][k]), 1e-12);
+        destroy(lmp);
+    }
+}
+
+// a blocky grain sliding on a plane: Coulomb friction decelerates it at mu g
+TEST(FixWallGranSuperellipsoid, sliding_block_decelerates_at_mu_g)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const double mu = 0.3, g = 1.0, kn = 1.0e5, m = 1.0;
+    LAMMPS *lmp = make_lammps();
+    auto lines  = one_particle("1.0 1.0 1.0", "8.0 8.0", 0.5 - m * g / kn);
+    lines.insert(lines.end(),
+                 {fmt::format("fix g all gravity {} vector 0 0 -1", g),
+                  fmt::format("fix w all wall/gran/superellipsoid hooke {} 200.0 tangential "
+                              "linear_history {} 0.0 {} damping mass_velocity zplane 0.0 NULL",
+                              kn, 0.5 * kn, mu),
+                  "timestep 0.0005", "run 2000 post no", "velocity all set 1.5 0.0 0.0",
+                  "run 200 post no"});
+    run(lmp, lines);
+    const double v1 = lmp->atom->v[0][0];
+    // the load on the wall averaged over the steps measured: the weight, and the friction
+    // that takes the block's momentum
+    run(lmp, {"reset_timestep 0", "fix load all ave/time 1 4000 4000 f_w[1] f_w[3]",
+              "run 4000 post no"});
+    const double v2    = lmp->atom->v[0][0];
+    const double decel = (v1 - v2) / (4000 * 0.0005);
+    if (verbose()) std::cout << "sliding: v1 " << v1 << " v2 " << v2 << " decel " << decel << "\n";
+    ASSERT_GT(v2, 0.0); // still sliding
+    EXPECT_NEAR(decel, mu * g, 0.01 * mu * g);
+    auto *load = lmp->modify->get_fix_by_id("load");
+    EXPECT_NEAR(load->compute_vector(0), m * decel, 1e-3 * m * decel);
+    EXPECT_NEAR(load->compute_vector(1), -m * g, 1e-3 * m * g);
+    destroy(lmp);
+}
+
+/* rocking without slip. A body of mass m, moment of inertia I about a horizontal axis through
+   its centre G, rests on a plane; G is at height h above the contact point P, and the
+   surface's radius of curvature at P in the plane of rocking is rho (the normal curvature in
+   that plane, not the mean curvature), centre of curvature C at height rho above P. Rolling by
+   a small angle theta without slip, the osculating circle rolls on the plane: C keeps its
+   height, G lies at distance rho - h below C, so its height is rho - (rho - h) cos(theta) and
+   U = m g (rho - h) theta^2 / 2 + const (stable if rho > h). The body turns about the contact
+   point (the instantaneous axis), |GP| = h to first order: T = (I + m h^2) theta'^2 / 2. Hence
+       omega^2 = m g (rho - h) / (I + m h^2).
+   An oblate spheroid of half axes a = b, c (c vertical) on its flat side: h = c, rho = a^2/c,
+   I = m (a^2 + c^2)/5: omega^2 = 5 g (a^2 - c^2) / (c (a^2 + 6 c^2)); a = 1, c = 0.5: 3 g. */
+TEST(FixWallGranSuperellipsoid, oblate_ellipsoid_rocking_period)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const double a = 1.0, c = 0.5, g = 1.0, m = 1.0, kn = 1.0e6;
+    const double omega  = sqrt(5.0 * g * (a * a - c * c) / (c * (a * a + 6.0 * c * c)));
+    const double period = 2.0 * M_PI / omega, I = m * (a * a + c * c) / 5.0;
+    const double amplitude = 0.005, w0 = amplitude * omega; // rad, rad/time
+    const double dt = 1.0e-4;
+    LAMMPS *lmp     = make_lammps();
+    auto lines      = one_particle("2.0 2.0 1.0", "2.0 2.0", c - m * g / kn);
+    lines.insert(lines.end(),
+                 {fmt::format("fix g all gravity {} vector 0 0 -1", g),
+                  // no damping, friction enough to roll without slip
+                  fmt::format("fix w all wall/gran/superellipsoid hooke {} 0.0 tangential "
+                              "linear_history {} 0.0 2.0 damping mass_velocity zplane 0.0 NULL",
+                              kn, kn),
+                  fmt::format("timestep {}", dt),
+                  // rolling: v_G = omega x (G - P) = w0 h along x
+                  fmt::format("velocity all set {} 0.0 0.0", w0 * c),
+                  fmt::format("set group all angmom 0.0 {} 0.0", I * w0), "variable vx equal vx[1]",
+                  "fix rec all vector 5 v_vx",
+                  fmt::format("run {} post no", static_cast<int>(4.2 * period / dt))});
+    run(lmp, lines);
+    // zero crossings of v_x (cos-like: the tilt, and the centre's x = h theta, are sine-like)
+    auto *rec   = lmp->modify->get_fix_by_id("rec");
+    const int n = rec->size_vector;
+    std::vector<double> crossings;
+    for (int k = 1; k < n; k++) {
+        const double v0 = rec->compute_vector(k - 1), v1 = rec->compute_vector(k);
+        if ((v0 > 0.0) != (v1 > 0.0)) crossings.push_back(5 * dt * (k - 1 + v0 / (v0 - v1)));
+    }
+    ASSERT_GE(crossings.size(), 8u);
+    const double measured = 2.0 * (crossings.back() - crossings.front()) / (crossings.size() - 1);
+    if (verbose())
+        std::cout << "rocking: period " << measured << " analytic " << period << " ("
+                  << crossings.size() << " crossings)\n";
+    EXPECT_NEAR(measured, period, 2.0e-4 * period);
+    destroy(lmp);
+}
+
+// the contacts array and the wall's load of a region: a rounded cube at rest on the bottom of
+// a cylinder (a radius-0 face of the region)
+TEST(FixWallGranSuperellipsoid, region_load)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const double kn = 1.0e5, m = 1.0, g = 1.0, z0 = 0.5 - m * g / kn;
+    LAMMPS *lmp = make_lammps();
+    auto lines  = one_particle("1.0 1.0 1.0", "8.0 8.0", z0, "f f f");
+    lines.insert(lines.end(),
+                 {"fix g all gravity 1.0 vector 0 0 -1",
+                  "region drum cylinder z 0 0 2.5 0.0 3.0 side in units box",
+                  fmt::format("fix w all wall/gran/region/superellipsoid hooke {} 50.0 tangential "
+                              "linear_history 50000.0 0.5 0.5 damping mass_velocity region drum "
+                              "contacts",
+                              kn),
+                  "timestep 0.0001", "run 20000 post no"});
+    run(lmp, lines);
+    EXPECT_EQ(lmp->modify->get_fix_by_id("w")->size_vector, 3);
+    EXPECT_NEAR(fix_vector(lmp, "w", 2), -m * g, 1e-12);
+    EXPECT_NEAR(fix_vector(lmp, "w", 0), 0.0, 1e-14);
+    double **contacts = lmp->modify->get_fix_by_id("w")->array_atom;
+    EXPECT_EQ(contacts[0][0], 1.0);
+    EXPECT_NEAR(contacts[0][3], m * g, 1e-12);
+    destroy(lmp);
+}
+
+// --------------------------------------------------------------------------
+// history through atom sorting: walls only, so that every particle's trajectory is its own
+// and sorting every step must not change a bit of it
+// --------------------------------------------------------------------------
+
+std::vector<std::string> sliding_grains(const std::string &sort)
+{
+    std::vector<std::string> c = {
+        "units lj",
+        "atom_style ellipsoid superellipsoid",
+        "atom_modify map array sort " + sort,
+        "boundary p p f",
+        "region box block -4 4 -4 4 0 5",
+        "create_box 2 box",
+        "region layer block -3.5 3.5 -3.5 3.5 0.6 1.4",
+        "create_atoms 1 random 24 8123 layer overlap 1.6 units box",
+        "set type 1 type/fraction 2 0.5 3311",
+        "set group all mass 1.0",
+        "set type 1 shape 1.2 0.9 0.8",
+        "set type 1 block 2.0 2.0",
+        "set type 2 shape 1.0 0.8 0.7",
+        "set type 2 block 6.0 3.0",
+        "set group all quat/random 18238",
+        "velocity all create 3.0 4928459 loop geom",
+        "timestep 0.0005",
+        "fix 1 all nve/asphere",
+        "fix g all gravity 10.0 vector 0 0 -1",
+        "fix w all wall/gran/superellipsoid hertz/material 1.0e5 20.0 0.3 tangential mindlin NULL "
+        "1.0 0.5 rolling sds 100.0 1.0 0.2 zplane 0.0 NULL shear x 0.5",
+    };
+    return c;
+}
+
+TEST(FixWallGranSuperellipsoid, history_survives_sorting)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *sorted   = make_lammps();
+    LAMMPS *unsorted = make_lammps();
+    run(sorted, sliding_grains("1 0.6"));
+    run(unsorted, sliding_grains("0 0.0"));
+    run(sorted, {"run 1500 post no"});
+    run(unsorted, {"run 1500 post no"});
+    // sorting has moved atoms between slots (their history with them)
+    bool moved = false;
+    for (int i = 0; i < sorted->atom->nlocal; i++)
+        if (sorted->atom->tag[i] != unsorted->atom->tag[i]) moved = true;
+    EXPECT_TRUE(moved);
+    EXPECT_EQ(max_diff(gather(sorted, "x"), gather(unsorted, "x")), 0.0);
+    EXPECT_EQ(max_diff(gather(sorted, "angmom"), gather(unsorted, "angmom")), 0.0);
+    // contacts on the floor carry their histories
+    EXPECT_GT(std::fabs(fix_vector(sorted, "w", 2)), 100.0);
+    EXPECT_EQ(fix_vector(sorted, "w", 0), fix_vector(unsorted, "w", 0));
+    destroy(sorted);
+    destroy(unsorted);
+}
+
+// particles whose centre starts beyond a wall do not touch it, and are counted (at the setup
+// of a run as well)
+TEST(FixWallGranSuperellipsoid, warns_about_particles_beyond)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *lmp = make_lammps();
+    auto lines  = one_particle("1.0 1.0 1.0", "2.0 2.0", -0.2);
+    lines.insert(lines.end(), {"create_atoms 1 single 1.0 1.0 2.0 units box",
+                               "create_atoms 1 single -1.0 1.0 -0.3 units box",
+                               "set group all shape 1.0 1.0 1.0", "set group all block 2.0 2.0",
+                               "set group all mass 1.0",
+                               "fix w all wall/gran/superellipsoid hooke 1000.0 0.0 tangential "
+                               "linear_history 500.0 0.0 0.5 zplane 0.0 NULL"});
+    run(lmp, lines);
+    const std::string out = run_capture(lmp, {"run 10"});
+    EXPECT_THAT(out, HasSubstr("WARNING: fix wall/gran/superellipsoid w: 2 particle(s) of group "
+                               "all have their centre beyond the wall; they do not interact "
+                               "with it"));
+    EXPECT_THAT(out, HasSubstr("22 particle-steps with the centre beyond the wall"));
+    EXPECT_EQ(lmp->atom->f[0][2], 0.0);
+    destroy(lmp);
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    MPI_Init(&argc, &argv);
+    ::testing::InitGoogleMock(&argc, argv);
+    if ((argc > 1) && (strcmp(argv[1], "-v") == 0)) verbose() = true;
+    std::cout.precision(10);
+    int rv = RUN_ALL_TESTS();
+    MPI_Finalize();
+    return rv;
+}
