@@ -66,20 +66,24 @@ constexpr double BIG = 1.0e20;
    the curved one (a cap) has no such contact: not found, the ascent stays on
    the face. A region with open faces reports both sides at once: m then
    points as m_c does. X on the surface (|X - S| = 0) is asked again, moved
-   by shift along m_c.
+   by shift along m_c. The queries' cutoff: 4 bounding radii (a surface point
+   of the particle is within 2 of the face: the face is within 1 of the
+   centre), so that the region skips its far faces.
 ------------------------------------------------------------------------- */
 
 struct RegionFace {
   Region *region;
   int iwall;
-  Vec3 normal;      // m_c, at the centre's nearest point
-  double radius;    // of the centre's contact
-  double shift;     // a round-off length of the particle
+  Vec3 point, normal;    // S_c and m_c, the centre's nearest point and its normal
+  double radius;         // of the centre's contact
+  double shift;          // a round-off length of the particle
+  double cutoff;         // beyond the distance of the particle's surface points from the face
+  bool simple;           // not a union or intersection
 
   // the region's curved contact nearest to X: of face iwall if iwall >= 0
   const Region::Contact *nearest(const Vec3 &X, int wall) const
   {
-    const int n = region->surface(X[0], X[1], X[2], BIG);
+    const int n = region->surface(X[0], X[1], X[2], cutoff);
     const Region::Contact *best = nullptr;
     for (int k = 0; k < n; k++) {
       const Region::Contact &c = region->contact[k];
@@ -88,19 +92,38 @@ struct RegionFace {
     }
     return best;
   }
+  const Region::Contact *beyond(const Vec3 &X) const
+  {
+    region->interior ^= 1;
+    const Region::Contact *c = nearest(X, -1);
+    region->interior ^= 1;
+    return c;
+  }
 
+  // a simple region answers the other side's query only for points on that side, so the side
+  // that X lies on by the tangent plane at S_c is asked first (the deepest points of a contact
+  // lie beyond the wall: one query instead of two); a union or intersection may answer its
+  // flipped query on the particles' side too, and is asked the particles' side first
   SurfacePoint operator()(const Vec3 &X) const
   {
     SurfacePoint out = {false, X, normal, radius};
     for (int attempt = 0; attempt < 2; attempt++) {
       const Vec3 Y = attempt ? Vec3(X + shift * normal) : X;
       double side = 1.0;
-      const Region::Contact *c = nearest(Y, iwall);
-      if (!c) {
-        region->interior ^= 1;
-        c = nearest(Y, -1);
-        region->interior ^= 1;
+      const Region::Contact *c = nullptr;
+      if (simple && normal.dot(Y - point) < 0.0) {
+        c = beyond(Y);
         side = -1.0;
+        if (!c) {
+          c = nearest(Y, iwall);
+          side = 1.0;
+        }
+      } else {
+        c = nearest(Y, iwall);
+        if (!c) {
+          c = beyond(Y);
+          side = -1.0;
+        }
       }
       if (!c) return out;
       const Vec3 del(c->delx, c->dely, c->delz);
@@ -209,6 +232,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
 
+  Scratch &s = scratch[0];
   Particle p;
   std::vector<int> iwall(tmax);
   for (int i = 0; i < nlocal; i++) {
@@ -222,17 +246,17 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         error->one(FLERR, "{}: atom {} is in reach of {} faces of region {}, at most {} expected",
                    command, atom->tag[i], nc, idregion, tmax);
     } else {
-      stats[STAT_BEYOND] += 1.0;
+      s.stats[STAT_BEYOND] += 1.0;
     }
     for (int k = 0; k < nc; k++) {
       faces[k].contact = region->contact[k];
       iwall[k] = region->contact[k].iwall;
     }
-    const int *slot = match_slots(i, iwall.data(), nc);
+    const int *slot = match_slots(i, iwall.data(), nc, s);
     if (nc == 0) continue;
 
     // the contact geometry of each face (the oracle's calls overwrite region->contact)
-    gather(i, p);
+    gather(i, shape_index(i), p);
     const Vec3 centre(x[i][0], x[i][1], x[i][2]);
     bool curved = false;
     for (int k = 0; k < nc; k++) {
@@ -249,8 +273,13 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       if (rc.radius == 0.0) {
         SuperEllipsoid::wall_plane_step(p.placed, centre - del, m, cache, *settings, c);
       } else {
-        const RegionFace face = {region, rc.iwall, m, rc.radius,
-                                 1e-12 * p.placed.body.shape->avg_radius};
+        const RegionFace face = {region,
+                                 rc.iwall,
+                                 centre - del,
+                                 m,
+                                 rc.radius,
+                                 1e-12 * p.placed.body.shape->avg_radius,
+                                 region->nregion == 1};
         SuperEllipsoid::wall_surface_step(p.placed, face, cache, *settings, c);
         curved = true;
       }
@@ -270,9 +299,10 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                         c.contact.wall_point[2] + rc.delz};
         region->velocity_contact(vwall, xq, k);
       }
-      contact(i, p, c, vwall, cache, 0, deepest);
+      contact(i, p, c, vwall, cache, 0, deepest, s);
     }
   }
+  finish_step();
 }
 
 /* ----------------------------------------------------------------------

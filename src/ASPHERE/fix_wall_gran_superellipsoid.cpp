@@ -184,7 +184,6 @@ FixWallGranSuperellipsoid::FixWallGranSuperellipsoid(LAMMPS *lmp, int narg, char
                  command, idregion, region->style);
     tmax = region->tmax;
   }
-  slot_of.resize(tmax);
   nwall_vector = region_style ? 1 : 2;
   vector_flag = 1;
   size_vector = 3 * nwall_vector;
@@ -192,6 +191,7 @@ FixWallGranSuperellipsoid::FixWallGranSuperellipsoid(LAMMPS *lmp, int narg, char
   extvector = 1;
   wall_force.assign(size_vector, 0.0);
   wall_force_all.assign(size_vector, 0.0);
+  thread_scratch(1);
 
   FixWallGranSuperellipsoid::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -348,7 +348,7 @@ int FixWallGranSuperellipsoid::setmask()
 
 void FixWallGranSuperellipsoid::init()
 {
-  model->dt = update->dt;
+  for (auto &t : scratch) t.model->dt = update->dt;
   if (utils::strmatch(update->integrate_style, "^respa"))
     nlevels_respa = (dynamic_cast<Respa *>(update->integrate))->nlevels;
 
@@ -488,9 +488,18 @@ double FixWallGranSuperellipsoid::reach(int i) const
 void FixWallGranSuperellipsoid::prepare_step()
 {
   const int history_update = (update->setupflag == 0) ? 1 : 0;
-  model->history_update = history_update;
   settings->update = history_update != 0;
-  model->dt = update->dt;
+  if (heat_flag && tstr) Twall = input->variable->compute_equal(tvar);
+  for (auto &t : scratch) {
+    GranularModelSuperellipsoid *m = t.model;
+    m->history_update = history_update;
+    m->dt = update->dt;
+    m->calculate_svector = peratom_flag;
+    if (heat_flag) m->Tj = Twall;
+    std::fill(t.stats, t.stats + NSTATS, 0.0);
+    std::fill(t.wall_force.begin(), t.wall_force.end(), 0.0);
+    t.failed.clear();
+  }
 
   // rigid body masses of the owned atoms, refreshed with the neighbor lists
   if (neighbor->ago == 0 && fix_rigid) {
@@ -506,14 +515,7 @@ void FixWallGranSuperellipsoid::prepare_step()
       mass_rigid[i] = (body[i] >= 0) ? mass_body[body[i]] : 0.0;
   }
 
-  if (heat_flag) {
-    if (tstr) Twall = input->variable->compute_equal(tvar);
-    model->Tj = Twall;
-  }
-  model->calculate_svector = peratom_flag;
   if (peratom_flag) clear_stored_contacts();
-
-  std::fill(wall_force.begin(), wall_force.end(), 0.0);
   force_flag = 0;
 
   // the shape table: an index per owned atom, started afresh when atoms leaving have made it
@@ -523,57 +525,107 @@ void FixWallGranSuperellipsoid::prepare_step()
   if ((int) shape_table->shapes.size() > 2 * atom->nlocal + 16) shape_table->clear();
 }
 
+/* ----------------------------------------------------------------------
+   the scratch of nthreads threads: thread 0 uses the fix's model, the others
+   copies of it (made once; the per-step state is set by prepare_step())
+------------------------------------------------------------------------- */
+
+void FixWallGranSuperellipsoid::thread_scratch(int nthreads)
+{
+  if ((int) scratch.size() == nthreads) return;
+  scratch.resize(nthreads);
+  for (int t = 0; t < nthreads; t++) {
+    Scratch &s = scratch[t];
+    if (t == 0) {
+      s.model = model.get();
+    } else if (!s.copy) {
+      s.copy = std::make_unique<GranularModelSuperellipsoid>(lmp);
+      s.copy->copy_from(*model);
+      s.model = s.copy.get();
+    }
+    s.wall_force.assign(size_vector, 0.0);
+    s.slot_of.resize(tmax);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   after the loop over the particles: the threads' statistics and loads
+   summed, their failed ascents warned about (at most MAX_WARNINGS a run)
+------------------------------------------------------------------------- */
+
+void FixWallGranSuperellipsoid::finish_step()
+{
+  std::fill(wall_force.begin(), wall_force.end(), 0.0);
+  for (const auto &t : scratch) {
+    for (int k = 0; k < NSTATS; k++) stats[k] += t.stats[k];
+    for (int k = 0; k < size_vector; k++) wall_force[k] += t.wall_force[k];
+    for (const tagint tag : t.failed) {
+      if (nwarnings >= MAX_WARNINGS) break;
+      nwarnings++;
+      error->warning(FLERR,
+                     "{}: the contact ascent of atom {} on a curved wall face did not converge "
+                     "on step {}; using the deepest point found",
+                     command, tag, update->ntimestep);
+      if (nwarnings == MAX_WARNINGS)
+        error->warning(FLERR,
+                       "{}: further warnings about unconverged wall contacts are suppressed for "
+                       "this run (see the statistics at its end)",
+                       command);
+    }
+  }
+}
+
 /* ---------------------------------------------------------------------- */
 
 void FixWallGranSuperellipsoid::post_force(int /*vflag*/)
 {
   prepare_step();
-
-  double wlo, whi, vwall[3];
-  wall_positions(wlo, whi, vwall);
-
-  double **x = atom->x;
-  const double *radius = atom->radius;
+  Planes walls;
+  wall_positions(walls.lo, walls.hi, walls.v);
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-  const int dim = wallstyle;
-
-  // the walls as planes: lo (wall 0) with normal +e, hi (wall 1) with -e
-  Vec3 normal[2] = {Vec3::Zero(), Vec3::Zero()};
-  normal[0][dim] = 1.0;
-  normal[1][dim] = -1.0;
-
-  Particle p;
-  WallStep c;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-
-    // the walls in reach of the bounding sphere (a centre beyond a wall: no contact)
-    int faces[2], nfaces = 0;
-    const double in_reach = radius[i] + reach(i);
-    const double dlo = x[i][dim] - wlo, dhi = whi - x[i][dim];
-    if (dlo < 0.0 || dhi < 0.0) stats[STAT_BEYOND] += 1.0;
-    if (dlo >= 0.0 && dlo < in_reach) faces[nfaces++] = 0;
-    if (dhi >= 0.0 && dhi < in_reach) faces[nfaces++] = 1;
-    const int *slot = match_slots(i, faces, nfaces);
-    if (nfaces == 0) continue;
-
-    gather(i, p);
-    double deepest = -BIG;
-    for (int k = 0; k < nfaces; k++) {
-      const int wall = faces[k];
-      double *cache = &history[i][slot[k] * slot_size];
-      Vec3 point(x[i][0], x[i][1], x[i][2]);
-      point[dim] = (wall == 0) ? wlo : whi;
-      SuperEllipsoid::wall_plane_step(p.placed, point, normal[wall], cache, *settings, c);
-      contact(i, p, c, vwall, cache, wall, deepest);
-    }
-  }
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) plane_contacts(i, walls, scratch[0]);
+  finish_step();
 
   // dump image: the walls where they are now
   int m = 0;
-  if (lo > -BIG) FixWall::update_image_plane(m++, 2 * dim, wlo, imgparms, domain);
-  if (hi < BIG) FixWall::update_image_plane(m++, 2 * dim + 1, whi, imgparms, domain);
+  if (lo > -BIG) FixWall::update_image_plane(m++, 2 * wallstyle, walls.lo, imgparms, domain);
+  if (hi < BIG) FixWall::update_image_plane(m++, 2 * wallstyle + 1, walls.hi, imgparms, domain);
+}
+
+/* ----------------------------------------------------------------------
+   the contacts of atom i with the plane walls: lo (wall 0, normal +e) and hi
+   (wall 1, normal -e) where they reach its bounding sphere; a centre beyond a
+   wall: no contact. Its shape index must be current (shape_index()).
+------------------------------------------------------------------------- */
+
+void FixWallGranSuperellipsoid::plane_contacts(int i, const Planes &walls, Scratch &s)
+{
+  const double *x = atom->x[i];
+  const int dim = wallstyle;
+  int faces[2], nfaces = 0;
+  const double in_reach = atom->radius[i] + reach(i);
+  const double dlo = x[dim] - walls.lo, dhi = walls.hi - x[dim];
+  if (dlo < 0.0 || dhi < 0.0) s.stats[STAT_BEYOND] += 1.0;
+  if (dlo >= 0.0 && dlo < in_reach) faces[nfaces++] = 0;
+  if (dhi >= 0.0 && dhi < in_reach) faces[nfaces++] = 1;
+  const int *slot = match_slots(i, faces, nfaces, s);
+  if (nfaces == 0) return;
+
+  Particle p;
+  gather(i, shape_index(i), p);
+  WallStep c;
+  double deepest = -BIG;
+  for (int k = 0; k < nfaces; k++) {
+    const int wall = faces[k];
+    double *cache = &history[i][slot[k] * slot_size];
+    Vec3 point(x[0], x[1], x[2]), normal = Vec3::Zero();
+    point[dim] = (wall == 0) ? walls.lo : walls.hi;
+    normal[dim] = (wall == 0) ? 1.0 : -1.0;
+    SuperEllipsoid::wall_plane_step(p.placed, point, normal, cache, *settings, c);
+    contact(i, p, c, walls.v, cache, wall, deepest, s);
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -584,22 +636,32 @@ void FixWallGranSuperellipsoid::post_force_respa(int vflag, int ilevel, int /*il
 }
 
 /* ----------------------------------------------------------------------
-   atom i as the kernel's body, with its angular velocity and mass
+   the index of atom i's shape in the shape table, built if new (not thread
+   safe: the /omp variant finds them all before its threads start)
 ------------------------------------------------------------------------- */
 
-bool FixWallGranSuperellipsoid::gather(int i, Particle &p)
+int FixWallGranSuperellipsoid::shape_index(int i)
 {
   const int e = atom->ellipsoid[i];
   if (e < 0) error->one(FLERR, "{}: atom {} is not a superellipsoid", command, atom->tag[i]);
-  const AtomVecEllipsoid::BonusSuper &bonus = avec->bonus_super[e];
-  const int index = shape_table->find(bonus, i);
+  const int index = shape_table->find(avec->bonus_super[e], i);
   shape_table->atom_index[i] = index;
+  return index;
+}
+
+/* ----------------------------------------------------------------------
+   atom i as the kernel's body (its shape: index in the shape table), with
+   its angular velocity and mass
+------------------------------------------------------------------------- */
+
+void FixWallGranSuperellipsoid::gather(int i, int index, Particle &p)
+{
+  const AtomVecEllipsoid::BonusSuper &bonus = avec->bonus_super[atom->ellipsoid[i]];
   SuperellipsoidAtoms::place_body(bonus, atom->x[i], shape_table->shapes[index], p.placed.body);
   SuperellipsoidAtoms::angular_velocity(p.placed.body, atom->angmom[i], bonus.inertia, p.omega);
   p.placed.chord = 0.0;
   p.placed.radius = atom->radius[i];
   p.mass = (fix_rigid && mass_rigid && mass_rigid[i] > 0.0) ? mass_rigid[i] : atom->rmass[i];
-  return true;
 }
 
 /* ----------------------------------------------------------------------
@@ -609,7 +671,7 @@ bool FixWallGranSuperellipsoid::gather(int i, Particle &p)
    of each wall (valid until the next call).
 ------------------------------------------------------------------------- */
 
-int *FixWallGranSuperellipsoid::match_slots(int i, const int *wall, int n)
+int *FixWallGranSuperellipsoid::match_slots(int i, const int *wall, int n, Scratch &scr)
 {
   if (n > tmax)
     error->one(FLERR, "{}: atom {} is in reach of {} wall faces, at most {} are possible", command,
@@ -635,9 +697,9 @@ int *FixWallGranSuperellipsoid::match_slots(int i, const int *wall, int n)
       walls[i][s] = wall[f];
       std::fill(&history[i][s * slot_size], &history[i][(s + 1) * slot_size], 0.0);
     }
-    slot_of[f] = s;
+    scr.slot_of[f] = s;
   }
-  return slot_of.data();
+  return scr.slot_of.data();
 }
 
 /* ----------------------------------------------------------------------
@@ -650,13 +712,17 @@ int *FixWallGranSuperellipsoid::match_slots(int i, const int *wall, int n)
 ------------------------------------------------------------------------- */
 
 int FixWallGranSuperellipsoid::contact(int i, const Particle &p, WallStep &c, const double *vwall,
-                                       double *cache, int wall, double &deepest)
+                                       double *cache, int wall, double &deepest, Scratch &s)
 {
+  GranularModelSuperellipsoid *const model = s.model;
   if (c.solved) {
-    stats[STAT_SOLVES] += 1.0;
-    stats[STAT_ITERATIONS] += c.iterations;
-    stats[STAT_OFF_FACE] += c.off_face ? 1.0 : 0.0;
-    if (!c.converged) record_failure(i, c);
+    s.stats[STAT_SOLVES] += 1.0;
+    s.stats[STAT_ITERATIONS] += c.iterations;
+    s.stats[STAT_OFF_FACE] += c.off_face ? 1.0 : 0.0;
+    if (!c.converged) {
+      s.stats[STAT_FAILED] += 1.0;
+      if ((int) s.failed.size() < MAX_WARNINGS) s.failed.push_back(atom->tag[i]);
+    }
   }
 
   double *model_history = cache + WallCache::SIZE;
@@ -694,13 +760,13 @@ int FixWallGranSuperellipsoid::contact(int i, const Particle &p, WallStep &c, co
 
   if (heat_flag) model->Ti = atom->temperature[i];
   model->compute(k, model_history);
-  stats[STAT_CONTACTS] += 1.0;
+  s.stats[STAT_CONTACTS] += 1.0;
 
   const double *force = model->forces;
   MathExtra::add3(atom->f[i], force, atom->f[i]);
   MathExtra::add3(atom->torque[i], model->torquesi, atom->torque[i]);
   if (heat_flag) atom->heatflow[i] += model->dq;
-  for (int d = 0; d < 3; d++) wall_force[3 * wall + d] -= force[d];
+  for (int d = 0; d < 3; d++) s.wall_force[3 * wall + d] -= force[d];
 
   // per atom, as fix wall/gran: contacts (fix wall/gran: 1), total force on the atom, the
   // wall point and bounding radius of its deepest contact, the model's extra values of it
@@ -718,24 +784,6 @@ int FixWallGranSuperellipsoid::contact(int i, const Particle &p, WallStep &c, co
   return 1;
 }
 
-/* ---------------------------------------------------------------------- */
-
-void FixWallGranSuperellipsoid::record_failure(int i, const WallStep & /*c*/)
-{
-  stats[STAT_FAILED] += 1.0;
-  if (nwarnings >= MAX_WARNINGS) return;
-  nwarnings++;
-  error->warning(FLERR,
-                 "{}: the contact ascent of atom {} on a curved wall face did not converge on "
-                 "step {}; using the deepest point found",
-                 command, atom->tag[i], update->ntimestep);
-  if (nwarnings == MAX_WARNINGS)
-    error->warning(FLERR,
-                   "{}: further warnings about unconverged wall contacts are suppressed for this "
-                   "run (see the statistics at its end)",
-                   command);
-}
-
 /* ----------------------------------------------------------------------
    statistics of the run (curved faces and particles beyond a wall), then
    reset
@@ -745,7 +793,8 @@ void FixWallGranSuperellipsoid::post_run()
 {
   double all[NSTATS];
   MPI_Allreduce(stats, all, NSTATS, MPI_DOUBLE, MPI_SUM, world);
-  if (comm->me == 0 && (all[STAT_SOLVES] > 0.0 || all[STAT_BEYOND] > 0.0)) {
+  if (comm->me == 0 &&
+      (all[STAT_CONTACTS] > 0.0 || all[STAT_SOLVES] > 0.0 || all[STAT_BEYOND] > 0.0)) {
     std::string mesg = fmt::format("{} {}: {:.0f} contact-steps", command, id, all[STAT_CONTACTS]);
     if (all[STAT_SOLVES] > 0.0)
       mesg += fmt::format("; curved faces: {:.0f} ascents, {:.2f} Newton steps each, {:.0f} not "
@@ -780,7 +829,7 @@ double FixWallGranSuperellipsoid::compute_vector(int n)
 
 void FixWallGranSuperellipsoid::reset_dt()
 {
-  model->dt = update->dt;
+  for (auto &t : scratch) t.model->dt = update->dt;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -107,24 +107,13 @@ class FixWallGranSuperellipsoid : public Fix {
   int *ncontact;
   int **walls;
   double **history;
-  std::vector<int> slot_of;    // match_slots(): the slot of each wall in reach
-  int restart_mismatch;        // particles whose restart history had another layout (dropped)
+  int restart_mismatch;    // particles whose restart history had another layout (dropped)
 
   // the load on the walls: nwall_vector walls, 3 force components each (on the wall), this
   // step's sum on this rank, summed over the ranks on demand
   int nwall_vector;
   std::vector<double> wall_force, wall_force_all;
   int force_flag;
-
-  // rigid body masses (fix rigid), per owned atom, refreshed at reneighboring
-  class Fix *fix_rigid;
-  double *mass_rigid;
-  int nmax_rigid;
-
-  // the particles as the kernel's bodies: distinct shapes built once
-  class AtomVecEllipsoid *avec;
-  struct ShapeTable *shape_table;
-  using Particle = SuperellipsoidAtoms::WallParticle;
 
   // statistics of a run (curved faces: ascents, their Newton steps, failures, contacts that
   // reached a face's end) and particles found beyond a wall; warnings about failed ascents
@@ -140,19 +129,51 @@ class FixWallGranSuperellipsoid : public Fix {
   double stats[NSTATS];
   int nwarnings;
 
+  // what the loop over the particles changes besides their own data, per thread (one without
+  // threads): the granular model (it keeps state between sub-model calls: thread 0 the fix's,
+  // the others copies), the step's statistics and wall loads, the slots of match_slots(), the
+  // atoms whose ascent failed (warned about after the loop)
+  struct Scratch {
+    Granular_NS::GranularModelSuperellipsoid *model;
+    std::unique_ptr<Granular_NS::GranularModelSuperellipsoid> copy;
+    double stats[NSTATS];
+    std::vector<double> wall_force;
+    std::vector<int> slot_of;
+    std::vector<tagint> failed;
+  };
+  std::vector<Scratch> scratch;
+
+  // rigid body masses (fix rigid), per owned atom, refreshed at reneighboring
+  class Fix *fix_rigid;
+  double *mass_rigid;
+  int nmax_rigid;
+
+  // the particles as the kernel's bodies: distinct shapes built once
+  class AtomVecEllipsoid *avec;
+  struct ShapeTable *shape_table;
+  using Particle = SuperellipsoidAtoms::WallParticle;
+
   // dump image: two triangles per plane wall (3d), a cylinder (2d)
   int numwalls;
   int *imgobjs;
   double **imgparms;
 
+  // the plane walls at this step: positions and velocity
+  struct Planes {
+    double lo, hi, v[3];
+  };
+
   int parse_model(int, char **, int);
   void parse_keywords(int, char **, int);
+  void thread_scratch(int);
   void prepare_step();
-  bool gather(int, Particle &);
-  int *match_slots(int, const int *, int);
+  void plane_contacts(int, const Planes &, Scratch &);
+  void finish_step();
+  int shape_index(int);
+  void gather(int, int, Particle &);
+  int *match_slots(int, const int *, int, Scratch &);
   int contact(int, const Particle &, SuperEllipsoid::WallStep &, const double *, double *, int,
-              double &);
-  void record_failure(int, const SuperEllipsoid::WallStep &);
+              double &, Scratch &);
   virtual int count_beyond();
   void check_particles();
   double reach(int) const;
