@@ -21,12 +21,15 @@
      (OBB + warm solve + overlap + contact radius + force model)
    - walls: ns per plane contact (with and without the curvature there) and per
      curved-wall contact (new, and persistent under the same motion), for a
-     cylinder wall from inside and an obstacle from outside (analytic oracles)
+     cylinder wall from inside and an obstacle from outside (analytic oracles);
+     and per step of the wall fixes' protocol (wall_plane_step(),
+     wall_surface_step(): contact, curvature and contact radius, cache), to
+     compare with the pair's persistent contact-step
    usage: bench_superellipsoid_kernel [pairs] [steps] [walls: the walls only]
 ------------------------------------------------------------------------- */
 
-#include "superellipsoid_protocol.h"
 #include "superellipsoid_contact.h"
+#include "superellipsoid_protocol.h"
 #include "superellipsoid_wall.h"
 
 #include <Eigen/Geometry>
@@ -346,8 +349,8 @@ void bench_solver(const char *name, double n1, double n2, Formulation form, int 
   const double kept_solve = seconds_since(start) * 1e9 / (npairs * nsteps);
   sink = sink + acc + proven;
 
-  std::printf("%-18s %9.0f %7.1f %11.0f %7.2f %12.0f %8d %9.0f %8.0f %5.0f%% %8.0f %5.0f%%\n",
-              name, cold, cold_it, persistent, warm_it, step, failed, apart_solve, reject,
+  std::printf("%-18s %9.0f %7.1f %11.0f %7.2f %12.0f %8d %9.0f %8.0f %5.0f%% %8.0f %5.0f%%\n", name,
+              cold, cold_it, persistent, warm_it, step, failed, apart_solve, reject,
               100.0 * rejected / (npairs * nsteps), kept_solve, 100.0 * proven / (npairs * nsteps));
 }
 
@@ -396,7 +399,20 @@ void bench_walls(const char *name, double n1, double n2, int nwalls, int nsteps)
       acc += c.overlap + surface_inverse_radius(bodies[i], c.point, CurvatureMode::MEAN);
     }
   const double curved = seconds_since(start) * 1e9 / (double(nwalls) * nsteps);
-  std::printf("%-16s %8.1f %8.1f", name, plane, curved);
+  // the wall fix's step: the protocol (contact, curvature and contact radius, cache)
+  std::vector<double> cache(WallCache::SIZE * nwalls, 0.0);
+  WallStepSettings protocol;
+  start = Clock::now();
+  for (int k = 0; k < nsteps; ++k)
+    for (int i = 0; i < nwalls; ++i) {
+      bodies[i].rot = turns[i] * bodies[i].rot;
+      const PlacedBody p = {bodies[i], 0.0, shapes[i].bound_radius};
+      WallStep c;
+      if (wall_plane_step(p, Vec3::Zero(), m, &cache[WallCache::SIZE * i], protocol, c))
+        acc += c.delta + c.contact_radius;
+    }
+  const double plane_step = seconds_since(start) * 1e9 / (double(nwalls) * nsteps);
+  std::printf("%-16s %8.1f %8.1f %8.1f", name, plane, curved, plane_step);
 
   for (const bool inside : {true, false}) {
     std::vector<CylinderSurface> walls(nwalls);
@@ -436,8 +452,25 @@ void bench_walls(const char *name, double n1, double n2, int nwalls, int nsteps)
         acc += contacts[i].overlap;
       }
     const double warm = seconds_since(start) * 1e9 / (double(nwalls) * nsteps);
-    std::printf(" %9.0f %6.1f %8.0f %6.2f %6d", cold, double(cold_it) / nwalls, warm,
-                double(warm_it) / (double(nwalls) * nsteps), failed);
+    // the same motion once more through the wall fix's step (warm start from its cache)
+    std::fill(cache.begin(), cache.end(), 0.0);
+    for (int i = 0; i < nwalls; ++i)
+      for (int k = 0; k < 3; ++k)
+        cache[WallCache::SIZE * i + WallCache::POINT + k] = contacts[i].body_point[k];
+    start = Clock::now();
+    for (int k = 0; k < nsteps; ++k)
+      for (int i = 0; i < nwalls; ++i) {
+        Body &b = bodies[i];
+        b.rot = turns[i] * b.rot;
+        b.center += drift[i];
+        const PlacedBody p = {b, 0.0, shapes[i].bound_radius};
+        WallStep c;
+        if (wall_surface_step(p, walls[i], &cache[WallCache::SIZE * i], protocol, c))
+          acc += c.delta + c.contact_radius;
+      }
+    const double step = seconds_since(start) * 1e9 / (double(nwalls) * nsteps);
+    std::printf(" %9.0f %6.1f %8.0f %6.2f %6d %8.0f", cold, double(cold_it) / nwalls, warm,
+                double(warm_it) / (double(nwalls) * nsteps), failed, step);
   }
   std::printf("\n");
   sink = sink + acc;
@@ -446,12 +479,12 @@ void bench_walls(const char *name, double n1, double n2, int nwalls, int nsteps)
 void bench_walls_all(int nwalls, int nsteps)
 {
   std::printf("\nwalls, %d particles, %d persistent steps (plane: ns per contact, + curvature "
-              "at it;\ncylinder inside (R = 5 r) and outside (R = r): new ns, iterations, warm "
-              "ns, iterations, failed)\n",
+              "at it, the wall fix's step;\ncylinder inside (R = 5 r) and outside (R = r): new ns, "
+              "iterations, warm ns, iterations, failed, the wall fix's warm step ns)\n",
               nwalls, nsteps);
-  std::printf("%-16s %8s %8s %9s %6s %8s %6s %6s %9s %6s %8s %6s %6s\n", "shape (n1,n2)", "plane",
-              "+curv", "in new", "iter", "warm", "iter", "fail", "out new", "iter", "warm", "iter",
-              "fail");
+  std::printf("%-16s %8s %8s %8s %9s %6s %8s %6s %6s %8s %9s %6s %8s %6s %6s %8s\n",
+              "shape (n1,n2)", "plane", "+curv", "step", "in new", "iter", "warm", "iter", "fail",
+              "step", "out new", "iter", "warm", "iter", "fail", "step");
   bench_walls("ellipsoid (2,2)", 2, 2, nwalls, nsteps);
   bench_walls("(4,4)", 4, 4, nwalls, nsteps);
   bench_walls("(8,8)", 8, 8, nwalls, nsteps);
