@@ -57,6 +57,11 @@ add_example_test(repose repose/in.repose RANKS 2 CONTACTS
 # spheres with rolling resistance (rolling sds), as rolling_sweep.sh runs them
 add_example_test(repose-rolling repose/in.repose RANKS 2 CONTACTS
                  VARS -var nbatches 5 -var nsettle 800 -var images no -var n 2 -var mu_roll 0.2)
+# the silo: grains on a floor (plane wall) in a cylinder open at its bottom (region wall)
+add_example_test(walls walls/in.silo RANKS 1 CONTACTS
+                 CHECKS --value floor_contacts "floor: ([0-9]+) contact-steps" 1 1e12
+                        --value side_contacts "side: ([0-9]+) contact-steps" 1 1e12
+                 VARS -var nbatches 2 -var nsettle 500 -var ntime 100 -var images no)
 if(EXISTS "${_examples}/flagship/in.flagship")
   add_example_test(flagship flagship/in.flagship RANKS 2 CONTACTS
                    VARS -var nsteps 2000 -var nlayers 2)
