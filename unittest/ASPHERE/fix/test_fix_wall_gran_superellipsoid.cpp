@@ -31,6 +31,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <mpi.h>
 #include <string>
@@ -381,6 +382,15 @@ TEST(FixWallGranSuperellipsoid, rounded_cube_rests)
     EXPECT_EQ(contacts[0][5], -0.2);
     EXPECT_NEAR(contacts[0][6], 0.0, 1e-15);
     EXPECT_EQ(contacts[0][7], atom->radius[0]);
+    // dump image: the floor as two triangles at z = 0 (as fix wall/gran draws it)
+    int *objs       = nullptr;
+    double **parms  = nullptr;
+    auto *fix       = lmp->modify->get_fix_by_id("w");
+    const int nobjs = fix->image(objs, parms);
+    ASSERT_EQ(nobjs, 2);
+    for (int m = 0; m < nobjs; m++)
+        for (int corner = 0; corner < 3; corner++)
+            EXPECT_EQ(parms[m][3 + 3 * corner], 0.0);
     destroy(lmp);
 }
 
@@ -605,6 +615,37 @@ TEST(FixWallGranSuperellipsoid, warns_about_particles_beyond)
     EXPECT_THAT(out, HasSubstr("22 particle-steps with the centre beyond the wall"));
     EXPECT_EQ(lmp->atom->f[0][2], 0.0);
     destroy(lmp);
+}
+
+// a restart file whose wall history has another layout (the fix redefined with a model of
+// other history sizes): dropped with a warning, the contacts start afresh
+TEST(FixWallGranSuperellipsoid, restart_with_other_model_layout)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const std::string file = "wall_gse_layout.restart";
+    auto model             = [](const char *rolling) {
+        return std::string("fix w all wall/gran/superellipsoid hooke 1.0e4 10.0 tangential "
+                                                   "linear_history 5000.0 0.5 0.5 ") +
+               rolling + " zplane 0.0 NULL";
+    };
+    LAMMPS *lmp = make_lammps();
+    auto lines  = one_particle("1.0 1.0 1.0", "8.0 8.0", 0.49);
+    lines.insert(lines.end(),
+                 {"fix g all gravity 1.0 vector 0 0 -1", model(""), "velocity all set 0.5 0.0 0.0",
+                  "timestep 0.0001", "run 100 post no", "write_restart " + file});
+    run(lmp, lines);
+    destroy(lmp);
+    for (const char *rolling : {"", "rolling sds 100.0 1.0 0.2"}) {
+        lmp = make_lammps();
+        run(lmp, {"read_restart " + file, "fix 1 all nve/asphere", model(rolling)});
+        const std::string out = run_capture(lmp, {"run 10 post no"});
+        const bool other      = rolling[0] != '\0';
+        EXPECT_EQ(out.find("their wall contacts start afresh") != std::string::npos, other)
+            << rolling;
+        EXPECT_GT(std::fabs(fix_vector(lmp, "w", 2)), 1.0);
+        destroy(lmp);
+    }
+    remove(file.c_str());
 }
 
 } // namespace
