@@ -106,7 +106,7 @@ FixWallGranSuperellipsoid::FixWallGranSuperellipsoid(LAMMPS *lmp, int narg, char
   hi = BIG;
   wiggle = wshear = 0;
   axis = 0;
-  amplitude = period = omega = vshear = 0.0;
+  amplitude = period = vshear = 0.0;
   Twall = 0.0;
   tvar = -1;
   nmax_rigid = 0;
@@ -597,7 +597,8 @@ void FixWallGranSuperellipsoid::post_force(int /*vflag*/)
 /* ----------------------------------------------------------------------
    the contacts of atom i with the plane walls: lo (wall 0, normal +e) and hi
    (wall 1, normal -e) where they reach its bounding sphere; a centre beyond a
-   wall: no contact. Its shape index must be current (shape_index()).
+   wall: no contact. In threads its shape must be in the table already
+   (shape_index() then only reads it).
 ------------------------------------------------------------------------- */
 
 void FixWallGranSuperellipsoid::plane_contacts(int i, const Planes &walls, Scratch &s)

@@ -92,7 +92,7 @@ class FixWallGranSuperellipsoid : public Fix {
   std::string idregion;
   double lo, hi;
   int wiggle, wshear, axis;
-  double amplitude, period, omega, vshear;
+  double amplitude, period, vshear;
   bigint time_origin;    // of the wiggle, kept in restart files
 
   // wall temperature (heat models): a constant or an equal-style variable
