@@ -306,6 +306,33 @@ TEST_F(PairGranSuperellipsoidErrors, blockiness)
     std::remove(data.c_str());
 }
 
+// hostile QA D10: a data file's quaternion 0 0 0 0 (LAMMPS normalises it to NaN) gave NaN
+// forces at the first contact with only "not converged" warnings
+TEST_F(PairGranSuperellipsoidErrors, zero_quaternion)
+{
+    const std::string data = "pair_gse_zeroquat.data";
+    {
+        std::ofstream out(data);
+        out << "LAMMPS data file\n\n2 atoms\n2 ellipsoids\n1 atom types\n\n"
+               "0 6 xlo xhi\n0 6 ylo yhi\n0 6 zlo zhi\n\n"
+               "Atoms # ellipsoid\n\n1 1 1 1.0 1.0 1.0 1.0\n2 1 1 1.0 3.0 1.0 1.0\n\n"
+               "Ellipsoids\n\n1 1.0 0.8 0.6 1 0 0 0 3.0 2.5\n2 1.0 0.8 0.6 0 0 0 0 3.0 2.5\n";
+    }
+    BEGIN_HIDE_OUTPUT();
+    command("clear");
+    command("atom_style ellipsoid superellipsoid");
+    command("comm_modify vel yes");
+    command("read_data " + data);
+    command("pair_style granular/superellipsoid");
+    command(std::string("pair_coeff * * hooke 1000.0 5.0") + TANG);
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid requires every particle's "
+                 "orientation to be a unit quaternion \\(init\\): 1 particle\\(s\\) without one, "
+                 "first atom ID 2.*",
+                 command("run 0 post no"););
+    std::remove(data.c_str());
+}
+
 TEST_F(PairGranSuperellipsoidErrors, blockiness_too_large)
 {
     // the contact solver supports 2 <= n1, n2 <= MAX_BLOCKINESS = 100: 100 runs, beyond is
