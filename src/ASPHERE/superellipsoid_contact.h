@@ -435,7 +435,8 @@ inline double detail::merit(const PairEval &e, double nu)
   return std::isfinite(m) ? m : HUGE_VAL;
 }
 
-// gradients anti-parallel and equal values (SPEC.md section 2), the values to the round-off
+// the midway point: gradients anti-parallel (g_i + nu g_j = 0) and equal values (phi_i = phi_j),
+// the two conditions of the contact point; the values to the round-off
 // floor where that is larger
 inline bool detail::converged(const PairEval &e, const Tolerance &tol)
 {

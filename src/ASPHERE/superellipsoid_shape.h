@@ -116,7 +116,8 @@ double shape_global(const Body &b, const Vec3 &X, Vec3 *grad, Mat3 *hess);
 double radial_global(const Body &b, const Vec3 &X, Vec3 *grad, Mat3 *hess);
 
 // curvatures of the level set through a point with gradient g and Hessian H of
-// any function of F (Goldman 2005, eqs. 4.1 and 4.2 as restated in SPEC.md):
+// any function of F (Goldman 2005, "Curvature formulas for implicit curves and surfaces", eqs.
+// 4.1 and 4.2):
 // K_M = (g^T H g - |g|^2 tr H) / (2 |g|^3), negative on convex bodies (sphere: -1/r);
 // K_G = g^T adj(H) g / |g|^4 (sphere: 1/r^2). Both return 0 when g = 0.
 double mean_curvature(const Vec3 &g, const Mat3 &H);

@@ -738,7 +738,7 @@ TEST(SuperellipsoidContact, aligned_along_axis_exact)
   }
 }
 
-// caps of SPEC.md: flat faces (zero curvature) -> min(ri, rj); a > min(ri, rj) -> capped;
+// the contact radius caps: flat faces (zero curvature) -> min(ri, rj); a > min(ri, rj) -> capped;
 // a < 1e-4 min(ri, rj) -> floored
 TEST(SuperellipsoidContact, contact_radius_caps)
 {
