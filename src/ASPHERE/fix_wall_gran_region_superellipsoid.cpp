@@ -78,12 +78,14 @@ struct RegionFace {
   double radius;         // of the centre's contact
   double shift;          // a round-off length of the particle
   double cutoff;         // beyond the distance of the particle's surface points from the face
-  bool simple;           // not a union or intersection
+  bool flip;             // the particles' side is the region's outside (see face_of())
 
   // the region's curved contact nearest to X: of face iwall if iwall >= 0
   const Region::Contact *nearest(const Vec3 &X, int wall) const
   {
+    region->interior ^= flip;
     const int n = region->surface(X[0], X[1], X[2], cutoff);
+    region->interior ^= flip;
     const Region::Contact *best = nullptr;
     for (int k = 0; k < n; k++) {
       const Region::Contact &c = region->contact[k];
@@ -102,8 +104,7 @@ struct RegionFace {
 
   // a simple region answers the other side's query only for points on that side, so the side
   // that X lies on by the tangent plane at S_c is asked first (the deepest points of a contact
-  // lie beyond the wall: one query instead of two); a union or intersection may answer its
-  // flipped query on the particles' side too, and is asked the particles' side first
+  // lie beyond the wall: one query instead of two)
   SurfacePoint operator()(const Vec3 &X) const
   {
     SurfacePoint out = {false, X, normal, radius};
@@ -111,7 +112,7 @@ struct RegionFace {
       const Vec3 Y = attempt ? Vec3(X + shift * normal) : X;
       double side = 1.0;
       const Region::Contact *c = nullptr;
-      if (simple && normal.dot(Y - point) < 0.0) {
+      if (normal.dot(Y - point) < 0.0) {
         c = beyond(Y);
         side = -1.0;
         if (!c) {
@@ -138,6 +139,45 @@ struct RegionFace {
     return out;
   }
 };
+
+/* ----------------------------------------------------------------------
+   the simple region whose face is face iwall of region r, and that face:
+   union and intersect number the faces of their interior contacts (side in)
+   after those of the sub-regions before them (cmax each), their exterior
+   contacts (side out) by the sub-region alone (any of its faces, seen from
+   outside it: flip). Their own exterior query flips every sub-region and
+   keeps only points inside the others, which is empty beyond a face of a
+   side-in union, so the ascent asks the sub-region itself: near a seam
+   between sub-regions the face continues as that sub-region's surface.
+------------------------------------------------------------------------- */
+
+void face_of(Region *r, int iwall, Region *&face, int &wall, bool &flip)
+{
+  face = r;
+  wall = iwall;
+  flip = false;
+  while (face->reglist && face->nregion > 0) {
+    Region *sub = nullptr;
+    if (face->interior) {
+      for (int k = 0; k < face->nregion; k++) {
+        if (wall < face->reglist[k]->cmax) {
+          sub = face->reglist[k];
+          break;
+        }
+        wall -= face->reglist[k]->cmax;
+      }
+    } else if (wall >= 0 && wall < face->nregion) {
+      sub = face->reglist[wall];
+      wall = -1;
+      flip = !flip;
+    }
+    if (!sub) {    // not a face this region reports: the region itself, any face
+      wall = -1;
+      return;
+    }
+    face = sub;
+  }
+}
 
 }    // namespace
 
@@ -273,13 +313,18 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       if (rc.radius == 0.0) {
         SuperEllipsoid::wall_plane_step(p.placed, centre - del, m, cache, *settings, c);
       } else {
-        const RegionFace face = {region,
-                                 rc.iwall,
+        Region *face_region;
+        int face_wall;
+        bool flip;
+        face_of(region, rc.iwall, face_region, face_wall, flip);
+        const RegionFace face = {face_region,
+                                 face_wall,
                                  centre - del,
                                  m,
                                  rc.radius,
                                  1e-12 * p.placed.body.shape->avg_radius,
-                                 region->nregion == 1};
+                                 4.0 * p.placed.body.shape->bound_radius,
+                                 flip};
         SuperEllipsoid::wall_surface_step(p.placed, face, cache, *settings, c);
         curved = true;
       }

@@ -16,6 +16,8 @@
 // computed by one thread, with a copy of the model), the contacts array too; the wall loads
 // (summed per thread, then over the threads) to round-off; the statistics equal.
 
+#include "../ASPHERE/lammps_session.h"
+
 #include "atom.h"
 #include "fix.h"
 #include "info.h"
@@ -36,40 +38,13 @@
 using LAMMPS_NS::LAMMPS;
 using LAMMPS_NS::tagint;
 
-namespace {
-
 bool verbose = false;
 
-LAMMPS *make_lammps()
-{
-    LAMMPS::argv args = {"FixWallGSEOMP", "-log", "none", "-echo", "screen", "-nocite"};
-    if (!verbose) ::testing::internal::CaptureStdout();
-    auto *lmp = new LAMMPS(args, MPI_COMM_WORLD);
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-    return lmp;
-}
+namespace {
 
-std::string run(LAMMPS *lmp, const std::vector<std::string> &lines)
-{
-    ::testing::internal::CaptureStdout();
-    try {
-        for (const auto &l : lines)
-            lmp->input->one(l);
-    } catch (std::exception &e) {
-        std::cout << ::testing::internal::GetCapturedStdout();
-        throw;
-    }
-    auto out = ::testing::internal::GetCapturedStdout();
-    if (verbose) std::cout << out;
-    return out;
-}
-
-void destroy(LAMMPS *lmp)
-{
-    if (!verbose) ::testing::internal::CaptureStdout();
-    delete lmp;
-    if (!verbose) ::testing::internal::GetCapturedStdout();
-}
+using LammpsSession::destroy;
+using LammpsSession::make_lammps;
+using LammpsSession::run_capture;
 
 // x, v, angmom, torque, heat flow and the contacts array by atom ID
 std::map<tagint, std::vector<double>> gather(LAMMPS *lmp)
@@ -144,10 +119,10 @@ TEST(FixWallGranSuperellipsoidOMP, same_as_plain)
     }
     LAMMPS *plain = make_lammps();
     LAMMPS *omp   = make_lammps();
-    run(plain, commands(false));
-    run(omp, commands(true));
-    const std::string s0 = statistics(run(plain, {"run 2500"}));
-    const std::string s1 = statistics(run(omp, {"run 2500"}));
+    run_capture(plain, commands(false));
+    run_capture(omp, commands(true));
+    const std::string s0 = statistics(run_capture(plain, {"run 2500"}));
+    const std::string s1 = statistics(run_capture(omp, {"run 2500"}));
     const auto a = gather(plain), b = gather(omp);
     ASSERT_EQ(a.size(), b.size());
     double touching = 0.0;

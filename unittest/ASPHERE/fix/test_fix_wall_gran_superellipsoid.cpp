@@ -38,6 +38,8 @@
 #include <utility>
 #include <vector>
 
+bool verbose = false;
+
 using namespace WallTest;
 using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
@@ -58,7 +60,8 @@ bool have_styles()
 // wall/gran (granular syntax) or wall/gran/region, the same coefficients, spinning
 // --------------------------------------------------------------------------
 
-enum class Geometry { PLANES, CYLINDER, CONE, SPHERE_OUT, ROTATING_CYLINDER };
+enum class Geometry { PLANES, CYLINDER, CONE, SPHERE_OUT, ROTATING_CYLINDER, UNION_CYLINDER,
+                      INTERSECT_CYLINDER };
 
 // overlap of particle k with its wall at the start: -0.02 (a gap) to 0.04
 double overlap_of(int k)
@@ -80,6 +83,8 @@ std::vector<std::array<double, 3>> positions(Geometry g)
             break;
         case Geometry::CYLINDER:
         case Geometry::ROTATING_CYLINDER:
+        case Geometry::UNION_CYLINDER:
+        case Geometry::INTERSECT_CYLINDER:
             // radius 3, z from 0 to 4: on the side, some on a cap as well (an edge)
             for (int k = 0; k < 12; k++) {
                 const double t = 2.0 * M_PI * k / 12, rho = 3.0 - r + overlap_of(k);
@@ -153,6 +158,19 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
             c.emplace_back("region wall cylinder z 0 0 3.0 0.0 4.0 side in units box rotate "
                            "v_theta 0.3 -0.2 0 0 0 1");
             break;
+        case Geometry::UNION_CYLINDER:
+            // a union and an intersection (their faces are those of the sub-regions, whose
+            // numbering the fix resolves), the other sub-region untouched
+            c.emplace_back("region side cylinder z 0 0 3.0 0.0 4.0 side in units box");
+            c.emplace_back("region far block 4.0 4.5 4.0 4.5 0.0 1.0 side in units box");
+            c.emplace_back("region wall union 2 side far side in");
+            break;
+        case Geometry::INTERSECT_CYLINDER:
+            c.emplace_back("region side cylinder z 0 0 3.0 0.0 4.0 side in units box");
+            c.emplace_back("region big block -4.0 4.0 -4.0 4.0 -0.5 4.5 side in units box");
+            c.emplace_back("region wall intersect 2 side big side in");
+            break;
+
         case Geometry::CONE:
             c.emplace_back("region wall cone z 0 0 1.5 3.5 0.0 4.0 side in units box");
             break;
@@ -244,7 +262,7 @@ TEST_P(SphereLimit, forces_torques_trajectory)
     EXPECT_LT(dv, 1.0e-9);
     EXPECT_LT(dw, 1.0e-9);
     EXPECT_LT(df, 1.0e-9 * fscale1);
-    if (verbose())
+    if (verbose)
         std::cout << p.name << ": |f| " << fscale << " |t| " << tscale << "; run 0: df/|f| "
                   << df0 / fscale << " dt/|t| " << dt0 / tscale << "; 200 steps: df/|f| "
                   << df / fscale << " dx " << dx << " dv " << dv << " domega " << dw << "\n";
@@ -267,7 +285,9 @@ INSTANTIATE_TEST_SUITE_P(
         SphereCase{"cone_hertz", Geometry::CONE, HERTZ, ""},
         SphereCase{"sphere_outside_rolling", Geometry::SPHERE_OUT, ROLLING, ""},
         SphereCase{"rotating_cylinder_hooke", Geometry::ROTATING_CYLINDER, HOOKE, ""},
-        SphereCase{"rotating_cylinder_hertz", Geometry::ROTATING_CYLINDER, HERTZ, ""}),
+        SphereCase{"rotating_cylinder_hertz", Geometry::ROTATING_CYLINDER, HERTZ, ""},
+        SphereCase{"union_cylinder_hooke", Geometry::UNION_CYLINDER, HOOKE, ""},
+        SphereCase{"intersect_cylinder_hertz", Geometry::INTERSECT_CYLINDER, HERTZ, ""}),
     [](const ::testing::TestParamInfo<SphereCase> &info) {
         return std::string(info.param.name);
     });
@@ -318,7 +338,7 @@ TEST(FixWallGranSuperellipsoid, concave_rolling_radius_capped)
     }
     ASSERT_GT(size, 1e-3);
     EXPECT_LT(worst, 1e-12 * size);
-    if (verbose())
+    if (verbose)
         std::cout << "rolling torque " << size << ", ours/LAMMPS " << ratio << ", deviation "
                   << worst / size << "\n";
 }
@@ -419,7 +439,7 @@ TEST(FixWallGranSuperellipsoid, ellipsoid_rebound_restitution)
                       "timestep 0.00001", "run 5000 post no"});
         run(lmp, lines);
         const double e = lmp->atom->v[0][2] / v0;
-        if (verbose())
+        if (verbose)
             std::cout << (tip ? "tip-on" : "side-on") << ": e " << e << " exact " << e_exact
                       << "\n";
         EXPECT_NEAR(e, e_exact, 2.0e-4 * e_exact);
@@ -452,7 +472,7 @@ TEST(FixWallGranSuperellipsoid, sliding_block_decelerates_at_mu_g)
               "run 4000 post no"});
     const double v2    = lmp->atom->v[0][0];
     const double decel = (v1 - v2) / (4000 * 0.0005);
-    if (verbose()) std::cout << "sliding: v1 " << v1 << " v2 " << v2 << " decel " << decel << "\n";
+    if (verbose) std::cout << "sliding: v1 " << v1 << " v2 " << v2 << " decel " << decel << "\n";
     ASSERT_GT(v2, 0.0); // still sliding
     EXPECT_NEAR(decel, mu * g, 0.01 * mu * g);
     auto *load = lmp->modify->get_fix_by_id("load");
@@ -505,7 +525,7 @@ TEST(FixWallGranSuperellipsoid, oblate_ellipsoid_rocking_period)
     }
     ASSERT_GE(crossings.size(), 8u);
     const double measured = 2.0 * (crossings.back() - crossings.front()) / (crossings.size() - 1);
-    if (verbose())
+    if (verbose)
         std::cout << "rocking: period " << measured << " analytic " << period << " ("
                   << crossings.size() << " crossings)\n";
     EXPECT_NEAR(measured, period, 2.0e-4 * period);
@@ -654,7 +674,7 @@ int main(int argc, char **argv)
 {
     MPI_Init(&argc, &argv);
     ::testing::InitGoogleMock(&argc, argv);
-    if ((argc > 1) && (strcmp(argv[1], "-v") == 0)) verbose() = true;
+    if ((argc > 1) && (strcmp(argv[1], "-v") == 0)) verbose = true;
     std::cout.precision(10);
     int rv = RUN_ALL_TESTS();
     MPI_Finalize();

@@ -11,83 +11,37 @@
    See the README file in the top-level LAMMPS directory.
 ------------------------------------------------------------------------- */
 
-// LAMMPS instances, input lines and per-atom data by atom ID for the wall fix tests
+// per-atom data by atom ID, spins and wall loads for the wall fix tests
 
 #ifndef LMP_WALL_TEST_UTILS_H
 #define LMP_WALL_TEST_UTILS_H
 
+#include "../lammps_session.h"
+
 #include "atom.h"
 #include "domain.h"
 #include "fix.h"
-#include "input.h"
 #include "lammps.h"
 #include "modify.h"
 
-#include "gtest/gtest.h"
-
 #include <array>
 #include <cmath>
-#include <iostream>
-#include <map>
 #include <string>
-#include <vector>
 
 namespace WallTest {
 
+// instances, input lines and the comparison of per-atom vectors as in the other LAMMPS-level
+// tests
+using LammpsSession::destroy;
+using LammpsSession::make_lammps;
+using LammpsSession::max_abs;
+using LammpsSession::max_diff;
+using LammpsSession::PerAtom;
+using LammpsSession::run;
+using LammpsSession::run_capture;
+using LammpsSession::Vec;
 using LAMMPS_NS::LAMMPS;
 using LAMMPS_NS::tagint;
-using Vec     = std::array<double, 3>;
-using PerAtom = std::map<tagint, Vec>;
-
-inline bool &verbose()
-{
-    static bool v = false;
-    return v;
-}
-
-inline LAMMPS *make_lammps(MPI_Comm comm = MPI_COMM_WORLD)
-{
-    LAMMPS::argv args = {"FixWallGSE", "-log", "none", "-echo", "screen", "-nocite"};
-    if (!verbose()) ::testing::internal::CaptureStdout();
-    auto *lmp = new LAMMPS(args, comm);
-    if (!verbose()) ::testing::internal::GetCapturedStdout();
-    return lmp;
-}
-
-inline void run(LAMMPS *lmp, const std::vector<std::string> &lines)
-{
-    if (!verbose()) ::testing::internal::CaptureStdout();
-    try {
-        for (const auto &l : lines)
-            lmp->input->one(l);
-    } catch (std::exception &e) {
-        if (!verbose()) std::cout << ::testing::internal::GetCapturedStdout();
-        throw;
-    }
-    if (!verbose()) ::testing::internal::GetCapturedStdout();
-}
-
-inline std::string run_capture(LAMMPS *lmp, const std::vector<std::string> &lines)
-{
-    ::testing::internal::CaptureStdout();
-    try {
-        for (const auto &l : lines)
-            lmp->input->one(l);
-    } catch (std::exception &e) {
-        std::cout << ::testing::internal::GetCapturedStdout();
-        throw;
-    }
-    auto out = ::testing::internal::GetCapturedStdout();
-    if (verbose()) std::cout << out;
-    return out;
-}
-
-inline void destroy(LAMMPS *lmp)
-{
-    if (!verbose()) ::testing::internal::CaptureStdout();
-    delete lmp;
-    if (!verbose()) ::testing::internal::GetCapturedStdout();
-}
 
 // a per-atom vector of the owned atoms by atom ID (x unwrapped); omega of our particles from
 // angmom as for spheres (omega = L / (0.4 m r^2))
@@ -122,28 +76,6 @@ inline PerAtom gather(LAMMPS *lmp, const std::string &what)
         out[atom->tag[i]] = v;
     }
     return out;
-}
-
-inline double max_abs(const PerAtom &a)
-{
-    double m = 0.0;
-    for (const auto &p : a)
-        for (double c : p.second)
-            m = std::max(m, std::fabs(c));
-    return m;
-}
-
-inline double max_diff(const PerAtom &a, const PerAtom &b)
-{
-    EXPECT_EQ(a.size(), b.size());
-    double m = 0.0;
-    for (const auto &p : a) {
-        auto q = b.find(p.first);
-        if (q == b.end()) return INFINITY;
-        for (int k = 0; k < 3; k++)
-            m = std::max(m, std::fabs(p.second[k] - q->second[k]));
-    }
-    return m;
 }
 
 // spin omega of atom ID t (a few rad/time in varied directions): omega for atom_style
