@@ -53,6 +53,9 @@ using SuperEllipsoid::WallStep;
 namespace {
 
 constexpr double BIG = 1.0e20;
+// history key of the second contact of a concave face: its iwall + SECOND_KEY (beyond any
+// region's face numbers)
+constexpr int SECOND_KEY = 1 << 20;
 
 /* ----------------------------------------------------------------------
    one curved face of a region as the kernel's oracle: for X on either side,
@@ -219,11 +222,11 @@ void FixWallGranRegionSuperellipsoid::init()
   Region *now = domain->get_region_by_id(idregion);
   if (!now) error->all(FLERR, "{}: region {} does not exist", command, idregion);
   if (now != region) {
-    if (now->tmax != tmax)
+    if (2 * now->tmax != tmax)
       error->all(FLERR,
                  "{}: region {} was redefined with {} faces a particle can touch, not {}; define "
                  "the fix anew",
-                 command, idregion, now->tmax, tmax);
+                 command, idregion, now->tmax, tmax / 2);
     region = now;
     if (comm->me == 0)
       error->warning(FLERR, "{}: region {} changed between runs, resetting its motion", command,
@@ -275,6 +278,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
   Scratch &s = scratch[0];
   Particle p;
   std::vector<int> iwall(tmax);
+  std::vector<int> first(tmax);    // of each second contact, its face
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
 
@@ -282,18 +286,26 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
     int nc = 0;
     if (region->match(x[i][0], x[i][1], x[i][2])) {
       nc = region->surface(x[i][0], x[i][1], x[i][2], radius[i] + reach(i));
-      if (nc > tmax)
+      if (2 * nc > tmax)
         error->one(FLERR, "{}: atom {} is in reach of {} faces of region {}, at most {} expected",
-                   command, atom->tag[i], nc, idregion, tmax);
+                   command, atom->tag[i], nc, idregion, tmax / 2);
     } else {
       s.stats[STAT_BEYOND] += 1.0;
     }
+    // the faces, then a second contact of each concave one (radius < 0), keyed apart
+    int n = nc;
     for (int k = 0; k < nc; k++) {
       faces[k].contact = region->contact[k];
       iwall[k] = region->contact[k].iwall;
+      if (region->contact[k].radius < 0.0) {
+        faces[n].contact = region->contact[k];
+        iwall[n] = SECOND_KEY + iwall[k];
+        first[n++] = k;
+      }
     }
-    const int *slot = match_slots(i, iwall.data(), nc, s);
+    const int *slot = match_slots(i, iwall.data(), n, s);
     if (nc == 0) continue;
+    for (int j = nc; j < n; j++) faces[j].step.solved = faces[j].step.geometry = false;
 
     // the contact geometry of each face (the oracle's calls overwrite region->contact)
     gather(i, shape_index(i), p);
@@ -326,6 +338,10 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                                  4.0 * p.placed.body.shape->bound_radius,
                                  flip};
         SuperEllipsoid::wall_surface_step(p.placed, face, cache, *settings, c);
+        for (int j = nc; j < n; j++)
+          if (first[j] == k)
+            SuperEllipsoid::wall_second_step(p.placed, face, c, &history[i][slot[j] * slot_size],
+                                             *settings, faces[j].step);
         curved = true;
       }
     }
@@ -333,16 +349,16 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
 
     // forces, the wall's velocity at the wall point of each contact
     double deepest = -BIG;
-    for (int k = 0; k < nc; k++) {
+    for (int k = 0; k < n; k++) {
       WallStep &c = faces[k].step;
       double *cache = &history[i][slot[k] * slot_size];
       double vwall[3] = {0.0, 0.0, 0.0};
       if (dynamic && c.geometry) {
-        // velocity_contact() takes the wall point as x - del of contact k
+        // velocity_contact() takes the wall point as x - del of contact k (of its face)
         const Region::Contact &rc = faces[k].contact;
         double xq[3] = {c.contact.wall_point[0] + rc.delx, c.contact.wall_point[1] + rc.dely,
                         c.contact.wall_point[2] + rc.delz};
-        region->velocity_contact(vwall, xq, k);
+        region->velocity_contact(vwall, xq, (k < nc) ? k : first[k]);
       }
       contact(i, p, c, vwall, cache, 0, deepest, s);
     }

@@ -174,7 +174,8 @@ FixWallGranSuperellipsoid::FixWallGranSuperellipsoid(LAMMPS *lmp, int narg, char
   }
   parse_keywords(narg, arg, iarg);
 
-  // every particle may touch 2 plane walls (lo and hi) or tmax faces of a region
+  // every particle may touch 2 plane walls (lo and hi) or tmax faces of a region, each concave
+  // face in two places (wall_second_step())
 
   tmax = 2;
   if (region_style) {
@@ -183,7 +184,7 @@ FixWallGranSuperellipsoid::FixWallGranSuperellipsoid(LAMMPS *lmp, int narg, char
     if (region->tmax <= 0)
       error->all(FLERR, "{}: region {} of style {} has no surface that particles could touch",
                  command, idregion, region->style);
-    tmax = region->tmax;
+    tmax = 2 * region->tmax;
   }
   nwall_vector = region_style ? 1 : 2;
   vector_flag = 1;

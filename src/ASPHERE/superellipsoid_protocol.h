@@ -396,6 +396,43 @@ inline bool wall_surface_step(const PlacedBody &p, const Surface &surface, doubl
   return detail::wall_step_geometry(p, cache, set, out);
 }
 
+// the second contact of a concave face (second_surface_contact()) with its own cache: warm
+// from its last point while it stays in contact and apart from the first contact (a quarter of
+// the particle's average radius), else searched anew from the seeds
+template <class Surface>
+inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const WallStep &first,
+                             double *cache, const WallStepSettings &set, WallStep &out)
+{
+  using C = WallCache;
+  out.was_touching = cache[C::TOUCH] != 0.0;
+  const double apart = 0.25 * p.body.shape->avg_radius;
+  const Vec3 &at = first.contact.point;
+  bool kept = false;
+  int iterations = 0;
+  WallGuess guess;
+  guess.point = Vec3(cache[C::POINT], cache[C::POINT + 1], cache[C::POINT + 2]);
+  guess.valid = out.was_touching && guess.point != Vec3::Zero();
+  if (guess.valid) {
+    out.contact = surface_contact(p.body, surface, guess, set.surface);
+    iterations = out.contact.iterations;
+    kept = out.contact.status != WallStatus::NO_SURFACE && (out.contact.point - at).norm() > apart;
+  }
+  if (!kept) {
+    out.contact = second_surface_contact(p.body, surface, at, apart, set.surface);
+    out.contact.iterations += iterations;
+  }
+  out.solved = guess.valid || out.contact.status != WallStatus::NO_SURFACE;    // an ascent made
+  out.iterations = out.contact.iterations;
+  out.off_face = out.contact.status == WallStatus::OFF_FACE;
+  out.converged = out.contact.status == WallStatus::CONVERGED || out.off_face ||
+      out.contact.status == WallStatus::NO_SURFACE;
+  if (set.update)
+    for (int k = 0; k < 3; k++)
+      cache[C::POINT + k] = (out.converged && out.contact.touching) ? out.contact.body_point[k]
+                                                                    : 0.0;
+  return detail::wall_step_geometry(p, cache, set, out);
+}
+
 }    // namespace SuperEllipsoid
 
 #endif

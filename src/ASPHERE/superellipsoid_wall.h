@@ -129,6 +129,16 @@ template <class Surface>
 WallContact surface_contact(const Body &b, const Surface &surface, const WallGuess &guess,
                             const WallSettings &settings = WallSettings());
 
+// A concave face (wall radius < 0: inside a cylinder, sphere or cone) can meet a convex
+// particle in two places at once (a flat face across a cylinder: both lower edges), each a
+// local deepest point; surface_contact() follows one. The other: the deepest end of the
+// ascents from the seeds (the starts of a cold surface_contact()) that end farther than apart
+// from first (the point of the contact followed, space frame), of the seeds within a quarter
+// of the bounding radius of the wall; status NO_SURFACE if none does
+template <class Surface>
+WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 &first,
+                                   double apart, const WallSettings &set);
+
 // curvature of the particle's surface at a surface point (space frame), the pair kernel's:
 // |K_M| (MEAN) or sqrt(K_G) (GAUSSIAN), the inverse of its radius R_p; 0 on a flat face
 double surface_inverse_radius(const Body &b, const Vec3 &point, CurvatureMode mode);
@@ -569,6 +579,42 @@ inline WallContact surface_contact(const Body &b, const Surface &surface, const 
     cur.depth = -s.bound_radius;
   }
   return detail::wall_result(b, cur, status, iterations);
+}
+
+template <class Surface>
+inline WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 &first,
+                                          double apart, const WallSettings &set)
+{
+  WallSettings all = set;
+  all.seeds = true;
+  all.starts = detail::MAX_STARTS;
+  detail::WallPoint start[detail::MAX_STARTS], best;
+  const int count = detail::cold_starts(b, surface, all, start);
+  WallStatus status = WallStatus::NO_SURFACE;
+  int iterations = 0;
+  for (int k = 0; k < count; ++k) {
+    detail::WallPoint &p = start[k];
+    // deepest first; an ascent gains less than a quarter of the bounding radius over its seed
+    // (the seeds are 14 directions apart at most 55 degrees, and the deepest of them)
+    if (p.depth < -0.25 * b.shape->bound_radius) break;
+    if ((p.x - first).norm() <= apart) continue;    // its ascent would end at the first
+    const WallStatus st = detail::ascend(b, surface, all, p, iterations);
+    if ((p.x - first).norm() <= apart) continue;
+    if (status == WallStatus::NO_SURFACE || p.depth > best.depth) {
+      best = p;
+      status = st;
+    }
+  }
+  if (status == WallStatus::NO_SURFACE) {
+    WallContact none = {};
+    none.status = status;
+    none.touching = false;
+    none.iterations = iterations;
+    none.overlap = -b.shape->bound_radius;
+    none.point = none.wall_point = b.center;
+    return none;
+  }
+  return detail::wall_result(b, best, status, iterations);
 }
 
 /* ---------------------------------------------------------------------- */

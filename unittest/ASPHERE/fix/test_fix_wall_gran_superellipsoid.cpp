@@ -343,6 +343,70 @@ TEST(FixWallGranSuperellipsoid, concave_rolling_radius_capped)
                   << worst / size << "\n";
 }
 
+// hostile QA W1: a flat-bottomed grain falling flat into a cylinder meets the concave face with
+// both lower edges, two separate deepest points. With one contact per face the contact held one
+// edge, the other sank unseen and was found deep when the first let go: a damped bounce gained
+// energy (-2 -> +7) and spin. With the second contact of a concave face: symmetric, damped
+std::vector<std::string> flat_grain_in_cylinder(double z, double vz)
+{
+    return {"units lj",
+            "atom_style ellipsoid superellipsoid",
+            "boundary f f f",
+            "comm_modify vel yes",
+            "region box block -5 5 -5 5 -5 5",
+            "create_box 1 box",
+            "region cylY cylinder y 0 0 3 -4 4 side in",
+            fmt::format("create_atoms 1 single 0 0 {}", z),
+            "set group all mass 1.0",
+            "set group all shape 1.0 0.6 0.4 block 4 3",
+            fmt::format("velocity all set 0 0 {}", vz),
+            "fix nve all nve/asphere",
+            "fix g all gravity 1.0 vector 0 0 -1",
+            "fix_modify g energy yes",
+            "fix w all wall/gran/region/superellipsoid hertz/material 1e6 0.5 0.3 tangential "
+            "mindlin NULL 1.0 0.5 damping tsuji region cylY",
+            "compute ke all ke",
+            "compute rke all erotate/asphere",
+            "variable etot equal c_ke+c_rke+f_g",
+            "variable rke equal c_rke",
+            "variable load equal f_w[3]",
+            "thermo_style custom step v_etot v_rke v_load",
+            "timestep 0.0005"};
+}
+
+TEST(FixWallGranSuperellipsoid, flat_grain_in_cylinder_two_edges)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *lmp = make_lammps();
+    run(lmp, flat_grain_in_cylinder(-2.5, -1.0));
+    run(lmp, {"run 0 post no"});
+    const double e0 = LammpsSession::variable(lmp, "etot");
+    double emax = -INFINITY, rkemax = 0.0;
+    for (int k = 0; k < 40; k++) {
+        run(lmp, {"run 50 post no"});
+        emax   = std::max(emax, LammpsSession::variable(lmp, "etot"));
+        rkemax = std::max(rkemax, LammpsSession::variable(lmp, "rke"));
+    }
+    EXPECT_LT(emax, e0 + 1e-9);    // before: +7.05 after the first bounce
+    EXPECT_LT(rkemax, 1e-6);       // before: 0.34 (one edge pushed)
+    if (verbose) std::cout << "flat grain in cylinder: E0 " << e0 << " Emax " << emax
+                           << " rke max " << rkemax << "\n";
+    destroy(lmp);
+}
+
+// and resting on both edges it settles, carrying its weight (before: jumped out at R = 3)
+TEST(FixWallGranSuperellipsoid, flat_grain_rests_in_cylinder)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *lmp = make_lammps();
+    // both lower edges (x = +-0.5, z = -0.2 from the centre) just touching the wall
+    run(lmp, flat_grain_in_cylinder(-std::sqrt(9.0 - 0.25) + 0.2 + 0.001, 0.0));
+    run(lmp, {"run 10000 post no"});
+    EXPECT_NEAR(LammpsSession::variable(lmp, "load"), -1.0, 0.02);
+    EXPECT_LT(LammpsSession::variable(lmp, "rke"), 1e-6);
+    destroy(lmp);
+}
+
 // --------------------------------------------------------------------------
 // analytic solutions
 // --------------------------------------------------------------------------
