@@ -241,7 +241,9 @@ namespace detail {
                        const Mat3 *H, const Vec3 &n, double &radial, double &slope,
                        double &curvature);
   bool better(const Iterate &a, const Iterate &b);
+  double solver_scale(const Body &bi, const Body &bj);
   int automatic_stages(const Shape &si, const Shape &sj);
+  Shape stage_shape(const Shape &s, double t);
   bool continuation(const Body &bi, const Body &bj, Formulation form, double L,
                     const SolverSettings &set, double roundoff, Iterate &best, int &iterations);
   bool midway_polish(const Body &bi, const Body &bj, double L, const SolverSettings &set,
@@ -349,8 +351,13 @@ inline bool obb_separated(const Body &bi, const Body &bj, int &axis_cache)
 }
 
 /* ----------------------------------------------------------------------
-   midway system in units of L = the smaller average radius (y = X/L), so that
-   r and J are dimensionless:
+   midway system in units of L (y = X/L), so that r and J are dimensionless. L is
+   the smaller Shape::solver_scale: the smaller average radius, except for elongated
+   bodies (aspect > ELONGATED), where it is ELONGATED times the smaller half axis: in
+   units of the average radius a needle's thin axes make |g| of its sides large
+   against the values, and Newton from a sphere's solution stalls on their slopes
+   (100:1 needles tip on side: 45% of new contacts did not converge). The step clamp
+   stays a fraction of the smaller average radius.
      phi = F (MIDWAY) or (r/L) G (GEOMETRIC, r = average radius)
      r = [ g_i + nu g_j ; phi_i - phi_j ]
      J = [ H_i + nu H_j   g_j ; (g_i - g_j)^T   0 ]
@@ -677,6 +684,11 @@ inline bool detail::better(const Iterate &a, const Iterate &b)
   return a.merit < b.merit;
 }
 
+inline double detail::solver_scale(const Body &bi, const Body &bj)
+{
+  return std::min(bi.shape->solver_scale, bj.shape->solver_scale);
+}
+
 /* ----------------------------------------------------------------------
    G, |grad G| and (H not null, in the body frame) d2G/dl2 along the unit normal n
    (either sign) at X0 from the solver's scaled values (gnorm = |g|): GEOMETRIC phi = (r/L) G,
@@ -774,6 +786,10 @@ inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, 
    of centres, spheres of the average radii, exact), then morph both bodies to
    their true shape in K stages (half axes and exponents interpolated linearly),
    solving each stage loosely from the previous one and the last one fully.
+   Elongated bodies (aspect > ELONGATED) morph their half axes geometrically, the
+   same ratio per stage, in ceil(log2(aspect / ELONGATED)) more stages: linearly, a
+   100:1 needle's thin axes shrink from 34 to 1 mostly in the last stage, whose
+   solution then lies far from the previous one.
    MIDWAY with a blockiness above ROOT_BLOCKINESS: F + 1 = gauge^n1, so a stage
    multiplies the mismatch F_i / F_j left by the last (to 2e3 at n = 100) and Newton on
    F can stall (nu -> 0 where |grad F_i| dominates |r|). The stages then solve on
@@ -794,7 +810,20 @@ inline int detail::automatic_stages(const Shape &si, const Shape &sj)
   if (aspect > 2.0) ++k;
   // very blocky: more, smaller stages (Newton drifts along a near-flat face whose edge the
   // last stage moved too far)
-  return std::min(k, (nmax > ROOT_BLOCKINESS) ? 9 : 6);
+  k = std::min(k, (nmax > ROOT_BLOCKINESS) ? 9 : 6);
+  if (aspect > ELONGATED) k += static_cast<int>(std::ceil(std::log2(aspect / ELONGATED)));
+  return k;
+}
+
+// the shape of stage t in (0, 1) of the continuation: from the sphere of the average radius
+// r to s, half axes r + t (h - r) (elongated: r (h / r)^t), exponents 2 + t (n - 2)
+inline Shape detail::stage_shape(const Shape &s, double t)
+{
+  const double r = s.avg_radius;
+  Vec3 h = (1.0 - t) * Vec3::Constant(r) + t * s.half;
+  if (s.aspect > ELONGATED)
+    for (int k = 0; k < 3; ++k) h[k] = r * std::pow(s.half[k] / r, t);
+  return make_shape(h[0], h[1], h[2], 2.0 + t * (s.n1 - 2.0), 2.0 + t * (s.n2 - 2.0), false);
 }
 
 [[gnu::noipa]] inline bool detail::continuation(const Body &bi, const Body &bj, Formulation form,
@@ -865,11 +894,8 @@ inline int detail::automatic_stages(const Shape &si, const Shape &sj)
   bool ok = false;
   for (int k = 1; k <= stages; ++k) {
     const double t = static_cast<double>(k) / stages;
-    auto morph = [t](const Shape &s) {
-      const Vec3 h = (1.0 - t) * Vec3::Constant(s.avg_radius) + t * s.half;
-      return make_shape(h[0], h[1], h[2], 2.0 + t * (s.n1 - 2.0), 2.0 + t * (s.n2 - 2.0), false);
-    };
-    Shape mi = (k == stages) ? si : morph(si), mj = (k == stages) ? sj : morph(sj);
+    Shape mi = (k == stages) ? si : stage_shape(si, t),
+          mj = (k == stages) ? sj : stage_shape(sj, t);
     if (form == MIDWAY_ROOT) mi.pow_radial = mj.pow_radial = {0, 0, 1.0 / std::min(mi.n1, mj.n1)};
     const Body b1 = {&mi, bi.center, bi.rot}, b2 = {&mj, bj.center, bj.rot};
     evaluate(b1, b2, (form == MIDWAY_ROOT) ? Formulation::MIDWAY : form, L, cur.point, cur.e, true);
@@ -885,7 +911,9 @@ inline int detail::automatic_stages(const Shape &si, const Shape &sj)
 inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation form,
                                      const ContactGuess &guess, const SolverSettings &set)
 {
-  const double L = std::min(bi.shape->avg_radius, bj.shape->avg_radius);
+  const double L = detail::solver_scale(bi, bj);
+  // the step clamp in units of L (x (r / r) is x exactly: unchanged unless elongated)
+  const double max_step = set.max_step * (std::min(bi.shape->avg_radius, bj.shape->avg_radius) / L);
   int iterations = 0;
 
   detail::Iterate warm;
@@ -947,17 +975,19 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
   const double roundoff = detail::roundoff(bi, bj, L);
   const detail::Tolerance full =
       detail::tolerance(set.angle_tol, set.value_tol, set.max_iterations, false, roundoff);
-  if (warm_start && detail::newton(bi, bj, form, L, set.max_step, full, warm, iterations))
+  if (warm_start && detail::newton(bi, bj, form, L, max_step, full, warm, iterations))
     return detail::finish(bi, bj, L, warm, true, iterations, form);
 
+  SolverSettings cold_set = set;
+  cold_set.max_step = max_step;
   detail::Iterate cold;
-  const bool ok = detail::continuation(bi, bj, form, L, set, roundoff, cold, iterations);
+  const bool ok = detail::continuation(bi, bj, form, L, cold_set, roundoff, cold, iterations);
   if (ok) return detail::finish(bi, bj, L, cold, true, iterations, form);
   // the other formulation, from scratch (see the declaration)
   const Formulation other = (form == Formulation::GEOMETRIC) ? Formulation::MIDWAY
                                                              : Formulation::GEOMETRIC;
   detail::Iterate alt;
-  if (detail::continuation(bi, bj, other, L, set, roundoff, alt, iterations))
+  if (detail::continuation(bi, bj, other, L, cold_set, roundoff, alt, iterations))
     return detail::finish(bi, bj, L, alt, true, iterations, other);
   const detail::Iterate &best = detail::better(warm, cold) ? warm : cold;
   return detail::finish(bi, bj, L, best, false, iterations, form);
@@ -1043,7 +1073,7 @@ inline bool kept_plane_test(const Body &bi, const Body &bj, Formulation form,
 {
   values.valid = detail::warm_start(guess);
   if (!values.valid) return false;
-  const double L = std::min(bi.shape->avg_radius, bj.shape->avg_radius);
+  const double L = detail::solver_scale(bi, bj);
   detail::evaluate_one(bi, form, L, guess.point, values.phi_i, values.g_i);
   return detail::kept_plane_rejects(bi, bj, guess.point, values.phi_i, values.g_i, kept);
 }

@@ -51,6 +51,16 @@ enum class ShapeKind { ELLIPSOID, EQUAL_INTEGER, EQUAL, INTEGER, GENERAL };
 // here; beyond it random new contacts start to fail (4e-4 of them for n in [100, 120])
 static constexpr double MAX_BLOCKINESS = 100.0;
 
+// largest max/min half axis supported: every solve of the kernel test aspect_ratio_sweep
+// converges up to here (needles and plates, blockiness 2 and 8; against bodies of other sizes
+// see the pair style's size-ratio rule, check_shape_range())
+static constexpr double MAX_ASPECT = 100.0;
+// elongated shapes, aspect > ELONGATED: the solver's length unit is ELONGATED times the
+// smallest half axis instead of the average radius (Shape::solver_scale), and new contacts
+// morph them from spheres in more, geometric stages (superellipsoid_contact.h). Up to it
+// nothing changes: avg_radius <= max(a, b, c) <= ELONGATED min(a, b, c)
+static constexpr double ELONGATED = 4.0;
+
 struct Shape {
   Vec3 half;              // half axes a, b, c (= LAMMPS bonus shape[])
   double n1, n2;          // blockiness
@@ -60,6 +70,8 @@ struct Shape {
                           // power fixed), else -1, the generic one (detail::blend_variant; -1
                           // for n2 > 10 too, see axis_band)
   double avg_radius;      // (a + b + c) / 3, the r of the GEOMETRIC formulation
+  double aspect;          // max(a, b, c) / min(a, b, c)
+  double solver_scale;    // the contact solver's unit: min(avg_radius, ELONGATED min(a, b, c))
   double bound_radius;    // radius of a sphere about the centre enclosing the shape
   Vec3 inv_half;          // 1/a, 1/b, 1/c
   Vec3 inv_half_sq;       // 1/a^2, 1/b^2, 1/c^2
@@ -395,6 +407,8 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
   s.inv_half = s.half.cwiseInverse();
   s.inv_half_sq = s.inv_half.cwiseProduct(s.inv_half);
   s.avg_radius = (a + b + c) / 3.0;
+  s.aspect = s.half.maxCoeff() / s.half.minCoeff();
+  s.solver_scale = std::min(s.avg_radius, ELONGATED * s.half.minCoeff());
 
   s.bound_radius = std::numeric_limits<double>::quiet_NaN();
   if (full) {

@@ -1463,3 +1463,143 @@ TEST(SuperellipsoidContact, blockiness_sweep)
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(exact, 100);
 }
+
+// elongated bodies (issue 15, hostile D2, D3): j placed to touch i at a surface point P of i
+// (on i's side, j's tip or side), then moved along the normal from a gap of 0.2 w to an
+// overlap of 0.1 w (w the smaller half axis of both), turning slowly, warm started as the
+// pair style solves; needles (a, w, w) and plates (a, a, w) of aspect a / w up to MAX_ASPECT
+// against the same shape and against one MAX_SIZE_RATIO = 3 times smaller or, at aspect 10,
+// 10 and 100 times smaller. Every solve converges; a point known inside both gives a contact
+// whose overlap equals the chords along the normal by bisection. Before the elongated
+// continuation (geometric stages, length unit from the thin axes) 45% of the new contacts of
+// 100:1 needles tip on side did not converge
+namespace {
+struct AspectRow {
+  long solves = 0, failed = 0, cold = 0, wrong = 0;
+  double chord_err = 0.0;
+};
+
+AspectRow approach(const Shape &si, const Shape &sj, bool tip, Random &rng, int trials)
+{
+  AspectRow row;
+  const double w = std::min(si.half.minCoeff(), sj.half.minCoeff());
+  auto surface_point = [&](const Shape &s, bool at_tip, Vec3 &normal) {
+    Vec3 d = at_tip
+        ? Vec3(rng.uniform() < 0.5 ? 1.0 : -1.0, rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02))
+        : Vec3(rng.uniform(-0.5, 0.5) * s.half[0], rng.uniform(-1, 1) * s.half[1],
+               rng.uniform(-1, 1) * s.half[2]);
+    d.normalize();
+    const Vec3 x = d / (radial_local(s, d, nullptr, nullptr) + 1.0);
+    shape_local(s, x, &normal, nullptr);
+    normal.normalize();
+    return x;
+  };
+  for (int trial = 0; trial < trials; ++trial) {
+    const Body bi = {&si, Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)),
+                     rng.rotation()};
+    Vec3 ni, nj;
+    const Vec3 xi = surface_point(si, false, ni), xj = surface_point(sj, tip, nj);
+    const Vec3 P = bi.center + bi.rot * xi, n = bi.rot * ni;
+    const Mat3 rot_j = axis_rotation(n, rng.uniform(0.0, 6.3)) * align(nj, -n);
+    const Vec3 touch = P - rot_j * xj, axis = rng.unit();
+    const double turn = 1e-3 * w / std::max(si.bound_radius, sj.bound_radius);
+    ContactSolution prev;
+    constexpr int STEPS = 30;
+    for (int step = 0; step <= STEPS; ++step) {
+      const double depth = w * (-0.2 + 0.3 * step / STEPS);
+      const Body ti = {&si, bi.center, axis_rotation(axis, -turn * (step - STEPS)) * bi.rot};
+      const Body tj = {&sj, touch - depth * n, axis_rotation(axis, turn * (step - STEPS)) * rot_j};
+      SolverSettings set;    // as the pair style solves
+      set.plane_rejection = true;
+      const bool warm = step > 0 && prev.status != ContactStatus::NOT_CONVERGED;
+      const ContactGuess guess = {warm, prev.point, prev.nu, prev.touching};
+      const ContactSolution sol = solve_contact(ti, tj, Formulation::MIDWAY, guess, set);
+      prev = sol;
+      ++row.solves;
+      row.cold += !warm;
+      if (sol.status == ContactStatus::NOT_CONVERGED) {
+        ++row.failed;
+        continue;
+      }
+      const Vec3 q = P - 0.5 * depth * n;    // inside both for an overlap
+      const bool inside = depth > 0.0 &&
+          shape_local_general(si, ti.rot.transpose() * (q - ti.center), nullptr, nullptr) < 0.0 &&
+          shape_local_general(sj, tj.rot.transpose() * (q - tj.center), nullptr, nullptr) < 0.0;
+      if (inside && !sol.touching) ++row.wrong;
+      if (!sol.touching) continue;
+      const Overlap o = compute_overlap(ti, tj, sol);
+      const double chord =
+          chord_bisection(ti, sol.point, sol.normal) + chord_bisection(tj, sol.point, -sol.normal);
+      row.chord_err = std::max(row.chord_err, std::fabs(o.delta - chord) / w);
+    }
+  }
+  return row;
+}
+}    // namespace
+
+TEST(SuperellipsoidContact, aspect_ratio_sweep)
+{
+  Random rng(16);
+  long solves = 0, failed = 0, wrong = 0;
+  double chord_err = 0.0;
+  std::printf("[ INFO ] aspect ratio sweep: kind aspect size-ratio n contact: solves (new), not "
+              "converged\n");
+  auto shape = [](bool plate, double aspect, double big, double n) {
+    const double w = big / aspect;
+    return plate ? make_shape(big, big, w, n, n) : make_shape(big, w, w, n, n);
+  };
+  for (bool plate : {false, true})
+    for (double aspect : {10.0, 50.0, MAX_ASPECT})
+      for (double ratio : {1.0, 3.0, 10.0, 100.0}) {
+        if (ratio > 3.0 && aspect > 10.0) continue;    // refused by the pair style
+        for (double n : {2.0, 8.0})
+          for (bool tip : {true, false}) {
+            const Shape si = shape(plate, aspect, aspect, n);
+            const Shape sj = shape(plate, aspect, aspect / ratio, n);
+            const AspectRow r = approach(si, sj, tip, rng, 3);
+            std::printf("[ INFO ]   %-6s %4g %4g %g %-4s: %4ld (%3ld) %ld\n",
+                        plate ? "plate" : "needle", aspect, ratio, n, tip ? "tip" : "side",
+                        r.solves, r.cold, r.failed);
+            solves += r.solves;
+            failed += r.failed;
+            wrong += r.wrong;
+            chord_err = std::max(chord_err, r.chord_err);
+          }
+      }
+  std::printf("[ INFO ] aspect ratio sweep: %ld solves, %ld not converged, %ld wrong verdicts, "
+              "overlaps within %.1e w of the chords\n",
+              solves, failed, wrong, chord_err);
+  EXPECT_EQ(failed, 0);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_LT(chord_err, 1e-8);
+}
+
+// hostile D2: a 10:1 ellipsoid tilted by 45 degrees, its tip on a 400 x 400 x 4 plate (n = 8)
+// from 0.3 above to 0.3 into it: every new contact solves (before: none did, and an overlapping
+// tip was taken as separated). The pair style refuses this size ratio (a floor: the wall fix)
+TEST(SuperellipsoidContact, needle_tip_on_plate)
+{
+  const Shape plate = make_shape(200.0, 200.0, 2.0, 8.0, 8.0);
+  const Shape needle = make_shape(5.0, 0.5, 0.5, 2.0, 2.0);
+  const Mat3 tilt = axis_rotation(Vec3::UnitY(), M_PI / 4);
+  const Body bi = {&plate, Vec3(0.0, 0.0, -2.0), Mat3::Identity()};
+  const double low = needle.half.cwiseProduct(tilt.transpose() * Vec3::UnitZ()).norm();
+  for (int k = -6; k <= 6; ++k)
+    for (Formulation form : {Formulation::MIDWAY, Formulation::GEOMETRIC}) {
+      const double depth = 0.05 * k;
+      if (k == 0) continue;    // touching: either verdict
+      const Body bj = {&needle, Vec3(0.0, 0.0, low - depth), tilt};
+      const ContactSolution sol = solve_contact(bi, bj, form, NEW_CONTACT);
+      ASSERT_NE(sol.status, ContactStatus::NOT_CONVERGED) << "depth " << depth;
+      EXPECT_EQ(sol.touching, depth > 0.0) << "depth " << depth;
+      EXPECT_LT((sol.normal - Vec3::UnitZ()).norm(), 1e-8);
+      if (!sol.touching) continue;
+      const Overlap o = compute_overlap(bi, bj, sol);
+      EXPECT_NEAR(o.delta,
+                  chord_bisection(bi, sol.point, sol.normal) +
+                      chord_bisection(bj, sol.point, -sol.normal),
+                  1e-10);
+      EXPECT_GT(o.delta, 0.5 * depth);    // the chord through X0 of the tip's lens
+      EXPECT_LE(o.delta, depth + 1e-10);
+    }
+}
