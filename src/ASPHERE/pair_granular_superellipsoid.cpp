@@ -227,6 +227,7 @@ void PairGranularSuperellipsoid::prepare_step()
   if (neighbor->ago == 0) {
     check_particles("run");
     check_sizes("run");
+    check_shape_range("run");
   }
   gather_bodies();
 
@@ -662,6 +663,81 @@ void PairGranularSuperellipsoid::check_particles(const char *where)
 }
 
 /* ----------------------------------------------------------------------
+   the shapes present must lie in the range where the contact solver converges
+   (kernel test aspect_ratio_sweep, collective): aspect ratios (largest over
+   smallest half axis) up to MAX_ASPECT, and a particle of aspect ratio above
+   MAX_ASPECT_ANY_SIZE only against particles at most MAX_SIZE_RATIO times larger
+   (largest half axes; a 100:1 body against one 10 to 100 times larger fails in
+   up to 1 of 10 new contacts, an elongated body larger than the other does not
+   fail up to 100 times larger), per type pair of this style from the extremes of
+   its types. Type pairs whose particles are all frozen
+   never interact, excluded ones (neigh_modify exclude type) never meet: not checked
+------------------------------------------------------------------------- */
+
+void PairGranularSuperellipsoid::check_shape_range(const char *where) const
+{
+  constexpr double MAX_ASPECT_ANY_SIZE = 10.0, MAX_SIZE_RATIO = 3.0;
+  const int ntypes = atom->ntypes;
+  AtomVecEllipsoid::BonusSuper *bonus = avec->bonus_super;
+  // per type: largest aspect ratio, largest and (as -) smallest largest half axis
+  std::vector<double> local(3 * (ntypes + 1), -HUGE_VAL), all(3 * (ntypes + 1));
+  bigint nbad = 0;
+  tagint first = MAXTAGINT;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (atom->ellipsoid[i] < 0) continue;
+    const double *h = bonus[atom->ellipsoid[i]].shape;
+    const double big = std::max({h[0], h[1], h[2]}), aspect = big / std::min({h[0], h[1], h[2]});
+    double *t = &local[3 * atom->type[i]];
+    t[0] = std::max(t[0], aspect);
+    t[1] = std::max(t[1], big);
+    t[2] = std::max(t[2], -big);
+    if (!(aspect <= SuperEllipsoid::MAX_ASPECT)) {
+      nbad++;
+      first = std::min(first, atom->tag[i]);
+    }
+  }
+  bigint nbad_all;
+  MPI_Allreduce(&nbad, &nbad_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (nbad_all) {
+    tagint first_all;
+    MPI_Allreduce(&first, &first_all, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+    error->all(FLERR,
+               "Pair style granular/superellipsoid supports aspect ratios (largest over smallest "
+               "half axis) up to {} ({}): {} particle(s) beyond it, first atom ID {}; for a "
+               "floor or a wall use fix wall/gran/superellipsoid or wall/gran/region/"
+               "superellipsoid",
+               SuperEllipsoid::MAX_ASPECT, where, nbad_all, first_all);
+  }
+  MPI_Allreduce(local.data(), all.data(), 3 * (ntypes + 1), MPI_DOUBLE, MPI_MAX, world);
+
+  auto excluded = [this](int i, int j) {    // neigh_modify exclude type i j
+    for (int k = 0; k < neighbor->nex_type; k++)
+      if ((neighbor->ex1_type[k] == i && neighbor->ex2_type[k] == j) ||
+          (neighbor->ex1_type[k] == j && neighbor->ex2_type[k] == i))
+        return true;
+    return false;
+  };
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) {
+      if (!(setflag[i][j] || (setflag[i][i] && setflag[j][j]))) continue;
+      if (contact_distance(i, j) == 0.0 || excluded(i, j)) continue;
+      const double big = std::max(all[3 * i + 1], all[3 * j + 1]);
+      for (const int t : {i, j}) {    // t's particles the smaller ones
+        const double aspect = all[3 * t], small = -all[3 * t + 2];
+        if (!(aspect > MAX_ASPECT_ANY_SIZE) || big <= MAX_SIZE_RATIO * small) continue;
+        error->all(FLERR,
+                   "Pair style granular/superellipsoid supports particles of aspect ratio above "
+                   "{} only against particles at most {} times larger (largest half axes) ({}): "
+                   "atom type {} has aspect ratios up to {:.8g} and largest half axes down to "
+                   "{:.8g}, atom types {} and {} up to {:.8g}; for a floor or a wall use fix "
+                   "wall/gran/superellipsoid or wall/gran/region/superellipsoid, else exclude "
+                   "the pair (neigh_modify exclude type) or make the shapes less elongated",
+                   MAX_ASPECT_ANY_SIZE, MAX_SIZE_RATIO, where, t, aspect, small, i, j, big);
+      }
+    }
+}
+
+/* ----------------------------------------------------------------------
    true if the bounding spheres of i and j (centre distance del = x_i - x_j,
    radius sum radsum, overlapping) also overlap through another periodic image,
    or if j is an image of i itself (only when image_shifts is not empty)
@@ -999,6 +1075,7 @@ void PairGranularSuperellipsoid::init_style()
 
   largest_radii();
   check_sizes("init");
+  check_shape_range("init");
 
   // LAMMPS' compute contact/atom and compute fabric see the bounding spheres: warned about
   // once (again only if the set of such computes changes)

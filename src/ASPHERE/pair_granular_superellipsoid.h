@@ -190,6 +190,7 @@ class PairGranularSuperellipsoid : public Pair {
   void update_rigid_masses();
   static double effective_mass(const Particle &, const Particle &);
   void check_particles(const char *where);
+  void check_shape_range(const char *where) const;
   void largest_radii();
   double contact_distance(int, int) const;
   void check_sizes(const char *where);

@@ -52,8 +52,8 @@ enum class ShapeKind { ELLIPSOID, EQUAL_INTEGER, EQUAL, INTEGER, GENERAL };
 static constexpr double MAX_BLOCKINESS = 100.0;
 
 // largest max/min half axis supported: every solve of the kernel test aspect_ratio_sweep
-// converges up to here (needles and plates, blockiness 2 and 8; against bodies of other sizes
-// see the pair style's size-ratio rule, check_shape_range())
+// converges up to here (needles and plates, blockiness 2 and 8; against bodies more than 3 times
+// larger see the pair style's size-ratio rule, check_shape_range())
 static constexpr double MAX_ASPECT = 100.0;
 // elongated shapes, aspect > ELONGATED: the solver's length unit is ELONGATED times the
 // smallest half axis instead of the average radius (Shape::solver_scale), and new contacts

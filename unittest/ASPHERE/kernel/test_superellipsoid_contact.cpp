@@ -1468,8 +1468,8 @@ TEST(SuperellipsoidContact, blockiness_sweep)
 // (on i's side, j's tip or side), then moved along the normal from a gap of 0.2 w to an
 // overlap of 0.1 w (w the smaller half axis of both), turning slowly, warm started as the
 // pair style solves; needles (a, w, w) and plates (a, a, w) of aspect a / w up to MAX_ASPECT
-// against the same shape and against one MAX_SIZE_RATIO = 3 times smaller or, at aspect 10,
-// 10 and 100 times smaller. Every solve converges; a point known inside both gives a contact
+// against the same shape up to 3 times smaller (at aspect 10 also 10 and 100 times smaller),
+// and against a compact one (aspect 2) 10 and 100 times smaller. Every solve converges; a point known inside both gives a contact
 // whose overlap equals the chords along the normal by bisection. Before the elongated
 // continuation (geometric stages, length unit from the thin axes) 45% of the new contacts of
 // 100:1 needles tip on side did not converge
@@ -1551,11 +1551,12 @@ TEST(SuperellipsoidContact, aspect_ratio_sweep)
   for (bool plate : {false, true})
     for (double aspect : {10.0, 50.0, MAX_ASPECT})
       for (double ratio : {1.0, 3.0, 10.0, 100.0}) {
-        if (ratio > 3.0 && aspect > 10.0) continue;    // refused by the pair style
+        // elongated and more than 3 times smaller: refused by the pair style, a compact j
+        const double aspect_j = (ratio > 3.0 && aspect > 10.0) ? 2.0 : aspect;
         for (double n : {2.0, 8.0})
           for (bool tip : {true, false}) {
             const Shape si = shape(plate, aspect, aspect, n);
-            const Shape sj = shape(plate, aspect, aspect / ratio, n);
+            const Shape sj = shape(plate, aspect_j, aspect / ratio, n);
             const AspectRow r = approach(si, sj, tip, rng, 3);
             std::printf("[ INFO ]   %-6s %4g %4g %g %-4s: %4ld (%3ld) %ld\n",
                         plate ? "plate" : "needle", aspect, ratio, n, tip ? "tip" : "side",
@@ -1576,7 +1577,7 @@ TEST(SuperellipsoidContact, aspect_ratio_sweep)
 
 // hostile D2: a 10:1 ellipsoid tilted by 45 degrees, its tip on a 400 x 400 x 4 plate (n = 8)
 // from 0.3 above to 0.3 into it: every new contact solves (before: none did, and an overlapping
-// tip was taken as separated). The pair style refuses this size ratio (a floor: the wall fix)
+// tip was taken as separated)
 TEST(SuperellipsoidContact, needle_tip_on_plate)
 {
   const Shape plate = make_shape(200.0, 200.0, 2.0, 8.0, 8.0);

@@ -348,6 +348,54 @@ TEST_F(PairGranSuperellipsoidErrors, blockiness_too_large)
                  command("run 0 post no"););
 }
 
+TEST_F(PairGranSuperellipsoidErrors, aspect_too_large)
+{
+    // the contact solver supports aspect ratios up to MAX_ASPECT = 100 (issue 15, hostile D3):
+    // 100 runs, beyond is refused at init
+    coeff_ok(std::string("* * hooke 1000.0 5.0") + TANG);
+    BEGIN_HIDE_OUTPUT();
+    command("set atom 2 shape 1.5625 0.015625 0.015625");    // half axes 0.78125, 1/128: 100
+    command("run 0 post no");
+    command("set atom 2 shape 1.5625 0.015625 0.015");
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid supports aspect ratios \\(largest "
+                 "over smallest half axis\\) up to 100 \\(init\\): 1 particle\\(s\\) beyond "
+                 "it, first atom ID 2; for a floor or a wall use fix wall/gran/superellipsoid.*",
+                 command("run 0 post no"););
+}
+
+TEST_F(PairGranSuperellipsoidErrors, elongated_size_ratio)
+{
+    // a particle of aspect ratio above 10 only against particles at most 3 times larger
+    // (largest half axes; issue 15, hostile z02: 100:1 needles on a floor plate 4 times longer)
+    coeff_ok(std::string("* * hooke 1000.0 5.0") + TANG);
+    BEGIN_HIDE_OUTPUT();
+    command("set atom 1 shape 1.5625 1.5625 1.5625");    // half axes 0.78125
+    command("set atom 2 shape 0.625 0.05 0.05");         // aspect 12.5, 0.78125 / 0.3125 = 2.5
+    command("run 0 post no");
+    command("set atom 2 shape 0.5 0.04 0.04");    // 3.125 times smaller
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid supports particles of aspect ratio "
+                 "above 10 only against particles at most 3 times larger \\(largest half "
+                 "axes\\) \\(init\\): atom type 2 has aspect ratios up to 12.5 and largest half "
+                 "axes down to 0.25, atom types 1 and 2 up to 0.78125; for a floor or a wall use "
+                 "fix wall/gran/superellipsoid.*",
+                 command("run 0 post no"););
+    // pairs that never meet are not checked: excluded, or both frozen; an elongated particle
+    // larger than the other is fine (a 100:1 plate and a particle 7.8 times smaller)
+    BEGIN_HIDE_OUTPUT();
+    command("neigh_modify exclude type 1 2");
+    command("run 0 post no");
+    command("neigh_modify exclude none");
+    command("fix fr all freeze");
+    command("run 0 post no");
+    command("unfix fr");
+    command("set atom 1 shape 1.5625 1.5625 0.015625");
+    command("set atom 2 shape 0.2 0.2 0.2");
+    command("run 0 post no");
+    END_HIDE_OUTPUT();
+}
+
 TEST_F(PairGranSuperellipsoidErrors, blockiness_too_large_later)
 {
     // a particle made blockier than 100 during a run: caught at the next reneighboring

@@ -41,6 +41,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <mpi.h>
 #include <regex>
@@ -1220,6 +1221,111 @@ TEST(PairGranSuperellipsoid, blocky_cubes_collision)
         EXPECT_GT(r.e1, 0.5 * r.e0) << "n " << n; // damped, not stopped (e ~ 0.93)
         EXPECT_EQ(r.fx_end, 0.0) << "n " << n;    // apart again
     }
+}
+
+// --------------------------------------------------------------------------
+// hostile D2 (issue 15): a 10:1 ellipsoid falling tilted by 45 degrees onto a frozen
+// 400 x 400 x 4 plate (n = 8), damped, frictionless: before the elongated continuation no new
+// contact converged, the tip sank into the plate and was shot out (kinetic energy x8.4)
+// --------------------------------------------------------------------------
+
+TEST(PairGranSuperellipsoid, needle_falls_on_plate)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const double z0 = 0.5 * 10.0 * std::sin(M_PI / 4) + 0.5 * std::cos(M_PI / 4) + 1.0;
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "comm_modify vel yes",
+              "atom_modify map array", "boundary f f f", "region box block -210 210 -210 210 -10 30",
+              "create_box 2 box", "create_atoms 1 single 0 0 -2",
+              fmt::format("create_atoms 2 single 0 0 {:.17g}", z0), "group floor type 1",
+              "group mob type 2", "set group all mass 1.0", "set type 1 shape 400 400 4 block 8 8",
+              "set type 2 shape 10 1 1 block 2 2", "set type 2 quat 0 1 0 45",
+              "velocity mob set 0 0 -10", "pair_style granular/superellipsoid",
+              "pair_coeff * * hooke 1e4 20 tangential linear_history 0 0 0 damping mass_velocity",
+              "neighbor 1.0 bin", "fix fr floor freeze", "fix 1 mob nve/asphere",
+              "timestep 0.0005", "compute rke mob erotate/asphere", "compute kin mob ke",
+              "thermo_style custom step c_kin c_rke", "thermo_modify format float %.17g norm no",
+              "thermo 3000"});
+    const std::string out = run_capture(lmp, {"run 3000"});
+    destroy(lmp);
+    const std::string num = " +([-+.0-9e]+)";
+    const std::regex row("\\n *([0-9]+)" + num + num);
+    std::vector<double> energy;
+    for (auto it = std::sregex_iterator(out.begin(), out.end(), row); it != std::sregex_iterator();
+         ++it)
+        energy.push_back(std::stod((*it)[2]) + std::stod((*it)[3]));
+    ASSERT_EQ(energy.size(), 2u);
+    std::smatch m;
+    const std::regex stats("([0-9]+) midway solves, ([0-9]+) contacts, [0-9.]+ mean Newton "
+                           "iterations, ([0-9]+) not converged");
+    ASSERT_TRUE(std::regex_search(out, m, stats));
+    if (verbose)
+        std::cout << m[1] << " solves, " << m[2] << " contacts, " << m[3] << " not converged, E "
+                  << energy[0] << " -> " << energy[1] << "\n";
+    EXPECT_GT(std::stoi(m[2]), 0);    // it bounces
+    EXPECT_EQ(std::stoi(m[3]), 0);
+    EXPECT_LE(energy[1], energy[0]);    // damped
+    EXPECT_GT(energy[1], 0.05 * energy[0]);
+}
+
+// --------------------------------------------------------------------------
+// hostile D3 (issue 15): two 100:1 needles (n = 8) from a settling heap, just before their
+// contact, no gravity, damped and frictional: before the elongated continuation 12 of 20
+// solves did not converge and the kinetic energy grew from 205.8 to 704.3
+// --------------------------------------------------------------------------
+
+TEST(PairGranSuperellipsoid, needles_100_collision)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const std::string data = "needles_100_collision.data";
+    {
+        std::ofstream out(data);
+        out << "LAMMPS data file\n\n2 atoms\n1 atom types\n2 ellipsoids\n\n"
+               "-210 210 xlo xhi\n-210 210 ylo yhi\n-50 400 zlo zhi\n\nAtoms # ellipsoid\n\n"
+               "5 1 1 0.01064296781106337 -112.09481950329192 -26.6006341146237 "
+               "13.615804848668771 0 0 0\n"
+               "11 1 1 0.01064296781106337 -93.99643089244134 -90.0139791553897 "
+               "25.05636968494624 0 0 0\n\nVelocities\n\n"
+               "5 0.619142444234621 -2.191902687332584 -1.1754185330968254 -141.67128658693161 "
+               "9.516805307511834 27.237484350966312\n"
+               "11 0.6032658501950809 0.8216020199909809 -19.259453416396784 0 0 0\n\n"
+               "Ellipsoids\n\n"
+               "5 100 1 1 0.6085265464642192 0.3112024959956539 -0.3130510028628071 "
+               "-0.6594296917344534 8 8\n"
+               "11 100 1 1 0.47050266676991453 -0.1984119034240174 -0.09928581484456886 "
+               "0.8540505161363158 8 8\n";
+    }
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+              "comm_modify vel yes", "boundary f f f", "read_data " + data,
+              "pair_style granular/superellipsoid",
+              "pair_coeff * * hooke 1e4 20 tangential linear_history 5e3 0.5 0.5 damping "
+              "mass_velocity",
+              "neighbor 2.0 bin", "fix 1 all nve/asphere", "timestep 0.002",
+              "compute rke all erotate/asphere", "compute kin all ke",
+              "thermo_style custom step c_kin c_rke", "thermo_modify format float %.17g norm no",
+              "thermo 1500"});
+    const std::string out = run_capture(lmp, {"run 1500"});
+    destroy(lmp);
+    std::remove(data.c_str());
+    const std::string num = " +([-+.0-9e]+)";
+    const std::regex row("\\n *([0-9]+)" + num + num);
+    std::vector<double> energy;
+    for (auto it = std::sregex_iterator(out.begin(), out.end(), row); it != std::sregex_iterator();
+         ++it)
+        energy.push_back(std::stod((*it)[2]) + std::stod((*it)[3]));
+    ASSERT_EQ(energy.size(), 2u);
+    std::smatch m;
+    const std::regex stats("([0-9]+) midway solves, ([0-9]+) contacts, [0-9.]+ mean Newton "
+                           "iterations, ([0-9]+) not converged");
+    ASSERT_TRUE(std::regex_search(out, m, stats));
+    if (verbose)
+        std::cout << m[1] << " solves, " << m[2] << " contacts, " << m[3] << " not converged, E "
+                  << energy[0] << " -> " << energy[1] << "\n";
+    EXPECT_GT(std::stoi(m[2]), 0);    // they collide
+    EXPECT_EQ(std::stoi(m[3]), 0);
+    EXPECT_LE(energy[1], energy[0]);    // damped
+    EXPECT_NEAR(energy[0], 205.8, 0.1);
 }
 
 // --------------------------------------------------------------------------
