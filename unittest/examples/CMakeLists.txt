@@ -62,6 +62,16 @@ add_example_test(walls walls/in.silo RANKS 1 CONTACTS
                  CHECKS --value floor_contacts "floor: ([0-9]+) contact-steps" 1 1e12
                         --value side_contacts "side: ([0-9]+) contact-steps" 1 1e12
                  VARS -var nbatches 2 -var nsettle 500 -var ntime 100 -var images no)
+# the rotating drum: a region cylinder turning about its axis lifts the bed
+add_example_test(drum drum/in.drum RANKS 2 CONTACTS
+                 CHECKS --value angle "dynamic angle of repose [^:]*: ([0-9.]+) \\+-" 2 80
+                 VARS -var nsettle 2000 -var nspin 2000 -var nmeasure 2000 -var images no)
+# the container check, short: 200 mixed grains settled in a cylinder on a floor, none escaped,
+# floor + side wall loads = weight within 0.1% (check.sh runs 2000 grains for 1e5 steps)
+add_example_test(container container/in.container RANKS 1 CONTACTS
+                 CHECKS --value escaped "escaped: ([0-9]+) grains" 0 0
+                        --value balance "force balance error: (-?[0-9.]+e[-+][0-9]+)" -0.001 0.001
+                 VARS -var ngrains 200 -var radius 0.05 -var nsteps 12000 -var images no)
 if(EXISTS "${_examples}/flagship/in.flagship")
   add_example_test(flagship flagship/in.flagship RANKS 2 CONTACTS
                    VARS -var nsteps 2000 -var nlayers 2)
