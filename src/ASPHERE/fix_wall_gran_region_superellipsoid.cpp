@@ -279,6 +279,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                                  m,
                                  rc.radius,
                                  1e-12 * p.placed.body.shape->avg_radius,
+                                 4.0 * radius[i],
                                  region->nregion == 1};
         SuperEllipsoid::wall_surface_step(p.placed, face, cache, *settings, c);
         curved = true;

@@ -539,6 +539,56 @@ TEST(FixWallGranSuperellipsoid, region_load)
 }
 
 // --------------------------------------------------------------------------
+// a curved face of an intersection: a tilted blocky grain pushed against the side of a cylinder
+// moves as against the plain cylinder region (the intersection's other part, a large sphere,
+// contains the cylinder), step by step. The face's nearest-point queries of a compound region
+// go through the same cutoff as a simple region's (4 bounding radii, not 0 or 1 length unit).
+// --------------------------------------------------------------------------
+
+PerAtom grain_against_cylinder(const std::string &region, std::string &log)
+{
+    LAMMPS *lmp = make_lammps();
+    log         = run_capture(lmp, {"units lj",
+                                    "atom_style ellipsoid superellipsoid",
+                                    "atom_modify map array",
+                                    "boundary f f f",
+                                    "region box block -3 3 -3 3 -1 4",
+                                    "create_box 1 box",
+                                    "create_atoms 1 single 1.95 0.1 1.5 units box",
+                                    "set group all mass 1.0",
+                                    "set group all shape 1.0 0.7 0.5",
+                                    "set group all block 4.0 3.0",
+                                    "set group all quat 1 2 3 40",
+                                    "fix 1 all nve/asphere",
+                                    "fix g all gravity 1.0 vector 1 0 0",
+                                    "region drum cylinder z 0 0 2.5 -0.5 3.5 side in units box",
+                                    "region big sphere 0.0 0.0 1.5 10.0 side in units box",
+                                    "region both intersect 2 drum big side in units box",
+                                    "fix w all wall/gran/region/superellipsoid hertz 1.0e5 20.0 "
+                                    "tangential linear_history 5.0e4 1.0 0.5 region " +
+                                        region,
+                                    "timestep 0.0002",
+                                    "run 5000 post no"});
+    PerAtom x = gather(lmp, "x");
+    destroy(lmp);
+    return x;
+}
+
+TEST(FixWallGranSuperellipsoid, curved_face_of_an_intersection)
+{
+    if (!have_styles()) GTEST_SKIP();
+    std::string log_simple, log_compound;
+    const PerAtom simple = grain_against_cylinder("drum", log_simple);
+    const PerAtom both   = grain_against_cylinder("both", log_compound);
+    // it reached the wall (2.0: 0.05 beyond its start) and stayed inside
+    EXPECT_GT(simple.at(1)[0], 2.0);
+    EXPECT_LT(simple.at(1)[0], 2.5);
+    EXPECT_LT(max_diff(simple, both), 1e-12);
+    EXPECT_THAT(log_simple, ContainsRegex(" 0 not converged, 0 stopped at a face's end"));
+    EXPECT_THAT(log_compound, ContainsRegex(" 0 not converged, 0 stopped at a face's end"));
+}
+
+// --------------------------------------------------------------------------
 // history through atom sorting: walls only, so that every particle's trajectory is its own
 // and sorting every step must not change a bit of it
 // --------------------------------------------------------------------------
