@@ -61,7 +61,7 @@ add_example_test(repose-rolling repose/in.repose RANKS 2 CONTACTS
 add_example_test(walls walls/in.silo RANKS 1 CONTACTS
                  CHECKS --value floor_contacts "floor: ([0-9]+) contact-steps" 1 1e12
                         --value side_contacts "side: ([0-9]+) contact-steps" 1 1e12
-                 VARS -var nbatches 2 -var nsettle 500 -var ntime 100 -var images no)
+                 VARS -var nbatches 2 -var nsettle 500 -var nrelax 500 -var ntime 100 -var images no)
 # the rotating drum: a region cylinder turning about its axis lifts the bed
 add_example_test(drum drum/in.drum RANKS 2 CONTACTS
                  CHECKS --value angle "dynamic angle of repose [^:]*: ([0-9.]+) \\+-" 2 80
