@@ -11,7 +11,7 @@ endif()
 
 add_executable(bench_superellipsoid_kernel bench_superellipsoid_kernel.cpp)
 target_include_directories(bench_superellipsoid_kernel PRIVATE
-  ${CMAKE_CURRENT_SOURCE_DIR}/../../src/ASPHERE)
+  ${CMAKE_CURRENT_SOURCE_DIR}/../../src/ASPHERE ${CMAKE_CURRENT_SOURCE_DIR}/../../unittest/ASPHERE/kernel)
 target_link_libraries(bench_superellipsoid_kernel PRIVATE Eigen3::Eigen)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT CMAKE_BUILD_TYPE MATCHES "Rel")
   target_compile_options(bench_superellipsoid_kernel PRIVATE -O2)

@@ -32,6 +32,8 @@
 #include "superellipsoid_protocol.h"
 #include "superellipsoid_wall.h"
 
+#include "superellipsoid_reference.h"    // unittest/ASPHERE/kernel
+
 #include <Eigen/Geometry>
 
 #include <cstdio>

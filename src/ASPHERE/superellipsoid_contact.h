@@ -38,8 +38,6 @@ namespace SuperEllipsoid {
 using Vec4 = Eigen::Vector4d;
 using Mat4 = Eigen::Matrix4d;
 
-bool bounding_spheres_overlap(const Vec3 &xi, double ri, const Vec3 &xj, double rj);
-
 // 15-axis separating-axis test of the oriented bounding boxes (half extents a, b, c
 // along the body axes; Eberly 2008). True if a separating axis exists. axis_cache in
 // [-1, 14] (-1: none) is tried first and set to the separating axis found; it is left
@@ -146,12 +144,6 @@ double rotation_chord(const double q1[4], const double q0[4]);
 // SolverSettings::guess_values: the same solution as with kept_plane, one evaluation less
 bool kept_plane_test(const Body &bi, const Body &bj, Formulation form, const ContactGuess &guess,
                      const KeptPlane &kept, GuessValues &values);
-
-// true if the plane through guess.point normal to grad F_i there separates the bodies,
-// judged by their exact support functions (so never for touching bodies; 1e-12 relative
-// margin for round-off): a cheap rejection, before solve_contact(), of a pair that was
-// separated at its last solve. False when undecided: invalid guess, guess inside body i.
-bool separated_at_guess(const Body &bi, const Body &bj, const ContactGuess &guess);
 
 struct Overlap {
   double delta;                 // l_i + l_j; negative (a gap estimate) if not touching
@@ -264,12 +256,6 @@ namespace detail {
 }    // namespace detail
 
 /* ---------------------------------------------------------------------- */
-
-inline bool bounding_spheres_overlap(const Vec3 &xi, double ri, const Vec3 &xj, double rj)
-{
-  const double rsum = ri + rj;
-  return (xj - xi).squaredNorm() <= rsum * rsum;
-}
 
 /* ----------------------------------------------------------------------
    OBB separating axes (Eberly 2008, table 1): 0-2 the face normals A_k of box i,
@@ -1084,18 +1070,6 @@ inline double rotation_chord(const double q1[4], const double q0[4])
   // order of the product: the cross product is normal to the other two terms)
   const Vec3 v1(q1[1], q1[2], q1[3]), v0(q0[1], q0[2], q0[3]);
   return 2.0 * (q0[0] * v1 - q1[0] * v0 - v1.cross(v0)).norm();
-}
-
-inline bool separated_at_guess(const Body &bi, const Body &bj, const ContactGuess &guess)
-{
-  if (!guess.valid || !detail::finite(guess.point)) return false;
-  Vec3 g;
-  // inside body i: the pair most likely touches, do not spend the support functions
-  if (!(shape_local(*bi.shape, bi.rot.transpose() * (guess.point - bi.center), &g, nullptr) >= 0.0))
-    return false;
-  const double len = g.norm();
-  if (!(len > 0.0) || !std::isfinite(len)) return false;
-  return detail::plane_separates(bi, bj, bi.rot * (g / len));
 }
 
 /* ----------------------------------------------------------------------

@@ -115,9 +115,6 @@ void contact_radii(double ksum, double delta, double cap, double &curvature_radi
 bool pair_contact_step(const PlacedBody &i, const PlacedBody &j, double *cache,
                        const PairSettings &settings, PairContact &out);
 
-// zero the cache (bounding spheres apart: nothing about the pair is worth keeping)
-void forget_pair(double *cache);
-
 /* ----------------------------------------------------------------------
    Walls: one face of a wall (a plane, or a curved face known through an oracle, see
    superellipsoid_wall.h) and one particle whose bounding sphere reaches it (the caller's
@@ -179,20 +176,12 @@ template <class Surface>
 bool wall_surface_step(const PlacedBody &p, const Surface &surface, double *cache,
                        const WallStepSettings &settings, WallStep &out);
 
-// zero the cache (the face out of the particle's reach)
-void forget_wall(double *cache);
-
 namespace detail {
   bool wall_step_geometry(const PlacedBody &p, double *cache, const WallStepSettings &set,
                           WallStep &out);
 }
 
 /* ---------------------------------------------------------------------- */
-
-inline void forget_pair(double *cache)
-{
-  std::fill(cache, cache + PairCache::SIZE, 0.0);
-}
 
 inline void contact_radii(double ksum, double delta, double cap, double &curvature_radius,
                           double &contact_radius)
@@ -335,11 +324,6 @@ inline bool pair_contact_step(const PlacedBody &pi, const PlacedBody &pj, double
 /* ----------------------------------------------------------------------
    walls
 ------------------------------------------------------------------------- */
-
-inline void forget_wall(double *cache)
-{
-  std::fill(cache, cache + WallCache::SIZE, 0.0);
-}
 
 // the part of a wall step after the contact point: contact or (beyond contact) gap, TOUCH,
 // curvature radius and contact radius (the pair's rule, contact_radii())

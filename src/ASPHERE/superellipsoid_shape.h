@@ -113,19 +113,12 @@ Shape make_shape(double a, double b, double c, double n1, double n2, bool full =
 
 // f in the local frame; grad, hess (may be nullptr) receive its derivatives
 double shape_local(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
-// the same through std::pow for every power: the reference path for tests
-double shape_local_general(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
 // G = (f + 1)^(1/n1) - 1 in the local frame, with its derivatives
 double radial_local(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
 
 // support function h(d) = max of d.x over the body (x relative to the centre, local frame):
 // the dual of the nested gauge, h = || ( ||(a d_x, b d_y)||_q2, c d_z ) ||_q1, q = n/(n-1)
 double support_function(const Shape &s, const Vec3 &d);
-
-// F(X) = f(R^T (X - X_i)), grad F = R grad f, hess F = R hess f R^T
-double shape_global(const Body &b, const Vec3 &X, Vec3 *grad, Mat3 *hess);
-// G(X) = (F(X) + 1)^(1/n1) - 1
-double radial_global(const Body &b, const Vec3 &X, Vec3 *grad, Mat3 *hess);
 
 // curvatures of the level set through a point with gradient g and Hessian H of
 // any function of F (Goldman 2005, "Curvature formulas for implicit curves and surfaces", eqs.
@@ -803,44 +796,6 @@ inline double shape_local(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess)
 }
 
 /* ----------------------------------------------------------------------
-   reference: the textbook derivatives, every power through std::pow
-------------------------------------------------------------------------- */
-
-inline double shape_local_general(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess)
-{
-  using std::pow;
-  const double n1 = s.n1, n2 = s.n2, a = s.half[0], b = s.half[1], c = s.half[2];
-  const double X = std::fabs(x[0]) / a, Y = std::fabs(x[1]) / b, Z = std::fabs(x[2]) / c;
-  const double sx = detail::sign(x[0]), sy = detail::sign(x[1]), sz = detail::sign(x[2]);
-  const double u = pow(X, n2) + pow(Y, n2);
-  const bool on_axis = u <= detail::AXIS_U;
-  if (on_axis && X + Y > 0.0) return detail::axis_band(s, x, pow(Z, n1 - 2.0), grad, hess) - 1.0;
-  const double f = pow(u, n1 / n2) + pow(Z, n1) - 1.0;
-
-  if (grad) {
-    const double du = on_axis ? 0.0 : n1 * pow(u, n1 / n2 - 1.0);
-    (*grad)[0] = du * pow(X, n2 - 1.0) * sx / a;
-    (*grad)[1] = du * pow(Y, n2 - 1.0) * sy / b;
-    (*grad)[2] = n1 * pow(Z, n1 - 1.0) * sz / c;
-  }
-  if (hess) {
-    Mat3 &H = *hess;
-    H.setZero();
-    if (on_axis) {
-      H(0, 0) = n1 * (n1 - 1.0) * pow(X, n1 - 2.0) / (a * a);
-      H(1, 1) = n1 * (n1 - 1.0) * pow(Y, n1 - 2.0) / (b * b);
-    } else {
-      const double d1 = pow(u, n1 / n2 - 1.0), d2 = (n1 / n2 - 1.0) * n2 * pow(u, n1 / n2 - 2.0);
-      H(0, 0) = n1 / (a * a) * (d2 * pow(X, 2.0 * n2 - 2.0) + d1 * (n2 - 1.0) * pow(X, n2 - 2.0));
-      H(1, 1) = n1 / (b * b) * (d2 * pow(Y, 2.0 * n2 - 2.0) + d1 * (n2 - 1.0) * pow(Y, n2 - 2.0));
-      H(0, 1) = H(1, 0) = n1 * d2 * pow(X, n2 - 1.0) * pow(Y, n2 - 1.0) * sx * sy / (a * b);
-    }
-    H(2, 2) = n1 * (n1 - 1.0) * pow(Z, n1 - 2.0) / (c * c);
-  }
-  return f;
-}
-
-/* ----------------------------------------------------------------------
    support: the gauge is the nested norm || ( ||(x/a, y/b)||_n2, z/c ) ||_n1, whose
    dual norm (Hoelder, conjugate exponents q = n/(n-1), nested the same way) is the
    support function; n1 = n2 collapses to one q-norm, ellipsoids to a 2-norm
@@ -968,26 +923,6 @@ inline void detail::rotate_derivatives(const Mat3 &rot, const Vec3 &g, const Mat
 {
   if (grad) *grad = rot * g;
   if (hess) *hess = rot * H * rot.transpose();
-}
-
-inline double shape_global(const Body &b, const Vec3 &X, Vec3 *grad, Mat3 *hess)
-{
-  const Vec3 x = b.rot.transpose() * (X - b.center);
-  Vec3 g;
-  Mat3 H;
-  const double f = shape_local(*b.shape, x, grad ? &g : nullptr, hess ? &H : nullptr);
-  detail::rotate_derivatives(b.rot, g, H, grad, hess);
-  return f;
-}
-
-inline double radial_global(const Body &b, const Vec3 &X, Vec3 *grad, Mat3 *hess)
-{
-  const Vec3 x = b.rot.transpose() * (X - b.center);
-  Vec3 g;
-  Mat3 H;
-  const double G = radial_local(*b.shape, x, grad ? &g : nullptr, hess ? &H : nullptr);
-  detail::rotate_derivatives(b.rot, g, H, grad, hess);
-  return G;
 }
 
 /* ---------------------------------------------------------------------- */

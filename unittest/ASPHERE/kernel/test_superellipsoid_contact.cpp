@@ -21,6 +21,7 @@
 // - box intersection by clipping every edge of each box against the other box (exact).
 
 #include "superellipsoid_contact.h"
+#include "superellipsoid_reference.h"
 
 #include "kernel_test_utils.h"
 

@@ -16,6 +16,7 @@
 // gap, curvature and contact radius), and the cache's life cycle
 
 #include "superellipsoid_protocol.h"
+#include "superellipsoid_reference.h"
 
 #include "kernel_test_utils.h"
 

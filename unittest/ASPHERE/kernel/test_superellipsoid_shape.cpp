@@ -14,6 +14,7 @@
 // shape function, derivatives and curvature of superellipsoid_shape.h
 
 #include "superellipsoid_shape.h"
+#include "superellipsoid_reference.h"
 
 #include "kernel_test_utils.h"
 

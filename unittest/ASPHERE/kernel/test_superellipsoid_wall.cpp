@@ -20,6 +20,7 @@
 //   curvature of the kernel is used.
 
 #include "superellipsoid_wall.h"
+#include "superellipsoid_reference.h"
 
 #include "kernel_test_utils.h"
 
