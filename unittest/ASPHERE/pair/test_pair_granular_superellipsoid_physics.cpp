@@ -1223,6 +1223,36 @@ TEST(PairGranSuperellipsoid, blocky_cubes_collision)
     }
 }
 
+// the thermo rows (step, kinetic, rotational energy) of a run and its statistics line: the
+// total kinetic energy of each row, the solves, contacts and non-converged solves (solves -1:
+// no statistics line)
+struct DampedRun {
+    std::vector<double> energy;
+    int solves = -1, contacts = 0, failed = 0;
+};
+
+DampedRun damped_run(const std::string &out)
+{
+    DampedRun r;
+    const std::string num = " +([-+.0-9e]+)";
+    const std::regex row("\\n *([0-9]+)" + num + num);
+    for (auto it = std::sregex_iterator(out.begin(), out.end(), row); it != std::sregex_iterator();
+         ++it)
+        r.energy.push_back(std::stod((*it)[2]) + std::stod((*it)[3]));
+    std::smatch m;
+    const std::regex stats("([0-9]+) midway solves, ([0-9]+) contacts, [0-9.]+ mean Newton "
+                           "iterations, ([0-9]+) not converged");
+    if (std::regex_search(out, m, stats)) {
+        r.solves   = std::stoi(m[1]);
+        r.contacts = std::stoi(m[2]);
+        r.failed   = std::stoi(m[3]);
+    }
+    if (verbose && r.energy.size() == 2)
+        std::cout << r.solves << " solves, " << r.contacts << " contacts, " << r.failed
+                  << " not converged, E " << r.energy[0] << " -> " << r.energy[1] << "\n";
+    return r;
+}
+
 // --------------------------------------------------------------------------
 // hostile D2 (issue 15): a 10:1 ellipsoid falling tilted by 45 degrees onto a frozen
 // 400 x 400 x 4 plate (n = 8), damped, frictionless: before the elongated continuation no new
@@ -1248,22 +1278,12 @@ TEST(PairGranSuperellipsoid, needle_falls_on_plate)
               "thermo 3000"});
     const std::string out = run_capture(lmp, {"run 3000"});
     destroy(lmp);
-    const std::string num = " +([-+.0-9e]+)";
-    const std::regex row("\\n *([0-9]+)" + num + num);
-    std::vector<double> energy;
-    for (auto it = std::sregex_iterator(out.begin(), out.end(), row); it != std::sregex_iterator();
-         ++it)
-        energy.push_back(std::stod((*it)[2]) + std::stod((*it)[3]));
-    ASSERT_EQ(energy.size(), 2u);
-    std::smatch m;
-    const std::regex stats("([0-9]+) midway solves, ([0-9]+) contacts, [0-9.]+ mean Newton "
-                           "iterations, ([0-9]+) not converged");
-    ASSERT_TRUE(std::regex_search(out, m, stats));
-    if (verbose)
-        std::cout << m[1] << " solves, " << m[2] << " contacts, " << m[3] << " not converged, E "
-                  << energy[0] << " -> " << energy[1] << "\n";
-    EXPECT_GT(std::stoi(m[2]), 0);    // it bounces
-    EXPECT_EQ(std::stoi(m[3]), 0);
+    const DampedRun r = damped_run(out);
+    ASSERT_EQ(r.energy.size(), 2u);
+    ASSERT_GE(r.solves, 0);
+    const std::vector<double> &energy = r.energy;
+    EXPECT_GT(r.contacts, 0);    // it bounces
+    EXPECT_EQ(r.failed, 0);
     EXPECT_LE(energy[1], energy[0]);    // damped
     EXPECT_GT(energy[1], 0.05 * energy[0]);
 }
@@ -1308,22 +1328,12 @@ TEST(PairGranSuperellipsoid, needles_100_collision)
     const std::string out = run_capture(lmp, {"run 1500"});
     destroy(lmp);
     std::remove(data.c_str());
-    const std::string num = " +([-+.0-9e]+)";
-    const std::regex row("\\n *([0-9]+)" + num + num);
-    std::vector<double> energy;
-    for (auto it = std::sregex_iterator(out.begin(), out.end(), row); it != std::sregex_iterator();
-         ++it)
-        energy.push_back(std::stod((*it)[2]) + std::stod((*it)[3]));
-    ASSERT_EQ(energy.size(), 2u);
-    std::smatch m;
-    const std::regex stats("([0-9]+) midway solves, ([0-9]+) contacts, [0-9.]+ mean Newton "
-                           "iterations, ([0-9]+) not converged");
-    ASSERT_TRUE(std::regex_search(out, m, stats));
-    if (verbose)
-        std::cout << m[1] << " solves, " << m[2] << " contacts, " << m[3] << " not converged, E "
-                  << energy[0] << " -> " << energy[1] << "\n";
-    EXPECT_GT(std::stoi(m[2]), 0);    // they collide
-    EXPECT_EQ(std::stoi(m[3]), 0);
+    const DampedRun r = damped_run(out);
+    ASSERT_EQ(r.energy.size(), 2u);
+    ASSERT_GE(r.solves, 0);
+    const std::vector<double> &energy = r.energy;
+    EXPECT_GT(r.contacts, 0);    // they collide
+    EXPECT_EQ(r.failed, 0);
     EXPECT_LE(energy[1], energy[0]);    // damped
     EXPECT_NEAR(energy[0], 205.8, 0.1);
 }
