@@ -309,6 +309,15 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
 
     // the contact geometry of each face (the oracle's calls overwrite region->contact)
     gather(i, shape_index(i), p);
+    // how far a point of the particle can have moved since the last step, for the second
+    // contacts of concave faces (a moving region: unknown, -1)
+    const double *v = atom->v[i];
+    const double approach = dynamic
+        ? -1.0
+        : (std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) +
+           std::sqrt(p.omega[0] * p.omega[0] + p.omega[1] * p.omega[1] + p.omega[2] * p.omega[2]) *
+               p.placed.body.shape->bound_radius) *
+            update->dt;
     const Vec3 centre(x[i][0], x[i][1], x[i][2]);
     bool curved = false;
     for (int k = 0; k < nc; k++) {
@@ -341,7 +350,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         for (int j = nc; j < n; j++)
           if (first[j] == k)
             SuperEllipsoid::wall_second_step(p.placed, face, c, &history[i][slot[j] * slot_size],
-                                             *settings, faces[j].step);
+                                             *settings, approach, faces[j].step);
         curved = true;
       }
     }

@@ -128,6 +128,8 @@ struct WallCache {
   enum : int {
     POINT = 0,    // body-frame contact point of the last ascent that found it (3), all zero =
                   // none: the warm start of a curved face (planes need none)
+    // the second contact of a concave face out of contact (wall_second_step()): the clearance
+    CLEARANCE = POINT,
     TOUCH = 3,    // 1 if in contact at the last step (beyond contact too)
     SIZE = 4
   };
@@ -382,13 +384,25 @@ inline bool wall_surface_step(const PlacedBody &p, const Surface &surface, doubl
 
 // the second contact of a concave face (second_surface_contact()) with its own cache: warm
 // from its last point while it stays in contact and apart from the first contact (a quarter of
-// the particle's average radius), else searched anew from the seeds
+// the particle's average radius), else searched anew from the seeds, unless the clearance that
+// the last search left exceeds the distance `approach` that any point of the particle can have
+// moved towards the wall since (the depth of a point changes by at most its displacement; a
+// negative approach: search at every step). Out of contact the cache holds that clearance in
+// CLEARANCE and a zero POINT + 1, POINT + 2
 template <class Surface>
 inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const WallStep &first,
-                             double *cache, const WallStepSettings &set, WallStep &out)
+                             double *cache, const WallStepSettings &set, double approach,
+                             WallStep &out)
 {
   using C = WallCache;
   out.was_touching = cache[C::TOUCH] != 0.0;
+  if (!out.was_touching && approach >= 0.0 && cache[C::CLEARANCE] > approach) {
+    if (set.update) cache[C::CLEARANCE] -= approach;
+    out.solved = out.off_face = out.touching = out.geometry = false;
+    out.converged = true;
+    out.iterations = 0;
+    return false;
+  }
   const double apart = 0.25 * p.body.shape->avg_radius;
   const Vec3 &at = first.contact.point;
   bool kept = false;
@@ -401,8 +415,9 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
     iterations = out.contact.iterations;
     kept = out.contact.status != WallStatus::NO_SURFACE && (out.contact.point - at).norm() > apart;
   }
+  double clearance = 0.0;
   if (!kept) {
-    out.contact = second_surface_contact(p.body, surface, at, apart, set.surface);
+    out.contact = second_surface_contact(p.body, surface, at, apart, set.surface, &clearance);
     out.contact.iterations += iterations;
   }
   out.solved = guess.valid || out.contact.status != WallStatus::NO_SURFACE;    // an ascent made
@@ -410,10 +425,11 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
   out.off_face = out.contact.status == WallStatus::OFF_FACE;
   out.converged = out.contact.status == WallStatus::CONVERGED || out.off_face ||
       out.contact.status == WallStatus::NO_SURFACE;
-  if (set.update)
-    for (int k = 0; k < 3; k++)
-      cache[C::POINT + k] = (out.converged && out.contact.touching) ? out.contact.body_point[k]
-                                                                    : 0.0;
+  if (set.update) {
+    const bool keep = out.converged && out.contact.touching;
+    for (int k = 0; k < 3; k++) cache[C::POINT + k] = keep ? out.contact.body_point[k] : 0.0;
+    if (!keep) cache[C::CLEARANCE] = clearance;
+  }
   return detail::wall_step_geometry(p, cache, set, out);
 }
 

@@ -135,9 +135,13 @@ WallContact surface_contact(const Body &b, const Surface &surface, const WallGue
 // ascents from the seeds (the starts of a cold surface_contact()) that end farther than apart
 // from first (the point of the contact followed, space frame), of the seeds within a quarter
 // of the bounding radius of the wall; status NO_SURFACE if none does
+// clearance (if not null): how far the particle can approach the wall before a second contact
+// is possible, by the search's evidence (the deepest end apart from first, and a seed not
+// ascended at most a quarter bounding radius below its local maximum); 0 if it touches
 template <class Surface>
 WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 &first,
-                                   double apart, const WallSettings &set);
+                                   double apart, const WallSettings &set,
+                                   double *clearance = nullptr);
 
 // curvature of the particle's surface at a surface point (space frame), the pair kernel's:
 // |K_M| (MEAN) or sqrt(K_G) (GAUSSIAN), the inverse of its radius R_p; 0 on a flat face
@@ -583,7 +587,7 @@ inline WallContact surface_contact(const Body &b, const Surface &surface, const 
 
 template <class Surface>
 inline WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 &first,
-                                          double apart, const WallSettings &set)
+                                          double apart, const WallSettings &set, double *clearance)
 {
   WallSettings all = set;
   all.seeds = true;
@@ -592,19 +596,28 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
   const int count = detail::cold_starts(b, surface, all, start);
   WallStatus status = WallStatus::NO_SURFACE;
   int iterations = 0;
+  const double gain = 0.25 * b.shape->bound_radius;
+  double highest = -b.shape->bound_radius;    // the deepest a second contact can be
+  // the seeds beyond the MAX_STARTS deepest are no deeper than the last of them
+  if (count == detail::MAX_STARTS) highest = start[count - 1].depth + gain;
   for (int k = 0; k < count; ++k) {
     detail::WallPoint &p = start[k];
     // deepest first; an ascent gains less than a quarter of the bounding radius over its seed
     // (the seeds are 14 directions apart at most 55 degrees, and the deepest of them)
-    if (p.depth < -0.25 * b.shape->bound_radius) break;
+    if (p.depth < -gain) {
+      highest = std::max(highest, p.depth + gain);
+      break;
+    }
     if ((p.x - first).norm() <= apart) continue;    // its ascent would end at the first
     const WallStatus st = detail::ascend(b, surface, all, p, iterations);
     if ((p.x - first).norm() <= apart) continue;
+    highest = std::max(highest, p.depth);
     if (status == WallStatus::NO_SURFACE || p.depth > best.depth) {
       best = p;
       status = st;
     }
   }
+  if (clearance) *clearance = std::max(-highest, 0.0);
   if (status == WallStatus::NO_SURFACE) {
     WallContact none = {};
     none.status = status;
