@@ -61,6 +61,28 @@ protected:
         command("pair_coeff " + args);
         END_HIDE_OUTPUT();
     }
+
+    // the system anew from a data file of two particles whose second has the Ellipsoids line
+    // "2 <second>" (what `set` refuses, a data file does not check), with the pair style
+    void two_from_data(const std::string &data, const std::string &second)
+    {
+        {
+            std::ofstream out(data);
+            out << "LAMMPS data file\n\n2 atoms\n2 ellipsoids\n1 atom types\n\n"
+                   "0 6 xlo xhi\n0 6 ylo yhi\n0 6 zlo zhi\n\n"
+                   "Atoms # ellipsoid\n\n1 1 1 1.0 1.0 1.0 1.0\n2 1 1 1.0 3.0 1.0 1.0\n\n"
+                   "Ellipsoids\n\n1 1.0 0.8 0.6 1 0 0 0 3.0 2.5\n2 "
+                << second << "\n";
+        }
+        BEGIN_HIDE_OUTPUT();
+        command("clear");
+        command("atom_style ellipsoid superellipsoid");
+        command("comm_modify vel yes");
+        command("read_data " + data);
+        command("pair_style granular/superellipsoid");
+        command(std::string("pair_coeff * * hooke 1000.0 5.0") + TANG);
+        END_HIDE_OUTPUT();
+    }
 };
 
 TEST_F(PairGranSuperellipsoidErrors, settings)
@@ -283,21 +305,7 @@ TEST_F(PairGranSuperellipsoidErrors, blockiness)
 {
     // "set block" refuses n < 2, a data file does not
     const std::string data = "pair_gse_errors.data";
-    {
-        std::ofstream out(data);
-        out << "LAMMPS data file\n\n2 atoms\n2 ellipsoids\n1 atom types\n\n"
-               "0 6 xlo xhi\n0 6 ylo yhi\n0 6 zlo zhi\n\n"
-               "Atoms # ellipsoid\n\n1 1 1 1.0 1.0 1.0 1.0\n2 1 1 1.0 3.0 1.0 1.0\n\n"
-               "Ellipsoids\n\n1 1.0 0.8 0.6 1 0 0 0 3.0 2.5\n2 1.0 0.8 0.6 1 0 0 0 1.5 2.0\n";
-    }
-    BEGIN_HIDE_OUTPUT();
-    command("clear");
-    command("atom_style ellipsoid superellipsoid");
-    command("comm_modify vel yes");
-    command("read_data " + data);
-    command("pair_style granular/superellipsoid");
-    command(std::string("pair_coeff * * hooke 1000.0 5.0") + TANG);
-    END_HIDE_OUTPUT();
+    two_from_data(data, "1.0 0.8 0.6 1 0 0 0 1.5 2.0");
     TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid requires every particle to be a "
                  "superellipsoid with positive shape and blockiness n1, n2 >= 2 \\(init\\): 1 "
                  "particle\\(s\\) violate it, first atom ID 2 with half axes 0.5 0.4 0.3 and "
@@ -311,21 +319,7 @@ TEST_F(PairGranSuperellipsoidErrors, blockiness)
 TEST_F(PairGranSuperellipsoidErrors, zero_quaternion)
 {
     const std::string data = "pair_gse_zeroquat.data";
-    {
-        std::ofstream out(data);
-        out << "LAMMPS data file\n\n2 atoms\n2 ellipsoids\n1 atom types\n\n"
-               "0 6 xlo xhi\n0 6 ylo yhi\n0 6 zlo zhi\n\n"
-               "Atoms # ellipsoid\n\n1 1 1 1.0 1.0 1.0 1.0\n2 1 1 1.0 3.0 1.0 1.0\n\n"
-               "Ellipsoids\n\n1 1.0 0.8 0.6 1 0 0 0 3.0 2.5\n2 1.0 0.8 0.6 0 0 0 0 3.0 2.5\n";
-    }
-    BEGIN_HIDE_OUTPUT();
-    command("clear");
-    command("atom_style ellipsoid superellipsoid");
-    command("comm_modify vel yes");
-    command("read_data " + data);
-    command("pair_style granular/superellipsoid");
-    command(std::string("pair_coeff * * hooke 1000.0 5.0") + TANG);
-    END_HIDE_OUTPUT();
+    two_from_data(data, "1.0 0.8 0.6 0 0 0 0 3.0 2.5");
     TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid requires every particle's "
                  "orientation to be a unit quaternion \\(init\\): 1 particle\\(s\\) without one, "
                  "first atom ID 2.*",
