@@ -41,6 +41,7 @@
 #include "superellipsoid_atoms.h"
 #include "superellipsoid_protocol.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -233,6 +234,8 @@ void FixWallGranRegionSuperellipsoid::init()
                      idregion);
     region->reset_vel();
   }
+  // the screening starts afresh (the region may have changed between runs)
+  for (int i = 0; i < atom->nlocal; i++) screen[i][MARGIN] = 0.0;
   if (motion_resetflag) {
     if (comm->me == 0)
       error->warning(FLERR,
@@ -255,6 +258,51 @@ int FixWallGranRegionSuperellipsoid::count_beyond()
     if ((atom->mask[i] & groupbit) && !region->match(atom->x[i][0], atom->x[i][1], atom->x[i][2]))
       n++;
   return n;
+}
+
+/* ----------------------------------------------------------------------
+   atom i (no contact with the region, static region) is still out of reach
+   of every face by the last query: its centre has moved by less than the
+   margin that query left (the distance to a face changes by at most the
+   displacement), for a reach up to the one of that query
+------------------------------------------------------------------------- */
+
+bool FixWallGranRegionSuperellipsoid::screened(int i, double cutoff) const
+{
+  const double *sc = screen[i];
+  if (!(sc[MARGIN] > 0.0) || cutoff > sc[CUTOFF]) return false;
+  const double *xi = atom->x[i];
+  const double dx = xi[0] - sc[0], dy = xi[1] - sc[1], dz = xi[2] - sc[2];
+  return dx * dx + dy * dy + dz * dz < sc[MARGIN] * sc[MARGIN];
+}
+
+/* ----------------------------------------------------------------------
+   region->surface() of atom i within cutoff (the faces in reach, in
+   region->contact). With screen (static region, no contact of atom i), asked
+   within cutoff + the bounding radius first: the nearest face beyond the
+   cutoff (by a relative 1e-10 more than round-off) sets the margin for
+   screened(); a face at the cutoff or nearer: the query within cutoff itself
+------------------------------------------------------------------------- */
+
+int FixWallGranRegionSuperellipsoid::faces_in_reach(int i, double cutoff, bool screen_it)
+{
+  const double *xi = atom->x[i];
+  double *sc = screen[i];
+  sc[MARGIN] = 0.0;
+  if (screen_it) {
+    const double skin = atom->radius[i];
+    const int found = region->surface(xi[0], xi[1], xi[2], cutoff + skin);
+    double nearest = cutoff + skin;
+    for (int k = 0; k < found; k++) nearest = std::min(nearest, region->contact[k].r);
+    const double beyond = cutoff * (1.0 + 1.0e-10);
+    if (nearest > beyond) {
+      for (int d = 0; d < 3; d++) sc[d] = xi[d];
+      sc[MARGIN] = nearest - beyond;
+      sc[CUTOFF] = cutoff;
+      return 0;
+    }
+  }
+  return region->surface(xi[0], xi[1], xi[2], cutoff);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -283,9 +331,13 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
     if (!(mask[i] & groupbit)) continue;
 
     // the faces in reach of the bounding sphere; a centre beyond the surface: no contact
+    // (a static region's faces are asked only when the particle may have come in reach)
+    const double cutoff = radius[i] + reach(i);
+    const bool screen_it = !dynamic && ncontact[i] == 0;
     int nc = 0;
     if (region->match(x[i][0], x[i][1], x[i][2])) {
-      nc = region->surface(x[i][0], x[i][1], x[i][2], radius[i] + reach(i));
+      if (screen_it && screened(i, cutoff)) continue;
+      nc = faces_in_reach(i, cutoff, screen_it);
       if (2 * nc > tmax)
         error->one(FLERR, "{}: atom {} is in reach of {} faces of region {}, at most {} expected",
                    command, atom->tag[i], nc, idregion, tmax / 2);

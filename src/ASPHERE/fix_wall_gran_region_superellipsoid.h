@@ -44,6 +44,8 @@ class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
   Face *faces;
 
   int count_beyond() override;
+  bool screened(int, double) const;
+  int faces_in_reach(int, double, bool);
 };
 
 }    // namespace LAMMPS_NS

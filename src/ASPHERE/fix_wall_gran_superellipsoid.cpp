@@ -84,8 +84,9 @@ enum { NOSTYLE = -1, XPLANE = 0, YPLANE = 1, ZPLANE = 2, REGION };
 
 FixWallGranSuperellipsoid::FixWallGranSuperellipsoid(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), settings(new SuperEllipsoid::WallStepSettings), tstr(nullptr),
-    ncontact(nullptr), walls(nullptr), history(nullptr), fix_rigid(nullptr), mass_rigid(nullptr),
-    avec(nullptr), shape_table(new ShapeTable), imgobjs(nullptr), imgparms(nullptr)
+    ncontact(nullptr), walls(nullptr), history(nullptr), screen(nullptr), fix_rigid(nullptr),
+    mass_rigid(nullptr), avec(nullptr), shape_table(new ShapeTable), imgobjs(nullptr),
+    imgparms(nullptr)
 {
   command = std::string("fix ") + style;
   const bool region_style = utils::strmatch(style, "^wall/gran/region/superellipsoid");
@@ -199,6 +200,7 @@ FixWallGranSuperellipsoid::FixWallGranSuperellipsoid(LAMMPS *lmp, int narg, char
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nlocal; i++) ncontact[i] = 0;
+  for (int i = 0; i < atom->nlocal; i++) screen[i][MARGIN] = 0.0;
   if (peratom_flag) clear_stored_contacts();
 
   time_origin = update->ntimestep;
@@ -231,6 +233,7 @@ FixWallGranSuperellipsoid::~FixWallGranSuperellipsoid()
   memory->destroy(ncontact);
   memory->destroy(walls);
   memory->destroy(history);
+  memory->destroy(screen);
   memory->destroy(mass_rigid);
   memory->destroy(imgobjs);
   memory->destroy(imgparms);
@@ -862,7 +865,7 @@ double FixWallGranSuperellipsoid::memory_usage()
 {
   const double nmax = atom->nmax;
   double bytes = nmax * sizeof(int) + nmax * tmax * sizeof(int);
-  bytes += nmax * tmax * slot_size * sizeof(double);
+  bytes += nmax * (tmax * slot_size + SCREEN_SIZE) * sizeof(double);
   if (peratom_flag) bytes += nmax * size_peratom_cols * sizeof(double);
   if (mass_rigid) bytes += nmax_rigid * sizeof(double);
   bytes += shape_table->atom_index.capacity() * sizeof(int);
@@ -875,6 +878,7 @@ void FixWallGranSuperellipsoid::grow_arrays(int nmax)
   memory->grow(ncontact, nmax, "wall/gran/superellipsoid:ncontact");
   memory->grow(walls, nmax, tmax, "wall/gran/superellipsoid:walls");
   memory->grow(history, nmax, tmax * slot_size, "wall/gran/superellipsoid:history");
+  memory->grow(screen, nmax, SCREEN_SIZE, "wall/gran/superellipsoid:screen");
   if (peratom_flag)
     memory->grow(array_atom, nmax, size_peratom_cols, "wall/gran/superellipsoid:array_atom");
 }
@@ -884,12 +888,14 @@ void FixWallGranSuperellipsoid::copy_arrays(int i, int j, int /*delflag*/)
   ncontact[j] = ncontact[i];
   for (int k = 0; k < ncontact[i]; k++) walls[j][k] = walls[i][k];
   std::copy(history[i], history[i] + ncontact[i] * slot_size, history[j]);
+  std::copy(screen[i], screen[i] + SCREEN_SIZE, screen[j]);
   if (peratom_flag) std::copy(array_atom[i], array_atom[i] + size_peratom_cols, array_atom[j]);
 }
 
 void FixWallGranSuperellipsoid::set_arrays(int i)
 {
   ncontact[i] = 0;
+  screen[i][MARGIN] = 0.0;
   if (peratom_flag) std::fill(array_atom[i], array_atom[i] + size_peratom_cols, 0.0);
 }
 
@@ -910,6 +916,7 @@ int FixWallGranSuperellipsoid::unpack_exchange(int nlocal, double *buf)
 {
   int n = 0;
   ncontact[nlocal] = (int) ubuf(buf[n++]).i;
+  screen[nlocal][MARGIN] = 0.0;
   for (int k = 0; k < ncontact[nlocal]; k++) {
     walls[nlocal][k] = (int) ubuf(buf[n++]).i;
     for (int m = 0; m < slot_size; m++) history[nlocal][k * slot_size + m] = buf[n++];
@@ -947,6 +954,7 @@ void FixWallGranSuperellipsoid::unpack_restart(int nlocal, int nth)
   const int stored_slot = static_cast<int>(extra[nlocal][m++]);
   const int count = (int) ubuf(extra[nlocal][m++]).i;
   ncontact[nlocal] = 0;
+  screen[nlocal][MARGIN] = 0.0;
   if (stored_slot != slot_size || count > tmax || count < 0) {
     restart_mismatch++;
     return;

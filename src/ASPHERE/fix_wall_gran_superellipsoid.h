@@ -107,6 +107,12 @@ class FixWallGranSuperellipsoid : public Fix {
   int *ncontact;
   int **walls;
   double **history;
+  // the region fix's screening of particles out of reach of a static region: the centre at
+  // the last query (3), how far it may move from there before its bounding sphere can reach a
+  // face (MARGIN, 0: query now) and the reach it was proven for (CUTOFF); not migrated (an
+  // arriving or new atom is queried)
+  enum { MARGIN = 3, CUTOFF = 4, SCREEN_SIZE = 5 };
+  double **screen;
   int restart_mismatch;    // particles whose restart history had another layout (dropped)
 
   // the load on the walls: nwall_vector walls, 3 force components each (on the wall), this

@@ -90,7 +90,7 @@ const char *coeff_name(const std::string &model, int kind, int index)
 /* ---------------------------------------------------------------------- */
 
 GranularModelSuperellipsoid::GranularModelSuperellipsoid(LAMMPS *lmp) :
-    GranularModel(lmp), curvature_flag(0), own_contact_radius(0)
+    GranularModel(lmp), inline_path(0), inline_coeffs{}, curvature_flag(0), own_contact_radius(0)
 {
 }
 
@@ -241,6 +241,22 @@ void GranularModelSuperellipsoid::init_superellipsoid()
   own_contact_radius = (normal_model->name == "jkr");
   curvature_flag = contact_radius_flag || rolling_defined || normal_model->get_cohesive_flag() ? 1
                                                                                                : 0;
+
+  const std::string &normal = normal_model->name, &damping = damping_model->name;
+  inline_path = (normal == "hooke" || normal == "hertz") &&
+          (damping == "mass_velocity" || damping == "viscoelastic") &&
+          tangential_model->name == "linear_history" && !rolling_defined && !twisting_defined &&
+          !heat_defined && !synchronized_verlet
+      ? 1
+      : 0;
+  // hooke's and hertz's k and damp are their coefficients 0 and 1, linear_history's xt its 1
+  inline_coeffs.kn = normal_model->coeffs[0];
+  inline_coeffs.damp = normal_model->get_damp();
+  inline_coeffs.kt = tangential_model->get_k();
+  inline_coeffs.xt = tangential_model->coeffs[1];
+  inline_coeffs.mu = tangential_model->get_mu();
+  inline_coeffs.hertz = (normal == "hertz") ? 1 : 0;
+  inline_coeffs.viscoelastic = (damping == "viscoelastic") ? 1 : 0;
 }
 
 /* ----------------------------------------------------------------------
@@ -301,7 +317,7 @@ double GranularModelSuperellipsoid::reach(double R)
    contact: the same sub-model calls in the same order
 ------------------------------------------------------------------------- */
 
-void GranularModelSuperellipsoid::compute(const Contact &c, double *hist)
+void GranularModelSuperellipsoid::compute_sub_models(const Contact &c, double *hist)
 {
   history = hist;
   meff = c.meff;

@@ -14,8 +14,11 @@
 #ifndef LMP_GRANULAR_MODEL_SUPERELLIPSOID_H
 #define LMP_GRANULAR_MODEL_SUPERELLIPSOID_H
 
+#include "gran_sub_mod_tangential.h"
 #include "granular_model.h"
+#include "math_extra.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -65,7 +68,21 @@ class GranularModelSuperellipsoid : public GranularModel {
   bool in_contact(const Contact &c, bool was_touching);
   // forces (on i), torques (torquesi, torquesj for pairs) and heat (dq) of a contact; history:
   // the sub-models' history (size_history doubles)
-  void compute(const Contact &c, double *history);
+  void compute(const Contact &c, double *history)
+  {
+    if (inline_path)
+      compute_inline(c, history);
+    else
+      compute_sub_models(c, history);
+  }
+  // compute() through the sub-models, for every model
+  void compute_sub_models(const Contact &c, double *history);
+
+  // 1 (set by init_superellipsoid()) for normal hooke or hertz, damping mass_velocity or
+  // viscoelastic, tangential linear_history and no rolling, twisting or heat: compute() makes
+  // the sub-models' operations in their order inline, with the same results (forces,
+  // torques, Fnormal, Fntot, fs, history); 0: through the sub-models
+  int inline_path;
 
   // what compute() reads of the geometry
   bool needs_curvature() const { return curvature_flag; }
@@ -81,9 +98,79 @@ class GranularModelSuperellipsoid : public GranularModel {
   std::vector<std::string> args;    // the arguments it was parsed from (messages, docs)
 
  protected:
+  void compute_inline(const Contact &c, double *history);
+  // the coefficients compute_inline() reads, from the sub-models at init_superellipsoid()
+  struct InlineCoeffs {
+    double kn, damp, kt, xt, mu;
+    int hertz, viscoelastic;
+  } inline_coeffs;
+
   int curvature_flag;        // some sub-model reads Reff or the contact radius
   int own_contact_radius;    // the normal model computes the contact radius itself (jkr)
 };
+
+/* ----------------------------------------------------------------------
+   the operations of GranularModel::calculate_forces() with normal hooke
+   (F_ne = kn delta) or hertz (kn a delta), damping mass_velocity (eta_n =
+   eta_n0 meff) or viscoelastic (eta_n0 meff a) and tangential linear_history
+   (Luding, Gran. Matter 10 (2008) 235: the history rotated into the tangent
+   plane keeping its length, eq. 17, when its normal part exceeds 1e-10 of the
+   Coulomb limit as the sub-model tests; the spring and damping force capped at
+   mu |F_n| with the spring set to the capped force, eq. 20), in the sub-models'
+   order and arithmetic
+------------------------------------------------------------------------- */
+
+inline void GranularModelSuperellipsoid::compute_inline(const Contact &c, double *hist)
+{
+  using namespace MathExtra;
+  const InlineCoeffs &k = inline_coeffs;
+  double n[3] = {c.nx[0], c.nx[1], c.nx[2]};
+
+  // relative velocity of the surfaces, its tangential part
+  double vr[3], vn[3], vt[3];
+  sub3(c.vi, c.vj, vr);
+  const double vnnr = dot3(vr, n);
+  scale3(vnnr, n, vn);
+  sub3(vr, vn, vt);
+
+  const double a = c.contact_radius;
+  Fnormal = k.hertz ? k.kn * a * c.delta : k.kn * c.delta;
+  const double damp_prefactor = k.viscoelastic ? k.damp * c.meff * a : k.damp * c.meff;
+  Fntot = Fnormal + (-damp_prefactor * vnnr);
+  if (limit_damping && Fntot < 0.0) Fntot = 0.0;
+
+  const double Fscrit = std::fabs(Fntot) * k.mu;
+  const double damp = k.xt * damp_prefactor;
+  double *const h = hist + tangential_model->history_index;
+  if (history_update) {
+    if (std::fabs(dot3(h, n)) * k.kt > 1.0e-10 * Fscrit) tangential_model->rotate_rescale_vec(h, n);
+    double increment[3];
+    scale3(dt, vt, increment);
+    add3(h, increment, h);
+  }
+  double fdamp[3];
+  scale3(-k.kt, h, fs);
+  scale3(-damp, vt, fdamp);
+  add3(fs, fdamp, fs);
+  const double magfs = len3(fs);
+  if (magfs > Fscrit) {
+    if (len3(h) != 0.0) {
+      scale3(Fscrit / magfs, fs);
+      sub3(fs, fdamp, h);
+      scale3(-1.0 / k.kt, h);
+    } else {
+      zero3(fs);
+    }
+  }
+
+  scale3(Fntot, n, forces);
+  add3(forces, fs, forces);
+  cross3(c.branch_i, forces, torquesi);
+  if (contact_type == PAIR) {
+    cross3(c.branch_j, forces, torquesj);
+    scale3(-1.0, torquesj);
+  }
+}
 
 }    // namespace LAMMPS_NS::Granular_NS
 

@@ -475,10 +475,11 @@ int PairGranularSuperellipsoid::pair_contact(int i, int j, const Particle &pi, c
     }
   }
 
+  // the model's history is zero unless the pair was in contact at the last step
   double *const model_history = history + PairCache::SIZE;
   const int model_size = history_size - PairCache::SIZE;
   if (!c.geometry) {
-    std::fill(model_history, model_history + model_size, 0.0);
+    if (c.was_touching) std::fill(model_history, model_history + model_size, 0.0);
     return 0;
   }
 

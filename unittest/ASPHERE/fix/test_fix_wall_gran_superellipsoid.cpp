@@ -673,6 +673,65 @@ TEST(FixWallGranSuperellipsoid, curved_face_of_an_intersection)
 }
 
 // --------------------------------------------------------------------------
+// the screening of a static region (a particle out of reach is asked again only when it may
+// have come in reach) changes no result: grains thrown around a box with a ball in it (plane
+// faces and a convex one: no second contacts) move bit for bit as with the same region made
+// dynamic by a motion of zero (asked for every particle at every step)
+// --------------------------------------------------------------------------
+
+PerAtom grains_in_box_with_ball(bool dynamic, std::string &log, double &load)
+{
+    const std::string motion = dynamic ? " move v_zero NULL NULL" : "";
+    LAMMPS *lmp              = make_lammps();
+    log         = run_capture(
+        lmp, {"units lj",
+                      "atom_style ellipsoid superellipsoid",
+                      "atom_modify map array",
+                      "boundary f f f",
+                      "region box block -4 4 -4 4 0 8",
+                      "create_box 1 box",
+                      "region cloud block -3 3 -3 3 5.5 7.5",
+                      "create_atoms 1 random 24 9157 cloud overlap 1.5 units box",
+                      "set group all mass 1.0",
+                      "set group all shape 1.0 0.8 0.6",
+                      "set group all block 4.0 3.0",
+                      "set group all quat/random 4412",
+                      "velocity all create 4.0 1299 loop geom",
+                      "variable zero equal 0.0",
+                      "region inside block -3.9 3.9 -3.9 3.9 0.1 7.9 side in units box" + motion,
+                      "region ball sphere 0.0 0.0 2.5 1.5 side out units box" + motion,
+                      "region cell intersect 2 inside ball side in",
+                      "fix 1 all nve/asphere",
+                      "fix g all gravity 2.0 vector 0 0 -1",
+                      "fix w all wall/gran/region/superellipsoid hertz 1.0e4 20.0 tangential "
+                      "linear_history 5.0e3 1.0 0.5 region cell",
+                      "timestep 0.001",
+                      "thermo_style custom step f_w[3]",
+                      "run 4000 post no"});
+    load       = fix_vector(lmp, "w", 2);
+    PerAtom xa = gather(lmp, "x");
+    for (auto &[id, v] : gather(lmp, "angmom"))
+        xa[id + 1000] = v;
+    destroy(lmp);
+    return xa;
+}
+
+TEST(FixWallGranSuperellipsoid, static_region_screening_changes_nothing)
+{
+    if (!have_styles()) GTEST_SKIP();
+    std::string log_static, log_dynamic;
+    double load_static = 0.0, load_dynamic = 0.0;
+    const PerAtom screened = grains_in_box_with_ball(false, log_static, load_static);
+    const PerAtom asked    = grains_in_box_with_ball(true, log_dynamic, load_dynamic);
+    ASSERT_EQ(screened.size(), 48u);
+    EXPECT_EQ(max_diff(screened, asked), 0.0);
+    EXPECT_EQ(load_static, load_dynamic);
+    // the grains hit the faces (curved ones too) and came to rest on the floor and the ball
+    EXPECT_THAT(log_static, ContainsRegex("curved faces: [1-9][0-9]+ ascents"));
+    EXPECT_GT(-load_static, 0.5 * 24 * 2.0);
+}
+
+// --------------------------------------------------------------------------
 // history through atom sorting: walls only, so that every particle's trajectory is its own
 // and sorting every step must not change a bit of it
 // --------------------------------------------------------------------------

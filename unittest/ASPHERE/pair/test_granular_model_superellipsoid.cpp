@@ -124,18 +124,22 @@ std::string coefficients(const std::string &normal, const std::string &tangentia
 // 0.2: F_n = 10 + 25 * 0.2 = 15, pushing i along -z; a central contact: no torque
 TEST_F(GranularModelSuperellipsoidTest, hooke_mass_velocity)
 {
-    auto m           = model(coefficients("hooke", "linear_history", 1.0, "damping mass_velocity"));
-    Model::Contact c = contact();
-    c.vj[2]          = -0.2;
-    m->compute(c, history.data());
-    EXPECT_DOUBLE_EQ(m->Fnormal, 10.0);
-    EXPECT_DOUBLE_EQ(m->damping_model->get_damp_prefactor(), 25.0);
-    EXPECT_DOUBLE_EQ(m->Fntot, 15.0);
-    EXPECT_DOUBLE_EQ(m->forces[2], -15.0);
-    EXPECT_EQ(m->forces[0], 0.0);
-    for (int k = 0; k < 3; k++) {
-        EXPECT_EQ(m->torquesi[k], 0.0);
-        EXPECT_EQ(m->torquesj[k], 0.0);
+    // the inline path, then the sub-models (which also give the damping prefactor)
+    for (int path : {1, 0}) {
+        auto m = model(coefficients("hooke", "linear_history", 1.0, "damping mass_velocity"));
+        m->inline_path   = path;
+        Model::Contact c = contact();
+        c.vj[2]          = -0.2;
+        m->compute(c, history.data());
+        EXPECT_DOUBLE_EQ(m->Fnormal, 10.0);
+        if (!path) EXPECT_DOUBLE_EQ(m->damping_model->get_damp_prefactor(), 25.0);
+        EXPECT_DOUBLE_EQ(m->Fntot, 15.0);
+        EXPECT_DOUBLE_EQ(m->forces[2], -15.0);
+        EXPECT_EQ(m->forces[0], 0.0);
+        for (int k = 0; k < 3; k++) {
+            EXPECT_EQ(m->torquesi[k], 0.0);
+            EXPECT_EQ(m->torquesj[k], 0.0);
+        }
     }
 }
 
@@ -143,14 +147,17 @@ TEST_F(GranularModelSuperellipsoidTest, hooke_mass_velocity)
 // eta_n = eta_n0 a meff = 1.25; i moving into j at 0.4: F_n = 0.5 + 1.25 0.4 = 1
 TEST_F(GranularModelSuperellipsoidTest, hertz_viscoelastic)
 {
-    auto m           = model(coefficients("hertz", "linear_history", 1.0));
-    Model::Contact c = contact();
-    c.vi[2]          = 0.4;
-    m->compute(c, history.data());
-    EXPECT_DOUBLE_EQ(m->Fnormal, 0.5);
-    EXPECT_DOUBLE_EQ(m->damping_model->get_damp_prefactor(), 1.25);
-    EXPECT_DOUBLE_EQ(m->Fntot, 1.0);
-    EXPECT_DOUBLE_EQ(m->forces[2], -1.0);
+    for (int path : {1, 0}) {
+        auto m           = model(coefficients("hertz", "linear_history", 1.0));
+        m->inline_path   = path;
+        Model::Contact c = contact();
+        c.vi[2]          = 0.4;
+        m->compute(c, history.data());
+        EXPECT_DOUBLE_EQ(m->Fnormal, 0.5);
+        if (!path) EXPECT_DOUBLE_EQ(m->damping_model->get_damp_prefactor(), 1.25);
+        EXPECT_DOUBLE_EQ(m->Fntot, 1.0);
+        EXPECT_DOUBLE_EQ(m->forces[2], -1.0);
+    }
 }
 
 // separating fast (j at (0.3, 0, 1)): F_n = 10 - 25 = -15 (attractive) unless limit_damping
@@ -571,6 +578,92 @@ TEST_F(GranularModelSuperellipsoidTest, needs_curvature)
         model(coefficients("hooke", "mindlin", 0.5, "damping mass_velocity"))->needs_curvature());
     EXPECT_TRUE(
         model("dmt 1.0e5 0.0 0.3 1.0 tangential linear_nohistory 0.0 0.5")->needs_curvature());
+}
+
+// compute()'s inline path (hooke or hertz, mass_velocity or viscoelastic, linear_history) gives
+// the sub-models' results bit for bit: 400 steps of a contact whose normal, overlap, contact
+// radius and velocities wander at random (sliding and sticking, the Coulomb cap, steps that do
+// not advance the history, a zero history under the cap), for pairs and walls, with and
+// without limit_damping; the other models take the sub-models' path
+TEST_F(GranularModelSuperellipsoidTest, inline_path_equals_sub_models)
+{
+    std::mt19937 rng(20261217);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int capped = 0, rotated = 0;
+    for (const char *normal : {"hooke", "hertz"})
+        for (const char *damping : {"mass_velocity", "viscoelastic"})
+            for (const char *extra : {"", " limit_damping"})
+                for (auto type : {LAMMPS_NS::Granular_NS::PAIR, LAMMPS_NS::Granular_NS::WALL}) {
+                    const std::string args = coefficients(
+                        normal, "linear_history", 0.3, std::string("damping ") + damping + extra);
+                    auto fast = model(args);
+                    std::vector<double> fast_history(history);
+                    auto general = model(args);
+                    ASSERT_EQ(fast->inline_path, 1) << args;
+                    fast->contact_type = general->contact_type = type;
+                    // the history after the sub-models' path: one tangential model, first
+                    ASSERT_EQ(general->tangential_model->history_index, 0);
+
+                    Model::Contact c = contact();
+                    double n[3]      = {0.0, 0.0, -1.0};
+                    for (int step = 0; step < 400; step++) {
+                        for (int k = 0; k < 3; k++)
+                            n[k] += 0.05 * u(rng);
+                        const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+                        for (int k = 0; k < 3; k++) {
+                            c.nx[k]       = n[k] / len;
+                            c.vi[k]       = 0.3 * u(rng);
+                            c.vj[k]       = 0.3 * u(rng);
+                            c.branch_i[k] = 0.2 * u(rng) - c.nx[k];
+                            c.branch_j[k] = 0.2 * u(rng) + 0.8 * c.nx[k];
+                        }
+                        c.delta          = 0.01 * (1.0 + u(rng));
+                        c.contact_radius = 0.05 * (1.1 + u(rng));
+                        c.meff           = 0.5 + 0.4 * u(rng);
+                        // the setup of a run, with a history that is zero at first
+                        const int update = (step % 13 == 0) ? 0 : 1;
+                        fast->history_update = general->history_update = update;
+
+                        const double before[3] = {history[0], history[1], history[2]};
+                        fast->compute(c, fast_history.data());
+                        general->compute_sub_models(c, history.data());
+                        const std::string where =
+                            fmt::format("{}, type {}, step {}", args, static_cast<int>(type), step);
+                        for (int k = 0; k < 3; k++) {
+                            ASSERT_EQ(fast->forces[k], general->forces[k]) << where;
+                            ASSERT_EQ(fast->fs[k], general->fs[k]) << where;
+                            ASSERT_EQ(fast->torquesi[k], general->torquesi[k]) << where;
+                            if (type == LAMMPS_NS::Granular_NS::PAIR)
+                                ASSERT_EQ(fast->torquesj[k], general->torquesj[k]) << where;
+                            ASSERT_EQ(fast_history[k], history[k]) << where;
+                        }
+                        ASSERT_EQ(fast->Fnormal, general->Fnormal) << where;
+                        ASSERT_EQ(fast->Fntot, general->Fntot) << where;
+                        const double ft = std::sqrt(general->fs[0] * general->fs[0] +
+                                                    general->fs[1] * general->fs[1] +
+                                                    general->fs[2] * general->fs[2]);
+                        if (ft > 0.0 && std::fabs(ft - 0.3 * std::fabs(general->Fntot)) <
+                                            1e-12 * ft)
+                            capped++;
+                        const double normal_part = before[0] * c.nx[0] + before[1] * c.nx[1] +
+                                                   before[2] * c.nx[2];
+                        if (update && normal_part != 0.0) rotated++;
+                    }
+                }
+    // both branches were taken often: the Coulomb cap and the history rotation
+    EXPECT_GT(capped, 1000);
+    EXPECT_GT(rotated, 1000);
+
+    // the models beyond the inline path
+    for (const char *other :
+         {"hooke 1000.0 50.0 tangential linear_history_classic 100.0 0.5 0.3",
+          "hertz/material 1.0e6 0.5 0.3 tangential linear_history 100.0 0.5 0.3",
+          "hertz/material 1.0e6 0.5 0.3 tangential mindlin NULL 0.5 0.3",
+          "hooke 1000.0 0.5 tangential linear_history 100.0 0.5 0.3 damping tsuji",
+          "hooke 1000.0 50.0 tangential linear_history 100.0 0.5 0.3 rolling sds 1.0 0.0 0.1",
+          "hooke 1000.0 50.0 tangential linear_history 100.0 0.5 0.3 twisting marshall",
+          "hooke 1000.0 50.0 tangential linear_history 100.0 0.5 0.3 heat area 1.0"})
+        EXPECT_EQ(model(other)->inline_path, 0) << other;
 }
 
 int main(int argc, char **argv)
