@@ -279,8 +279,12 @@ void FixWallGranSuperellipsoid::parse_keywords(int narg, char **arg, int iarg)
     error->all(FLERR, "{}: expected dimension x, y or z, not {}", command, word);
     return -1;
   };
+  std::vector<std::string> seen;    // each keyword once: a repeated one is most likely a typo
   while (iarg < narg) {
     const std::string word = arg[iarg];
+    if (std::find(seen.begin(), seen.end(), word) != seen.end())
+      error->all(FLERR, "{}: keyword {} is given twice", command, word);
+    seen.push_back(word);
     if (word == "wiggle" || word == "shear") {
       if (wallstyle == REGION)
         error->all(FLERR,
@@ -315,12 +319,18 @@ void FixWallGranSuperellipsoid::parse_keywords(int narg, char **arg, int iarg)
         tstr = utils::strdup(arg[iarg + 1] + 2);
       } else {
         Twall = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (!(Twall >= 0.0))
+          error->all(FLERR, "{}: the wall temperature is absolute, it must be >= 0, not {}",
+                     command, arg[iarg + 1]);
       }
       twall_defined = 1;
       iarg += 2;
     } else if (word == "curvature_gaussian") {
       settings->curvature = SuperEllipsoid::CurvatureMode::GAUSSIAN;
       iarg += 1;
+    } else if (word == "tangential" || word == "damping" || word == "rolling" ||
+               word == "twisting" || word == "heat" || word == "limit_damping") {
+      error->all(FLERR, "{}: the model keyword {} must come before the wall", command, word);
     } else {
       error->all(FLERR, "Unknown {} keyword {}", command, word);
     }
@@ -505,7 +515,12 @@ void FixWallGranSuperellipsoid::prepare_step()
 {
   const int history_update = (update->setupflag == 0) ? 1 : 0;
   settings->update = history_update != 0;
-  if (heat_flag && tstr) Twall = input->variable->compute_equal(tvar);
+  if (heat_flag && tstr) {
+    Twall = input->variable->compute_equal(tvar);
+    if (!(Twall >= 0.0))
+      error->all(FLERR, "{}: the wall temperature is absolute, variable {} gave {}", command, tstr,
+                 Twall);
+  }
   for (auto &t : scratch) {
     GranularModelSuperellipsoid *m = t.model;
     m->history_update = history_update;

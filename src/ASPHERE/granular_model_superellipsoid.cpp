@@ -138,6 +138,12 @@ int GranularModelSuperellipsoid::parse(char **arg, int iarg, int narg, const std
         m->coeffs[c] = -1.0;    // from the normal model's material properties
         continue;
       }
+      if (!utils::is_double(word)) {
+        std::vector<std::string> coeffs;
+        for (int k = 0; k < m->num_coeffs; k++) coeffs.emplace_back(coeff_name(name, kind, k));
+        error->all(FLERR, "{}: the {} model {} takes {} coefficients ({}), not '{}'", command,
+                   KIND_NAMES[kind], name, m->num_coeffs, utils::join_words(coeffs, " "), word);
+      }
       const double value = utils::numeric(FLERR, word, false, lmp);
       if (strcmp(coeff, "poisson") == 0) {
         if (!(value > -1.0 && value <= 0.5))

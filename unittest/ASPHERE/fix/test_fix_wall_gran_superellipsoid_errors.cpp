@@ -108,6 +108,18 @@ TEST_F(FixWallGranSuperellipsoidErrors, syntax)
     TEST_FAILURE(".*ERROR: fix wall/gran/superellipsoid: keyword temperature needs a heat "
                  "model.*",
                  fix(std::string(MODEL) + " zplane 0.0 NULL temperature 300.0"););
+    // a model keyword after the wall
+    TEST_FAILURE(".*ERROR: fix wall/gran/superellipsoid: the model keyword damping must come "
+                 "before the wall.*",
+                 fix(std::string(MODEL) + " zplane 0.0 NULL damping velocity"););
+    // a keyword given twice (the last would silently win), a negative absolute temperature
+    TEST_FAILURE(".*ERROR: fix wall/gran/superellipsoid: keyword contacts is given twice.*",
+                 fix(std::string(MODEL) + " zplane 0.0 NULL contacts contacts"););
+    TEST_FAILURE(".*ERROR: fix wall/gran/superellipsoid: keyword wiggle is given twice.*",
+                 fix(std::string(MODEL) + " zplane 0.0 NULL wiggle z 0.1 1.0 wiggle z 0.2 1.0"););
+    TEST_FAILURE(".*ERROR: fix wall/gran/superellipsoid: the wall temperature is absolute, it "
+                 "must be >= 0, not -5.*",
+                 fix(std::string(MODEL) + " heat radius 1.0 zplane 0.0 NULL temperature -5"););
     // accepted: the optional word granular, every keyword
     BEGIN_HIDE_OUTPUT();
     fix(std::string(" granular") + MODEL +
@@ -132,6 +144,13 @@ TEST_F(FixWallGranSuperellipsoidErrors, model)
     TEST_FAILURE(".*ERROR: Fix wall/gran/superellipsoid: synchronized_verlet is not "
                  "supported.*",
                  fix(std::string(MODEL) + " synchronized_verlet zplane 0.0 NULL"););
+    // too few coefficients: the sub-model that is short, and what it takes
+    TEST_FAILURE(".*ERROR: Fix wall/gran/superellipsoid: the rolling model sds takes 3 "
+                 "coefficients \\(k_roll gamma_roll mu_roll\\), not 'zplane'.*",
+                 fix(std::string(MODEL) + " rolling sds 1.0 0.5 zplane 0.0 NULL"););
+    TEST_FAILURE(".*ERROR: Fix wall/gran/superellipsoid: the tangential model linear_history "
+                 "takes 3 coefficients \\(kt x_gamma_t mu\\), not 'zplane'.*",
+                 fix(" hooke 1000.0 1.0 tangential linear_history 1 1 zplane 0.0 NULL"););
     // a pair_coeff keyword that is not the fix's
     TEST_FAILURE(".*ERROR: Unknown fix wall/gran/superellipsoid keyword or wall style cutoff.*",
                  fix(std::string(MODEL) + " cutoff 2.0 zplane 0.0 NULL"););

@@ -113,7 +113,8 @@ TEST_F(PairGranSuperellipsoidErrors, coeff)
                  command(std::string("pair_coeff * * hooke -1 1.0") + TANG););
     TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid eta_n0 must be >= 0, not -2.*",
                  command(std::string("pair_coeff * * hertz 1 -2") + TANG););
-    TEST_FAILURE(".*ERROR: Expected floating point parameter instead of 'xx'.*",
+    TEST_FAILURE(".*ERROR: Pair_coeff granular/superellipsoid: the normal model hooke takes 2 "
+                 "coefficients \\(kn eta_n0\\), not 'xx'.*",
                  command(std::string("pair_coeff * * hooke xx 1.0") + TANG););
     TEST_FAILURE(".*ERROR: Unknown pair_coeff granular/superellipsoid tangential model foo: "
                  "expected linear_nohistory, linear_history, linear_history_classic, "
