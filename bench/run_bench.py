@@ -28,7 +28,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 PILE = os.path.join(HERE, "pile")
 HALF_AXES = (0.7, 0.5, 0.4)
 
-# name: (N-cube side, n1, n2, pair_style options, timing ranks, source of the timed state)
+# name: (N-cube side, n1, n2, pair_style options, timing ranks, source of the timed state);
+# source "pour": the pouring phase (in.settle from the lattice until settled, 1 rank);
+# ranks "1x2": 1 rank with 2 OpenMP threads of the /omp style ("1x1": one thread)
 CASES = {
     "blocky-1k": (10, 4.0, 3.0, "", 1, "restart"),
     "blocky-1k-from-data": (10, 4.0, 3.0, "", 1, "data"),
@@ -45,7 +47,18 @@ CASES = {
     "non-integer-8k": (20, 3.5, 2.5, "", 1, "restart"),
     "very-blocky-8k": (20, 8.0, 8.0, "", 1, "restart"),
     "very-blocky-8k-from-data": (20, 8.0, 8.0, "", 1, "data"),
+    "blocky-8k-omp-1thread": (20, 4.0, 3.0, "", "1x1", "restart"),
+    "blocky-8k-omp-2threads": (20, 4.0, 3.0, "", "1x2", "restart"),
+    "pour-1k": (10, 4.0, 3.0, "", 1, "pour"),
 }
+
+
+def threads(ranks):
+    """(MPI ranks, OpenMP threads of the /omp style or 0 for the plain style) of a case."""
+    if isinstance(ranks, str):
+        r, t = ranks.split("x")
+        return int(r), int(t)
+    return ranks, 0
 
 
 def superellipsoid_volume(a, b, c, n1, n2):
@@ -56,16 +69,20 @@ def superellipsoid_volume(a, b, c, n1, n2):
     return 2.0 * a * b * c * e1 * e2 * beta(e1 / 2.0 + 1.0, e1) * beta(e2 / 2.0, e2 / 2.0)
 
 
-def run_lammps(lmp, ranks, workdir, script, variables, log, core=None):
-    """core (one rank only): the CPU to pin the run to, None: mpirun's own binding."""
+def run_lammps(lmp, ranks, workdir, script, variables, log, core=None, omp=0):
+    """core (one rank only): the CPU(s) to pin the run to ("0,1" for two threads), None:
+    mpirun's own binding; omp > 0: the /omp styles with omp threads per rank."""
     pin = ["taskset", "-c", str(core)] if core is not None else []
     bind = ["--bind-to", "none"] if core is not None else []
     cmd = pin + ["mpirun", "--allow-run-as-root"] + bind + ["-np", str(ranks), lmp, "-in",
                                                           os.path.join(PILE, script), "-log",
                                                           log, "-screen", "none"]
+    if omp:
+        cmd += ["-sf", "omp", "-pk", "omp", str(omp)]
     for name, value in dict(variables, pile_dir=PILE).items():
         cmd += ["-var", name, str(value)]
-    env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_MCA_rmaps_base_oversubscribe="1")
+    env = dict(os.environ, OMP_NUM_THREADS=str(max(omp, 1)),
+               OMPI_MCA_rmaps_base_oversubscribe="1")
     subprocess.run(cmd, cwd=workdir, env=env, check=True)
     with open(os.path.join(workdir, log)) as f:
         return f.read()
@@ -109,26 +126,55 @@ def pile(args, side, n1, n2, style):
     return workdir
 
 
+def pour_once(args, side, n1, n2, options, style, core):
+    """The pouring phase: in.settle from the lattice for --npour steps on one rank (its own
+    directory, no pile written over)."""
+    name = f"pour-{style}-{side}-{n1:g}-{n2:g}"
+    workdir = os.path.join(args.workdir, name)
+    os.makedirs(workdir, exist_ok=True)
+    volume = superellipsoid_volume(*HALF_AXES, n1, n2)
+    variables = {"style": style, "nx": side, "nz": side, "n1": n1, "n2": n2, "mass": volume,
+                 "dsphere": (6.0 * volume / math.pi) ** (1.0 / 3.0), "nsettle": args.npour,
+                 "write": "no"}
+    if options:
+        variables["options"] = options
+    return parse_log(run_lammps(args.lmp, 1, workdir, "in.settle", variables, "log.pour", core))
+
+
 def time_once(args, side, n1, n2, options, ranks, source, style, repeat=0):
+    nranks, omp = threads(ranks)
+    cores = args.cores
+    if nranks == 1 and cores:
+        core = ",".join(str(c) for c in cores) if omp > 1 else cores[repeat % len(cores)]
+    else:
+        core = None
+    if source == "pour":
+        return pour_once(args, side, n1, n2, options, style, core)
     workdir = pile(args, side, n1, n2, style)
-    core = args.cores[repeat % len(args.cores)] if ranks == 1 and args.cores else None
     # empty options stay unset: a literal "" would reach pair_style as a keyword
     variables = {"style": style, "source": source, "ntime": args.ntime}
     if options:
         variables["options"] = options
     log = f"log.time-{style}-{ranks}-{source}-{options or 'default'}"
-    return parse_log(run_lammps(args.lmp, ranks, workdir, "in.time", variables, log, core))
+    return parse_log(
+        run_lammps(args.lmp, nranks, workdir, "in.time", variables, log, core,
+                   omp if style == "super" else 0))
 
 
 def time_case(args, side, n1, n2, options, ranks, source):
     """Fastest of --repeat timings of the case and of its sphere baseline, taken in turns
     (the speed of a shared machine drifts: the ratio compares neighbouring runs)."""
     runs, spheres, serial = [], [], []
+    nranks, omp = threads(ranks)
     for k in range(args.repeat):
         runs.append(time_once(args, side, n1, n2, options, ranks, source, "super", k))
-        # the baseline of every shape class: spheres volume-equivalent to the (4,3) grains
-        spheres.append(time_once(args, side, 4.0, 3.0, "", ranks, "restart", "sphere", k))
-        if ranks > 1:    # the same case on one rank, for the speed-up
+        # the baseline of every shape class: spheres volume-equivalent to the (4,3) grains, on
+        # one rank when the case uses threads; of the pouring phase, spheres poured
+        baseline = "pour" if source == "pour" else "restart"
+        spheres.append(time_once(args, side, 4.0, 3.0, "", nranks if not omp else 1, baseline,
+                                 "sphere", k))
+        # the same case on one rank (the plain style with threads), for the speed-up
+        if nranks > 1 or omp:
             serial.append(time_once(args, side, n1, n2, options, 1, source, "super", k))
     fastest = lambda rs: min(rs, key=lambda r: r["pair"]) if rs else None
     return fastest(runs), fastest(spheres), fastest(serial)
@@ -158,6 +204,9 @@ def main():
     parser.add_argument("--cases", nargs="*", default=list(CASES), choices=list(CASES))
     parser.add_argument("--ntime", type=int, default=1000, help="timed steps")
     parser.add_argument("--nsettle", type=int, default=60000, help="maximum settling steps")
+    parser.add_argument("--npour", type=int, default=None,
+                        help="steps of the pouring phase at most (pour-* cases; default: "
+                        "--nsettle, i.e. until the pile has settled)")
     parser.add_argument("--repeat", type=int, default=4, help="timings per case, fastest kept")
     parser.add_argument("--cores", default="0,1",
                         help="CPUs the one-rank runs take in turn (empty: no pinning)")
@@ -165,6 +214,8 @@ def main():
     args = parser.parse_args()
     args.lmp = os.path.abspath(args.lmp)
     args.cores = [int(c) for c in args.cores.split(",") if c.strip()]
+    if args.npour is None:
+        args.npour = args.nsettle
     if args.memory:
         memory_check(args)
         return
@@ -177,6 +228,7 @@ def main():
         contacts_per_step = r.get("contacts", 0) / r["steps"]
         row = {
             "case": name, "N": side**3, "n1": n1, "n2": n2, "ranks": ranks,
+            "pair_s": r["pair"],
             "pair_ms_per_step": 1e3 * r["pair"] / r["steps"],
             "loop_ms_per_step": 1e3 * r["loop"] / r["steps"],
             "contacts": round(contacts_per_step),
@@ -190,15 +242,17 @@ def main():
             "sphere_pair_ms_per_step": 1e3 * b["pair"] / b["steps"],
             "ratio_to_spheres": r["pair"] / b["pair"],
         }
-        if serial:    # loop time on one rank over that on `ranks`, runs taken in turns
-            row["speedup_2_ranks"] = serial["loop"] / r["loop"]
+        if serial:    # loop (pair) time on one rank over that of the case, runs taken in turns
+            row["speedup"] = serial["loop"] / r["loop"]
+            row["pair_speedup"] = serial["pair"] / r["pair"]
         rows.append(row)
 
-    columns = ["case", "N", "n1", "n2", "ranks", "pair_ms_per_step", "loop_ms_per_step", "contacts",
+    columns = ["case", "N", "n1", "n2", "ranks", "pair_s", "pair_ms_per_step", "loop_ms_per_step",
+               "contacts",
                "ns_per_contact_step", "ns_per_particle_step", "newton_iterations",
                "plane_rejected_share", "iterations_per_newton_solve", "plane_kept_share",
                "not_converged_per_contact_step", "sphere_pair_ms_per_step", "ratio_to_spheres",
-               "speedup_2_ranks"]
+               "speedup", "pair_speedup"]
     os.makedirs(os.path.dirname(args.csv), exist_ok=True)
     with open(args.csv, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=columns)
