@@ -136,8 +136,8 @@ WallContact surface_contact(const Body &b, const Surface &surface, const WallGue
 // from first (the point of the contact followed, space frame), of the seeds within a quarter
 // of the bounding radius of the wall; status NO_SURFACE if none does
 // clearance (if not null): how far the particle can approach the wall before a second contact
-// is possible, by the search's evidence (the deepest end apart from first, and a seed not
-// ascended at most a quarter bounding radius below its local maximum); 0 if it touches
+// is possible, by the search's evidence (every seed at most a quarter bounding radius below
+// the local maxima near it, the ends of the ascents apart from first); 0 if it touches
 template <class Surface>
 WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 &first,
                                    double apart, const WallSettings &set,
@@ -596,18 +596,17 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
   const int count = detail::cold_starts(b, surface, all, start);
   WallStatus status = WallStatus::NO_SURFACE;
   int iterations = 0;
+  // an ascent gains less than a quarter of the bounding radius over its seed (the seeds are
+  // 14 directions apart at most 55 degrees, and the deepest of them): a local maximum apart
+  // from first lies at most that above the deepest seed, whether or not the seed's own ascent
+  // ends at first (another maximum may lie beside it), so that the clearance is the deepest
+  // seed's distance from the wall less the gain, 0 as long as a seed is near the wall
   const double gain = 0.25 * b.shape->bound_radius;
   double highest = -b.shape->bound_radius;    // the deepest a second contact can be
-  // the seeds beyond the MAX_STARTS deepest are no deeper than the last of them
-  if (count == detail::MAX_STARTS) highest = start[count - 1].depth + gain;
+  if (count > 0) highest = start[0].depth + gain;
   for (int k = 0; k < count; ++k) {
     detail::WallPoint &p = start[k];
-    // deepest first; an ascent gains less than a quarter of the bounding radius over its seed
-    // (the seeds are 14 directions apart at most 55 degrees, and the deepest of them)
-    if (p.depth < -gain) {
-      highest = std::max(highest, p.depth + gain);
-      break;
-    }
+    if (p.depth < -gain) break;    // deepest first: none of the rest touches after its ascent
     if ((p.x - first).norm() <= apart) continue;    // its ascent would end at the first
     const WallStatus st = detail::ascend(b, surface, all, p, iterations);
     if ((p.x - first).norm() <= apart) continue;

@@ -732,6 +732,71 @@ TEST(FixWallGranSuperellipsoid, static_region_screening_changes_nothing)
 }
 
 // --------------------------------------------------------------------------
+// the second contacts of a concave face: the search skipped while the clearance lasts (static
+// region) finds what the search at every step finds (the same region made dynamic by a zero
+// motion): 72 grains poured into a silo (cylinder side in, open at the bottom, on a floor,
+// around a ball), 1000 steps, bit for bit. Found by a hostile test: a clearance taken from the
+// seeds not ascended missed the second contact of a grain at step 843
+// --------------------------------------------------------------------------
+
+PerAtom grains_in_silo(bool dynamic, double &side_load)
+{
+    const std::string motion = dynamic ? " move v_zero NULL NULL" : "";
+    const std::string model =
+        "hooke 2.0e3 20.0 tangential linear_history 1.0e3 0.5 0.5 damping mass_velocity";
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units si",
+              "atom_style ellipsoid superellipsoid",
+              "boundary f f f",
+              "comm_modify vel yes",
+              "atom_modify map array",
+              "region box block -0.05 0.05 -0.05 0.05 -0.01 0.1 units box",
+              "create_box 2 box",
+              "lattice sc 0.013 origin 0.5 0.5 0.5",
+              "region inlet cylinder z 0 0 0.027 0.005 0.08 units box",
+              "create_atoms 1 region inlet",
+              "set group all type/fraction 2 0.5 4321",
+              "set group all mass 0.0014661",
+              "set type 1 shape 0.012 0.009 0.007 block 4.0 3.0",
+              "set type 2 shape 0.010 0.010 0.008 block 6.0 6.0",
+              "set group all quat/random 777",
+              "velocity all create 3.0e19 4928 loop geom",
+              "variable zero equal 0.0",
+              "pair_style granular/superellipsoid",
+              "pair_coeff * * " + model,
+              "region silo cylinder z 0 0 0.03 0.0 0.09 side in open 1 units box" + motion,
+              "region ball sphere 0 0 0.012 0.009 side out units box" + motion,
+              "fix side all wall/gran/region/superellipsoid " + model + " region silo",
+              "fix obst all wall/gran/region/superellipsoid " + model + " region ball",
+              "fix floor all wall/gran/superellipsoid " + model + " zplane 0.0 NULL",
+              "fix grav all gravity 9.81 vector 0 0 -1",
+              "fix integrate all nve/asphere",
+              "neighbor 0.002 bin",
+              "neigh_modify delay 0 every 1 check yes",
+              "timestep 2.0e-5",
+              "thermo_modify lost ignore",
+              "run 1000 post no"});
+    side_load  = fix_vector(lmp, "side", 0);
+    PerAtom xa = gather(lmp, "x");
+    for (auto &[id, v] : gather(lmp, "angmom"))
+        xa[id + 1000] = v;
+    destroy(lmp);
+    return xa;
+}
+
+TEST(FixWallGranSuperellipsoid, concave_second_contacts_static_equals_dynamic)
+{
+    if (!have_styles()) GTEST_SKIP();
+    double load_static = 0.0, load_dynamic = 0.0;
+    const PerAtom skipped = grains_in_silo(false, load_static);
+    const PerAtom every   = grains_in_silo(true, load_dynamic);
+    ASSERT_EQ(skipped.size(), 144u);
+    EXPECT_EQ(max_diff(skipped, every), 0.0);
+    EXPECT_EQ(load_static, load_dynamic);
+    EXPECT_NE(load_static, 0.0);
+}
+
+// --------------------------------------------------------------------------
 // history through atom sorting: walls only, so that every particle's trajectory is its own
 // and sorting every step must not change a bit of it
 // --------------------------------------------------------------------------
