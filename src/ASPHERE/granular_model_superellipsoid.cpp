@@ -356,14 +356,7 @@ void GranularModelSuperellipsoid::compute_sub_models(const Contact &c, double *h
   normal_model->set_fncrit();    // needed by tangential, rolling, twisting
   tangential_model->calculate_forces();
 
-  // force on i, and the torques of it and its reaction on j through the branch vectors
-  scale3(Fntot, nx, forces);
-  add3(forces, fs, forces);
-  cross3(c.branch_i, forces, torquesi);
-  if (contact_type == PAIR) {
-    cross3(c.branch_j, forces, torquesj);
-    scale3(-1.0, torquesj);
-  }
+  apply_forces(c);
 
   if (rolling_defined || twisting_defined) sub3(c.omegai, c.omegaj, relrot);
 

@@ -99,6 +99,7 @@ class GranularModelSuperellipsoid : public GranularModel {
 
  protected:
   void compute_inline(const Contact &c, double *history);
+  void apply_forces(const Contact &c);
   // the coefficients compute_inline() reads, from the sub-models at init_superellipsoid()
   struct InlineCoeffs {
     double kn, damp, kt, xt, mu;
@@ -163,7 +164,18 @@ inline void GranularModelSuperellipsoid::compute_inline(const Contact &c, double
     }
   }
 
-  scale3(Fntot, n, forces);
+  apply_forces(c);
+}
+
+/* ----------------------------------------------------------------------
+   the force on i from Fntot and fs, and the torques of it on i and of its
+   reaction on j (pairs) through the branch vectors
+------------------------------------------------------------------------- */
+
+inline void GranularModelSuperellipsoid::apply_forces(const Contact &c)
+{
+  using namespace MathExtra;
+  scale3(Fntot, c.nx, forces);
   add3(forces, fs, forces);
   cross3(c.branch_i, forces, torquesi);
   if (contact_type == PAIR) {

@@ -679,6 +679,17 @@ TEST(FixWallGranSuperellipsoid, curved_face_of_an_intersection)
 // dynamic by a motion of zero (asked for every particle at every step)
 // --------------------------------------------------------------------------
 
+// positions (by atom ID) and angular momenta (by atom ID + 1000) of an instance, which is
+// destroyed
+PerAtom final_state(LAMMPS *lmp)
+{
+    PerAtom xa = gather(lmp, "x");
+    for (auto &[id, v] : gather(lmp, "angmom"))
+        xa[id + 1000] = v;
+    destroy(lmp);
+    return xa;
+}
+
 PerAtom grains_in_box_with_ball(bool dynamic, std::string &log, double &load)
 {
     const std::string motion = dynamic ? " move v_zero NULL NULL" : "";
@@ -709,11 +720,7 @@ PerAtom grains_in_box_with_ball(bool dynamic, std::string &log, double &load)
                       "thermo_style custom step f_w[3]",
                       "run 4000 post no"});
     load       = fix_vector(lmp, "w", 2);
-    PerAtom xa = gather(lmp, "x");
-    for (auto &[id, v] : gather(lmp, "angmom"))
-        xa[id + 1000] = v;
-    destroy(lmp);
-    return xa;
+    return final_state(lmp);
 }
 
 TEST(FixWallGranSuperellipsoid, static_region_screening_changes_nothing)
@@ -777,11 +784,7 @@ PerAtom grains_in_silo(bool dynamic, double &side_load)
               "thermo_modify lost ignore",
               "run 1000 post no"});
     side_load  = fix_vector(lmp, "side", 0);
-    PerAtom xa = gather(lmp, "x");
-    for (auto &[id, v] : gather(lmp, "angmom"))
-        xa[id + 1000] = v;
-    destroy(lmp);
-    return xa;
+    return final_state(lmp);
 }
 
 TEST(FixWallGranSuperellipsoid, concave_second_contacts_static_equals_dynamic)
