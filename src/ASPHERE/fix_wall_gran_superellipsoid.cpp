@@ -199,8 +199,10 @@ FixWallGranSuperellipsoid::FixWallGranSuperellipsoid(LAMMPS *lmp, int narg, char
   FixWallGranSuperellipsoid::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) ncontact[i] = 0;
-  for (int i = 0; i < atom->nlocal; i++) screen[i][MARGIN] = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    ncontact[i] = 0;
+    screen[i][MARGIN] = 0.0;
+  }
   if (peratom_flag) clear_stored_contacts();
 
   time_origin = update->ntimestep;
