@@ -183,6 +183,24 @@ void face_of(Region *r, int iwall, Region *&face, int &wall, bool &flip)
   }
 }
 
+/* ----------------------------------------------------------------------
+   a rotating sub-region of a union or intersect (at any depth), null if none:
+   their surface queries (this LAMMPS version) turn such a sub-region's
+   surface points once more after Region::surface() has, and index the turn
+   from the end of the contact list, before its start where some of the
+   sub-region's contacts were left out (heap corruption)
+------------------------------------------------------------------------- */
+
+Region *rotating_subregion(Region *r)
+{
+  for (int k = 0; r->reglist && k < r->nregion; k++) {
+    Region *sub = r->reglist[k];
+    if (sub->rotateflag && !sub->reglist) return sub;
+    if (Region *inner = rotating_subregion(sub)) return inner;
+  }
+  return nullptr;
+}
+
 }    // namespace
 
 // a face in reach of a particle's centre: the region's contact for the centre, the step
@@ -222,6 +240,13 @@ void FixWallGranRegionSuperellipsoid::init()
 
   Region *now = domain->get_region_by_id(idregion);
   if (!now) error->all(FLERR, "{}: region {} does not exist", command, idregion);
+  if (Region *sub = rotating_subregion(now))
+    error->all(FLERR,
+               "{}: region {} is a union or intersect of the rotating region {}: LAMMPS' "
+               "union and intersect regions do not report the surface of a rotating "
+               "sub-region correctly (they turn its points twice and can write beyond their "
+               "contact list); rotate a region of its own, one fix per region",
+               command, idregion, sub->id);
   if (now != region) {
     if (2 * now->tmax != tmax)
       error->all(FLERR,

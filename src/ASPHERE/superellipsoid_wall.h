@@ -653,6 +653,16 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
       status = st;
     }
   }
+  // an ascent given up at the first contact may have been on its way to the contact found,
+  // which another seed's ascent then reached, to round-off: found, the search is made again
+  // with every ascent to its end (rare: in the silo 1 search in 130)
+  if (set.stop_at_first && status != WallStatus::NO_SURFACE) {
+    WallSettings full = set;
+    full.stop_at_first = false;
+    WallContact c = second_surface_contact(b, surface, first, apart, full, clearance);
+    c.iterations += iterations;
+    return c;
+  }
   if (clearance) *clearance = std::max(-highest, 0.0);
   if (status == WallStatus::NO_SURFACE) {
     WallContact none = {};

@@ -168,6 +168,31 @@ TEST_F(FixWallGranSuperellipsoidErrors, region)
                  region_fix(std::string(MODEL) + " region ball wiggle z 0.1 1.0"););
     TEST_FAILURE(".*ERROR: fix wall/gran/region/superellipsoid has no keyword shear.*",
                  region_fix(std::string(MODEL) + " region ball shear x 1.0"););
+    // a rotating sub-region of a union or intersect (LAMMPS' union and intersect mishandle
+    // it): refused at the run, also nested
+    BEGIN_HIDE_OUTPUT();
+    command("variable theta equal 0.1*time");
+    command("region spin cylinder z 3 3 2.5 0.5 5.5 side in rotate v_theta 3 3 3 0 0 1 "
+            "units box");
+    command("region pair intersect 2 ball spin");
+    command("region nest union 2 pair box");
+    region_fix(std::string(MODEL) + " region pair");
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR: fix wall/gran/region/superellipsoid: region pair is a union or "
+                 "intersect of the rotating region spin: LAMMPS' union and intersect regions do "
+                 "not report the surface of a rotating sub-region correctly.*",
+                 command("run 0 post no"););
+    BEGIN_HIDE_OUTPUT();
+    command("unfix w");
+    region_fix(std::string(MODEL) + " region nest");
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR: fix wall/gran/region/superellipsoid: region nest is a union or "
+                 "intersect of the rotating region spin.*",
+                 command("run 0 post no"););
+    BEGIN_HIDE_OUTPUT();
+    command("unfix w");
+    for (const char *id : {"nest", "pair", "spin"}) command(std::string("region ") + id + " delete");
+    END_HIDE_OUTPUT();
     // the region deleted before the run
     BEGIN_HIDE_OUTPUT();
     region_fix(std::string(MODEL) + " region ball contacts");
