@@ -119,10 +119,6 @@ struct WallSettings {
   // concave wall of comparable radius can have several local deepest points
   bool seeds = true;
   int starts = 3;
-  // second_surface_contact() gives up an ascent from a seed where it comes within apart of
-  // the first contact near its end (it climbs that contact's hill: detail::NEAR_RESIDUAL);
-  // false: every ascent to its end, the same results at more cost (the tests compare)
-  bool stop_at_first = true;
 };
 
 // The deepest point of the particle beyond a wall surface given by the oracle (see above):
@@ -138,9 +134,7 @@ WallContact surface_contact(const Body &b, const Surface &surface, const WallGue
 // local deepest point; surface_contact() follows one. The other: the deepest end of the
 // ascents from the seeds (the starts of a cold surface_contact()) that end farther than apart
 // from first (the point of the contact followed, space frame), of the seeds within a quarter
-// of the bounding radius of the wall; an ascent is given up where it comes within apart of
-// first near its end (it climbs the first contact's hill, WallSettings::stop_at_first);
-// status NO_SURFACE if none ends apart
+// of the bounding radius of the wall; status NO_SURFACE if none does
 // clearance (if not null): how far the particle can approach the wall before a second contact
 // is possible, by the search's evidence (every seed at most a quarter bounding radius below
 // the local maxima near it, the ends of the ascents apart from first); 0 if it touches
@@ -185,11 +179,8 @@ namespace detail {
                  const WallSettings &set, Vec3 &dx, Vec3 &du, bool &point_space);
   template <class Surface>
   WallStatus ascend(const Body &b, const Surface &surface, const WallSettings &set, WallPoint &cur,
-                    int &iterations, const Vec3 *near = nullptr, double radius = 0.0);
+                    int &iterations);
   static constexpr int MAX_STARTS = 4;
-  // ascend()'s stop near a point: where the normals are within this angle (radians) of
-  // parallel, the ascent is close to its end, the maximum there
-  static constexpr double NEAR_RESIDUAL = 1e-2;
   template <class Surface>
   int cold_starts(const Body &b, const Surface &surface, const WallSettings &set,
                   WallPoint start[MAX_STARTS]);
@@ -470,15 +461,11 @@ inline void detail::wall_step(const Body &b, const WallPoint &p, const Mat3 *D, 
    of what it asked is taken again with the other mapping (the normal of a flat direction
    cannot carry a move along it). Converged at angle_tol, or at the round-off floor: below
    floor_tol, a step that does not halve the residual or finds no ascent.
-   near (if not null): the ascent also stops (NOT_CONVERGED) at a point within radius of
-   it whose residual is at most NEAR_RESIDUAL, close to the maximum there: the search for a
-   second contact's (second_surface_contact()), for an ascent that has reached the first
-   contact (an ascent only passing by, steeply, goes on).
 ------------------------------------------------------------------------- */
 
 template <class Surface>
 inline WallStatus detail::ascend(const Body &b, const Surface &surface, const WallSettings &set,
-                                 WallPoint &cur, int &iterations, const Vec3 *near, double radius)
+                                 WallPoint &cur, int &iterations)
 {
   const Shape &s = *b.shape;
   const double L = s.avg_radius;
@@ -522,10 +509,6 @@ inline WallStatus detail::ascend(const Body &b, const Surface &surface, const Wa
     flip = !flip && (trial.x - cur.x).norm() < 1e-3 * asked;
     const double before = cur.residual;
     cur = trial;
-    if (near && cur.residual <= NEAR_RESIDUAL && (cur.x - *near).norm() <= radius) {
-      ++iterations;
-      return WallStatus::NOT_CONVERGED;
-    }
     refresh = alpha < 1.0 || cur.residual > 0.1 * before;
     if (cur.residual <= set.floor_tol && cur.residual > 0.5 * before) {
       ++iterations;
@@ -644,24 +627,13 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
     detail::WallPoint &p = start[k];
     if (p.depth < -gain) break;    // deepest first: none of the rest touches after its ascent
     if ((p.x - first).norm() <= apart) continue;    // its ascent would end at the first
-    const WallStatus st =
-        detail::ascend(b, surface, all, p, iterations, set.stop_at_first ? &first : nullptr, apart);
+    const WallStatus st = detail::ascend(b, surface, all, p, iterations);
     if ((p.x - first).norm() <= apart) continue;
     highest = std::max(highest, p.depth);
     if (status == WallStatus::NO_SURFACE || p.depth > best.depth) {
       best = p;
       status = st;
     }
-  }
-  // an ascent given up at the first contact may have been on its way to the contact found,
-  // which another seed's ascent then reached, to round-off: found, the search is made again
-  // with every ascent to its end (rare: in the silo 1 search in 130)
-  if (set.stop_at_first && status != WallStatus::NO_SURFACE) {
-    WallSettings full = set;
-    full.stop_at_first = false;
-    WallContact c = second_surface_contact(b, surface, first, apart, full, clearance);
-    c.iterations += iterations;
-    return c;
   }
   if (clearance) *clearance = std::max(-highest, 0.0);
   if (status == WallStatus::NO_SURFACE) {

@@ -690,65 +690,6 @@ TEST(SuperellipsoidWall, outside_cylinder_brute_force)
   }
 }
 
-// second_surface_contact() gives up an ascent that reaches the first contact's hill
-// (WallSettings::stop_at_first): the same result as ascending every seed to its end, bit for
-// bit (status, point, overlap, clearance), for particles inside cylinders, spheres and cones
-// of one to five bounding radii, half of them with a body axis along the wall normal (a flat
-// face across a concave wall: two contacts at once)
-TEST(SuperellipsoidWall, second_contact_stop_at_first_changes_nothing)
-{
-  Random rng(62);
-  int cases = 0, seconds = 0;
-  for (const ShapeClass &sc : shape_classes()) {
-    for (int t = 0; t < 120; ++t) {
-      const Shape s = sc.make(rng);
-      const double R = log_uniform(rng, 1.0, 5.0) * s.bound_radius;
-      const Vec3 axis = rng.unit(), base(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
-      const Vec3 e = radial(rng, axis);
-      Mat3 rot = rng.rotation();
-      if (t % 2) {    // body axis t % 3 along the outward normal e, a small tilt
-        const Vec3 a = (e + 0.05 * rng.unit()).normalized();
-        const Vec3 b2 = a.unitOrthogonal(), b3 = a.cross(b2);
-        const int k = t % 3;
-        rot.col(k) = a;
-        rot.col((k + 1) % 3) = b2;
-        rot.col((k + 2) % 3) = b3;
-      }
-      const double delta = log_uniform(rng, 1e-4, 0.2) * s.bound_radius;
-      const double d = R - support_function(s, rot.transpose() * e) + delta;
-      const Body b = {&s, base + d * e, rot};
-      const int kind = t % 3;
-      const CylinderWall cylinder{base, axis, R, true};
-      const SphereWall sphere{base, R, true};
-      const ConeWall cone{base - 3.0 * R * axis, axis, std::atan(R / (3.0 * R))};
-      const auto check = [&](const auto &wall, const char *what) {
-        const WallContact first = surface_contact(b, wall, {false, Vec3::Zero()});
-        if (first.status == WallStatus::NO_SURFACE) return;
-        const double apart = 0.25 * s.avg_radius;
-        WallSettings full;
-        full.stop_at_first = false;
-        double clear_stop = -1.0, clear_full = -2.0;
-        const WallContact a =
-            second_surface_contact(b, wall, first.point, apart, WallSettings(), &clear_stop);
-        const WallContact c = second_surface_contact(b, wall, first.point, apart, full, &clear_full);
-        ++cases;
-        if (c.status != WallStatus::NO_SURFACE && c.touching) ++seconds;
-        EXPECT_EQ(a.status, c.status) << what << " " << sc.name << " case " << t;
-        EXPECT_EQ(a.touching, c.touching) << what << " " << sc.name << " case " << t;
-        EXPECT_EQ(a.overlap, c.overlap) << what << " " << sc.name << " case " << t;
-        EXPECT_EQ(a.point, c.point) << what << " " << sc.name << " case " << t;
-        EXPECT_EQ(clear_stop, clear_full) << what << " " << sc.name << " case " << t;
-        EXPECT_LE(a.iterations, c.iterations) << what << " " << sc.name << " case " << t;
-      };
-      if (kind == 0) check(cylinder, "cylinder");
-      if (kind == 1) check(sphere, "sphere");
-      if (kind == 2) check(cone, "cone");
-    }
-  }
-  std::printf("[ INFO ] %d cases, %d with a touching second contact\n", cases, seconds);
-  EXPECT_GT(seconds, cases / 20);
-}
-
 // fix wall/gran/region for a sphere: r = |centre - S(centre)| (S the nearest surface point),
 // delta = radius - r, nx = (centre - S) / r, contact point on the wall S, lever arm radius,
 // Reff = radius R_w / (radius + R_w) with the region's radius R_w (0: radius)
