@@ -68,11 +68,15 @@ constexpr int SECOND_KEY = 1 << 20;
    other side (the region's interior flag flipped, as region union does for
    its sub-regions), m = (S - X)/|S - X|. A point beyond a flat face next to
    the curved one (a cap) has no such contact: not found, the ascent stays on
-   the face. A region with open faces reports both sides at once: m then
-   points as m_c does. X on the surface (|X - S| = 0) is asked again, moved
-   by shift along m_c. The queries' cutoff: 4 bounding radii (a surface point
-   of the particle is within 2 of the face: the face is within 1 of the
-   centre), so that the region skips its far faces.
+   the face. A region with open faces reports both sides at once: the side
+   of X is then the region's inside() (match() is true everywhere for open
+   regions; m = (X - S)/|X - S| on the particles'
+   side; not the side of the tangent plane at S_c, nor m_c's direction: the
+   nearest point of a particle point across the axis of a narrow cylinder
+   lies on the far side of the face). X on the surface (|X - S| = 0) is
+   asked again, moved by shift along m_c. The queries' cutoff: 4 bounding
+   radii (a surface point of the particle is within 2 of the face: the face
+   is within 1 of the centre), so that the region skips its far faces.
 ------------------------------------------------------------------------- */
 
 struct RegionFace {
@@ -136,7 +140,13 @@ struct RegionFace {
       if (!(r > 0.0)) continue;
       out.point = Y - del;
       out.normal = (side / r) * del;
-      if (region->openflag && out.normal.dot(normal) < 0.0) out.normal = -out.normal;
+      if (region->openflag) {    // both sides' contacts: the side from the region's inside()
+        double q[3] = {Y[0], Y[1], Y[2]};
+        if (region->dynamic) region->inverse_transform(q[0], q[1], q[2]);
+        const bool inside = region->inside(q[0], q[1], q[2]) != 0;
+        const bool particles_side = inside == ((region->interior != 0) != flip);
+        if ((particles_side ? 1.0 : -1.0) * side < 0.0) out.normal = -out.normal;
+      }
       out.found = true;
       return out;
     }

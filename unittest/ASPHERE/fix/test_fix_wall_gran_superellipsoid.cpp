@@ -407,6 +407,39 @@ TEST(FixWallGranSuperellipsoid, flat_grain_rests_in_cylinder)
     destroy(lmp);
 }
 
+// a region with open faces reports the contacts of both sides at once; the side of a particle
+// point is the region's inside(). A grain across the axis of a narrow open cylinder, 0.36 from
+// its wall (brute force: the farthest surface point from the axis is at 0.740 of the radius
+// 1.1): no contact. Before, the side came from the centre's normal m_c, and the points across
+// the axis, whose nearest wall point lies on the far side, were taken as 1.02 beyond the wall
+// (a contact force of 1.0e4, hostile case min_cyl at step 2498)
+TEST(FixWallGranSuperellipsoid, open_cylinder_across_the_axis)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *lmp = make_lammps();
+    for (const char *open : {"open 1 open 2", ""}) {
+        run(lmp, {"clear",
+                  "units lj",
+                  "atom_style ellipsoid superellipsoid",
+                  "boundary f f f",
+                  "region box block -5 5 -5 5 -5 5 units box",
+                  "create_box 1 box",
+                  std::string("region r cylinder y 0 0 1.1 -3 3 side in ") + open + " units box",
+                  "create_atoms 1 single 0.136314985220925 0.2143482121334445 0.4482254056323063 units box",
+                  "set atom 1 mass 0.3",
+                  "set atom 1 shape 1 0.5 0.6 block 8 6",
+                  "set atom 1 quat 0.827000169151039 -0.5219682814243151 -0.2088536171846207 45.42316862020084",
+                  "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+                  "linear_history 5.0e3 0.0 0.3 damping mass_velocity region r contacts",
+                  "variable fx equal f_w[1]",
+                  "variable fz equal f_w[3]",
+                  "run 0 post no"});
+        EXPECT_EQ(LammpsSession::variable(lmp, "fx"), 0.0) << open;
+        EXPECT_EQ(LammpsSession::variable(lmp, "fz"), 0.0) << open;
+    }
+    destroy(lmp);
+}
+
 // --------------------------------------------------------------------------
 // analytic solutions
 // --------------------------------------------------------------------------
