@@ -68,13 +68,15 @@ constexpr int SECOND_KEY = 1 << 20;
    other side (the region's interior flag flipped, as region union does for
    its sub-regions), m = (S - X)/|S - X|. A point beyond a flat face next to
    the curved one (a cap) has no such contact: not found, the ascent stays on
-   the face. A region with open faces reports both sides at once: the side
-   of X is then the region's inside() (match() is true everywhere for open
-   regions; m = (X - S)/|X - S| on the particles'
-   side; not the side of the tangent plane at S_c, nor m_c's direction: the
-   nearest point of a particle point across the axis of a narrow cylinder
-   lies on the far side of the face). X on the surface (|X - S| = 0) is
-   asked again, moved by shift along m_c. The queries' cutoff: 4 bounding
+   the face. A region with open faces reports both sides at once: m then
+   points as m_c does, unless that puts X beyond the face by more than its
+   distance from the centre, which no penetration can be (the nearest point
+   of a particle point across the axis of a narrow cylinder lies on the far
+   side of the face): X is then on the particles' side (the region's
+   inside() is no guide: match() is true everywhere for open regions, and
+   beyond an open face the points are outside the region but do not
+   penetrate the face). X on the surface (|X - S| = 0) is asked again,
+   moved by shift along m_c. The queries' cutoff: 4 bounding
    radii (a surface point of the particle is within 2 of the face: the face
    is within 1 of the centre), so that the region skips its far faces.
 ------------------------------------------------------------------------- */
@@ -83,6 +85,7 @@ struct RegionFace {
   Region *region;
   int iwall;
   Vec3 point, normal;    // S_c and m_c, the centre's nearest point and its normal
+  Vec3 centre;           // the particle's centre
   double radius;         // of the centre's contact
   double shift;          // a round-off length of the particle
   double cutoff;         // beyond the distance of the particle's surface points from the face
@@ -140,12 +143,15 @@ struct RegionFace {
       if (!(r > 0.0)) continue;
       out.point = Y - del;
       out.normal = (side / r) * del;
-      if (region->openflag) {    // both sides' contacts: the side from the region's inside()
-        double q[3] = {Y[0], Y[1], Y[2]};
-        if (region->dynamic) region->inverse_transform(q[0], q[1], q[2]);
-        const bool inside = region->inside(q[0], q[1], q[2]) != 0;
-        const bool particles_side = inside == ((region->interior != 0) != flip);
-        if ((particles_side ? 1.0 : -1.0) * side < 0.0) out.normal = -out.normal;
+      // open faces: both sides' contacts at once, m oriented as m_c is (the face's normal near
+      // S_c), except where that would put X deeper beyond the face than it is from the centre
+      // (on the particles' side): no point of the particle penetrates a face by more (the
+      // segment from the centre crosses it), the nearest point lies far around the face
+      // (X across the axis of a narrow cylinder)
+      if (region->openflag) {
+        if (out.normal.dot(normal) < 0.0) out.normal = -out.normal;
+        if (out.normal.dot(out.point - Y) > 0.0 && r > (Y - centre).norm())
+          out.normal = -out.normal;
       }
       out.found = true;
       return out;
@@ -429,6 +435,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                                  face_wall,
                                  centre - del,
                                  m,
+                                 centre,
                                  rc.radius,
                                  1e-12 * p.placed.body.shape->avg_radius,
                                  4.0 * p.placed.body.shape->bound_radius,

@@ -407,12 +407,13 @@ TEST(FixWallGranSuperellipsoid, flat_grain_rests_in_cylinder)
     destroy(lmp);
 }
 
-// a region with open faces reports the contacts of both sides at once; the side of a particle
-// point is the region's inside(). A grain across the axis of a narrow open cylinder, 0.36 from
-// its wall (brute force: the farthest surface point from the axis is at 0.740 of the radius
-// 1.1): no contact. Before, the side came from the centre's normal m_c, and the points across
-// the axis, whose nearest wall point lies on the far side, were taken as 1.02 beyond the wall
-// (a contact force of 1.0e4, hostile case min_cyl at step 2498)
+// a region with open faces reports the contacts of both sides at once, the side of a particle
+// point comes from the centre's normal m_c, and no point penetrates a face by more than its
+// distance from the centre. A grain across the axis of a narrow open cylinder, 0.36 from its
+// wall (brute force: the farthest surface point from the axis is at 0.740 of the radius 1.1):
+// no contact. Before, the points across the axis, whose nearest wall point lies on the far side,
+// were taken as 1.02 beyond the wall (a contact force of 1.0e4, hostile case min_cyl at step
+// 2498; the same region closed was right)
 TEST(FixWallGranSuperellipsoid, open_cylinder_across_the_axis)
 {
     if (!have_styles()) GTEST_SKIP();
