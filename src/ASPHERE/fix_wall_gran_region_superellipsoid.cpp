@@ -76,9 +76,9 @@ constexpr int SECOND_KEY = 1 << 20;
    inside() is no guide: match() is true everywhere for open regions, and
    beyond an open face the points are outside the region but do not
    penetrate the face). X on the surface (|X - S| = 0) is asked again,
-   moved by shift along m_c. The queries' cutoff: 4 bounding
-   radii (a surface point of the particle is within 2 of the face: the face
-   is within 1 of the centre), so that the region skips its far faces.
+   moved by shift along m_c. The queries' cutoff: 4 bounding radii (a
+   surface point of the particle is within 2 of the face: the face is within
+   1 of the centre), so that the region skips its far faces.
 ------------------------------------------------------------------------- */
 
 struct RegionFace {
