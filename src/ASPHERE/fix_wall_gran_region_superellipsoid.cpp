@@ -68,14 +68,16 @@ constexpr int SECOND_KEY = 1 << 20;
    other side (the region's interior flag flipped, as region union does for
    its sub-regions), m = (S - X)/|S - X|. A point beyond a flat face next to
    the curved one (a cap) has no such contact: not found, the ascent stays on
-   the face. A region with open faces reports both sides at once: m then
-   points as m_c does, unless that puts X beyond the face by more than its
-   distance from the centre, which no penetration can be (the nearest point
-   of a particle point across the axis of a narrow cylinder lies on the far
-   side of the face): X is then on the particles' side (the region's
-   inside() is no guide: match() is true everywhere for open regions, and
-   beyond an open face the points are outside the region but do not
-   penetrate the face). X on the surface (|X - S| = 0) is asked again,
+   the face. A region with open faces reports both sides at once: the side
+   of X is then that of the point a probe length from S towards X, by the
+   region's inside() (of its closed shape), where the point as far from S
+   the other way lies on the other side (S on the face's surface); else (S
+   on the rim of an open face: beyond an open face the points are outside
+   the region but do not penetrate the face) m points as m_c does. A point
+   beyond the face by more than its distance from the centre is on the
+   particles' side: no penetration is deeper (the nearest point of a
+   particle point across the axis of a narrow cylinder lies on the far
+   side of the face). X on the surface (|X - S| = 0) is asked again,
    moved by shift along m_c. The queries' cutoff: 4 bounding radii (a
    surface point of the particle is within 2 of the face: the face is within
    1 of the centre), so that the region skips its far faces.
@@ -88,8 +90,17 @@ struct RegionFace {
   Vec3 centre;           // the particle's centre
   double radius;         // of the centre's contact
   double shift;          // a round-off length of the particle
+  double probe;          // a small length of the particle: the sides of a face point
   double cutoff;         // beyond the distance of the particle's surface points from the face
   bool flip;             // the particles' side is the region's outside (see face_of())
+
+  // X inside the region's closed shape (open faces closed; match() is true everywhere then)
+  bool inside(const Vec3 &X) const
+  {
+    double q[3] = {X[0], X[1], X[2]};
+    if (region->dynamic) region->inverse_transform(q[0], q[1], q[2]);
+    return region->inside(q[0], q[1], q[2]) != 0;
+  }
 
   // the region's curved contact nearest to X: of face iwall if iwall >= 0
   const Region::Contact *nearest(const Vec3 &X, int wall) const
@@ -143,13 +154,19 @@ struct RegionFace {
       if (!(r > 0.0)) continue;
       out.point = Y - del;
       out.normal = (side / r) * del;
-      // open faces: both sides' contacts at once, m oriented as m_c is (the face's normal near
-      // S_c), except where that would put X deeper beyond the face than it is from the centre
-      // (on the particles' side): no point of the particle penetrates a face by more (the
-      // segment from the centre crosses it), the nearest point lies far around the face
-      // (X across the axis of a narrow cylinder)
+      // open faces: both sides' contacts at once. m is oriented by the region itself where it
+      // separates the two sides of S along X - S (a point of the face's surface: one side
+      // inside, the other not), else (S on the rim of an open face) as m_c is; a point beyond
+      // the face by more than its distance from the centre is on the particles' side (no
+      // penetration is deeper: the segment from the centre crosses the face)
       if (region->openflag) {
         if (out.normal.dot(normal) < 0.0) out.normal = -out.normal;
+        const Vec3 u = del / r;
+        const bool ahead = inside(out.point + probe * u), behind = inside(out.point - probe * u);
+        if (ahead != behind) {
+          const bool particles_side = ahead == ((region->interior != 0) != flip);
+          if ((particles_side ? 1.0 : -1.0) * out.normal.dot(u) < 0.0) out.normal = -out.normal;
+        }
         if (out.normal.dot(out.point - Y) > 0.0 && r > (Y - centre).norm())
           out.normal = -out.normal;
       }
@@ -438,6 +455,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                                  centre,
                                  rc.radius,
                                  1e-12 * p.placed.body.shape->avg_radius,
+                                 1e-6 * p.placed.body.shape->avg_radius,
                                  4.0 * p.placed.body.shape->bound_radius,
                                  flip};
         SuperEllipsoid::wall_surface_step(p.placed, face, cache, *settings, c);

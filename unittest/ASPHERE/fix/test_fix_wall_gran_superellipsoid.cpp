@@ -407,8 +407,8 @@ TEST(FixWallGranSuperellipsoid, flat_grain_rests_in_cylinder)
     destroy(lmp);
 }
 
-// a region with open faces reports the contacts of both sides at once, the side of a particle
-// point comes from the centre's normal m_c, and no point penetrates a face by more than its
+// a region with open faces reports the contacts of both sides at once; the side of a particle
+// point is found next to its nearest wall point, and no point penetrates a face by more than its
 // distance from the centre. A grain across the axis of a narrow open cylinder, 0.36 from its
 // wall (brute force: the farthest surface point from the axis is at 0.740 of the radius 1.1):
 // no contact. Before, the points across the axis, whose nearest wall point lies on the far side,
@@ -432,6 +432,34 @@ TEST(FixWallGranSuperellipsoid, open_cylinder_across_the_axis)
                   "set atom 1 quat 0.827000169151039 -0.5219682814243151 -0.2088536171846207 45.42316862020084",
                   "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
                   "linear_history 5.0e3 0.0 0.3 damping mass_velocity region r contacts",
+                  "variable fx equal f_w[1]",
+                  "variable fz equal f_w[3]",
+                  "run 0 post no"});
+        EXPECT_EQ(LammpsSession::variable(lmp, "fx"), 0.0) << open;
+        EXPECT_EQ(LammpsSession::variable(lmp, "fz"), 0.0) << open;
+    }
+    // grains near the axis of a tube of radius 0.3, clearances 0.067 to 0.174 (hostile4 t5:
+    // contacts of overlap about the radius, 300 to 600, where the depth did not exceed the
+    // point's distance from the centre): the side of a point from the region's inside() next to
+    // its nearest wall point
+    for (const char *open : {"open 1", "open 1 open 2", ""}) {
+        run(lmp, {"clear",
+                  "units lj",
+                  "atom_style ellipsoid superellipsoid",
+                  "boundary f f f",
+                  "region box block -2 2 -2 2 -2 2 units box",
+                  "create_box 1 box",
+                  "create_atoms 1 single 0.05 0 0.2 units box",
+                  "create_atoms 1 single 0.02 0.01 0.9 units box",
+                  "create_atoms 1 single -0.05 0 -0.4 units box",
+                  "set atom * mass 1.0",
+                  "set atom 1 shape 0.3 0.3 0.9 block 8 2",
+                  "set atom 2 shape 0.2 0.2 1.0 block 2 2",
+                  "set atom 2 quat 1 0 0 5",
+                  "set atom 3 shape 0.3 0.3 0.3 block 8 8",
+                  std::string("region r cylinder z 0 0 0.3 -1 1.5 side in ") + open + " units box",
+                  "fix w all wall/gran/region/superellipsoid hooke 1000.0 0.0 tangential "
+                  "linear_nohistory 0.0 0.0 region r contacts",
                   "variable fx equal f_w[1]",
                   "variable fz equal f_w[3]",
                   "run 0 post no"});
