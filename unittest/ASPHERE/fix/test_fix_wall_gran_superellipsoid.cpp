@@ -418,54 +418,44 @@ TEST(FixWallGranSuperellipsoid, open_cylinder_across_the_axis)
 {
     if (!have_styles()) GTEST_SKIP();
     LAMMPS *lmp = make_lammps();
-    for (const char *open : {"open 1 open 2", ""}) {
-        run(lmp, {"clear",
-                  "units lj",
-                  "atom_style ellipsoid superellipsoid",
-                  "boundary f f f",
-                  "region box block -5 5 -5 5 -5 5 units box",
-                  "create_box 1 box",
-                  std::string("region r cylinder y 0 0 1.1 -3 3 side in ") + open + " units box",
-                  "create_atoms 1 single 0.136314985220925 0.2143482121334445 0.4482254056323063 units box",
-                  "set atom 1 mass 0.3",
-                  "set atom 1 shape 1 0.5 0.6 block 8 6",
-                  "set atom 1 quat 0.827000169151039 -0.5219682814243151 -0.2088536171846207 45.42316862020084",
-                  "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
-                  "linear_history 5.0e3 0.0 0.3 damping mass_velocity region r contacts",
-                  "variable fx equal f_w[1]",
-                  "variable fz equal f_w[3]",
-                  "run 0 post no"});
-        EXPECT_EQ(LammpsSession::variable(lmp, "fx"), 0.0) << open;
-        EXPECT_EQ(LammpsSession::variable(lmp, "fz"), 0.0) << open;
-    }
+    // the grains and the region (its open faces appended), then the wall's total force: none
+    const auto no_force = [lmp](const std::vector<std::string> &grains, const std::string &region,
+                                const std::string &model) {
+        for (const char *open : {"open 1", "open 1 open 2", ""}) {
+            std::vector<std::string> lines = {"clear",
+                                              "units lj",
+                                              "atom_style ellipsoid superellipsoid",
+                                              "boundary f f f",
+                                              "region box block -5 5 -5 5 -5 5 units box",
+                                              "create_box 1 box"};
+            lines.insert(lines.end(), grains.begin(), grains.end());
+            lines.insert(lines.end(),
+                         {region + " side in " + open + " units box",
+                          "fix w all wall/gran/region/superellipsoid " + model + " region r contacts",
+                          "variable fx equal f_w[1]", "variable fz equal f_w[3]", "run 0 post no"});
+            run(lmp, lines);
+            EXPECT_EQ(LammpsSession::variable(lmp, "fx"), 0.0) << region << " " << open;
+            EXPECT_EQ(LammpsSession::variable(lmp, "fz"), 0.0) << region << " " << open;
+        }
+    };
+    no_force({"create_atoms 1 single 0.136314985220925 0.2143482121334445 0.4482254056323063 "
+              "units box",
+              "set atom 1 mass 0.3", "set atom 1 shape 1 0.5 0.6 block 8 6",
+              "set atom 1 quat 0.827000169151039 -0.5219682814243151 -0.2088536171846207 "
+              "45.42316862020084"},
+             "region r cylinder y 0 0 1.1 -3 3",
+             "hooke 1.0e4 0.0 tangential linear_history 5.0e3 0.0 0.3 damping mass_velocity");
     // grains near the axis of a tube of radius 0.3, clearances 0.067 to 0.174 (hostile4 t5:
     // contacts of overlap about the radius, 300 to 600, where the depth did not exceed the
     // point's distance from the centre): the side of a point from the region's inside() next to
     // its nearest wall point
-    for (const char *open : {"open 1", "open 1 open 2", ""}) {
-        run(lmp, {"clear",
-                  "units lj",
-                  "atom_style ellipsoid superellipsoid",
-                  "boundary f f f",
-                  "region box block -2 2 -2 2 -2 2 units box",
-                  "create_box 1 box",
-                  "create_atoms 1 single 0.05 0 0.2 units box",
-                  "create_atoms 1 single 0.02 0.01 0.9 units box",
-                  "create_atoms 1 single -0.05 0 -0.4 units box",
-                  "set atom * mass 1.0",
-                  "set atom 1 shape 0.3 0.3 0.9 block 8 2",
-                  "set atom 2 shape 0.2 0.2 1.0 block 2 2",
-                  "set atom 2 quat 1 0 0 5",
-                  "set atom 3 shape 0.3 0.3 0.3 block 8 8",
-                  std::string("region r cylinder z 0 0 0.3 -1 1.5 side in ") + open + " units box",
-                  "fix w all wall/gran/region/superellipsoid hooke 1000.0 0.0 tangential "
-                  "linear_nohistory 0.0 0.0 region r contacts",
-                  "variable fx equal f_w[1]",
-                  "variable fz equal f_w[3]",
-                  "run 0 post no"});
-        EXPECT_EQ(LammpsSession::variable(lmp, "fx"), 0.0) << open;
-        EXPECT_EQ(LammpsSession::variable(lmp, "fz"), 0.0) << open;
-    }
+    no_force({"create_atoms 1 single 0.05 0 0.2 units box",
+              "create_atoms 1 single 0.02 0.01 0.9 units box",
+              "create_atoms 1 single -0.05 0 -0.4 units box", "set atom * mass 1.0",
+              "set atom 1 shape 0.3 0.3 0.9 block 8 2", "set atom 2 shape 0.2 0.2 1.0 block 2 2",
+              "set atom 2 quat 1 0 0 5", "set atom 3 shape 0.3 0.3 0.3 block 8 8"},
+             "region r cylinder z 0 0 0.3 -1 1.5",
+             "hooke 1000.0 0.0 tangential linear_nohistory 0.0 0.0");
     destroy(lmp);
 }
 
