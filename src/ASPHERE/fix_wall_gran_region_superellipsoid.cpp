@@ -24,7 +24,9 @@
      through the centre's nearest point S_c normal to m_c = (X_c - S_c)/r,
      exact on a face (wall_plane_step());
    - curved faces: the deepest point by the kernel's ascent
-     (wall_surface_step()) with RegionFace as the oracle.
+     (wall_surface_step()) with RegionFace as the oracle; where S_c lies on
+     the rim of an open face (an edge), the plane through S_c as for the
+     edges of radius-0 faces.
    The wall's velocity is the region's (Region::velocity_contact()) at the
    wall point of the contact.
 ------------------------------------------------------------------------- */
@@ -49,6 +51,7 @@
 using namespace LAMMPS_NS;
 using SuperEllipsoid::SurfacePoint;
 using SuperEllipsoid::Vec3;
+using SuperEllipsoid::WallCache;
 using SuperEllipsoid::WallStep;
 
 namespace {
@@ -100,6 +103,27 @@ struct RegionFace {
     double q[3] = {X[0], X[1], X[2]};
     if (region->dynamic) region->inverse_transform(q[0], q[1], q[2]);
     return region->inside(q[0], q[1], q[2]) != 0;
+  }
+
+  // S (a point of the surface of a region with open faces) on a rim, the edge of an open face,
+  // seen along the unit m from S towards the particle: about a point of a face the region's
+  // closed shape fills a half-space, so inside() a probe length from S is the same along every
+  // direction within 80 degrees of m and the opposite along -m; about a rim it fills a wedge
+  // (the face and the open face's plane), which the probes 80 degrees off m in four directions
+  // leave (every wedge up to 150 degrees wide, as m may lie anywhere in it), and from beyond
+  // the open face's plane both probes along m and -m lie outside it
+  bool on_rim(const Vec3 &S, const Vec3 &m) const
+  {
+    const bool side = inside(S + probe * m);
+    if (inside(S - probe * m) == side) return true;
+    int least = 0;
+    for (int k = 1; k < 3; k++)
+      if (std::fabs(m[k]) < std::fabs(m[least])) least = k;
+    const Vec3 w1 = m.cross(Vec3::Unit(least)).normalized(), w2 = m.cross(w1);
+    const double along = std::cos(80.0 * M_PI / 180.0), off = std::sin(80.0 * M_PI / 180.0);
+    for (const Vec3 &w : {w1, Vec3(-w1), w2, Vec3(-w2)})
+      if (inside(S + probe * (along * m + off * w)) != side) return true;
+    return false;
   }
 
   // the region's curved contact nearest to X: of face iwall if iwall >= 0
@@ -156,17 +180,18 @@ struct RegionFace {
       out.normal = (side / r) * del;
       // open faces: both sides' contacts at once. m is oriented by the region itself where it
       // separates the two sides of S along X - S (a point of the face's surface: one side
-      // inside, the other not), else (S on the rim of an open face) as m_c is; a point beyond
-      // the face by more than its distance from the centre is on the particles' side (no
-      // penetration is deeper: the segment from the centre crosses the face)
+      // inside, the other not); where it does not, S is on the rim of an open face and X
+      // beyond the open face's plane: off the face (an edge has no sides; the contact with
+      // the rim is the centre's, post_force()); a point beyond the face by more than its
+      // distance from the centre is on the particles' side (no penetration is deeper: the
+      // segment from the centre crosses the face)
       if (region->openflag) {
         if (out.normal.dot(normal) < 0.0) out.normal = -out.normal;
         const Vec3 u = del / r;
         const bool ahead = inside(out.point + probe * u), behind = inside(out.point - probe * u);
-        if (ahead != behind) {
-          const bool particles_side = ahead == ((region->interior != 0) != flip);
-          if ((particles_side ? 1.0 : -1.0) * out.normal.dot(u) < 0.0) out.normal = -out.normal;
-        }
+        if (ahead == behind) return out;
+        const bool particles_side = ahead == ((region->interior != 0) != flip);
+        if ((particles_side ? 1.0 : -1.0) * out.normal.dot(u) < 0.0) out.normal = -out.normal;
         if (out.normal.dot(out.point - Y) > 0.0 && r > (Y - centre).norm())
           out.normal = -out.normal;
       }
@@ -458,11 +483,31 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                                  1e-6 * p.placed.body.shape->avg_radius,
                                  4.0 * p.placed.body.shape->bound_radius,
                                  flip};
-        SuperEllipsoid::wall_surface_step(p.placed, face, cache, *settings, c);
-        for (int j = nc; j < n; j++)
-          if (first[j] == k)
-            SuperEllipsoid::wall_second_step(p.placed, face, c, &history[i][slot[j] * slot_size],
-                                             *settings, approach, faces[j].step);
+        // the centre's nearest point on the rim of an open face: the contact with the edge is
+        // that with the plane through it normal to m_c (as at the edges of radius-0 faces;
+        // exact for a sphere, LAMMPS' contact with the rim there, with the face's radius),
+        // no second contact
+        if (face_region->openflag && face.on_rim(centre - del, m)) {
+          SuperEllipsoid::wall_plane_step(p.placed, centre - del, m, cache, *settings, c,
+                                          rc.radius);
+          for (int j = nc; j < n; j++)
+            if (first[j] == k) {
+              double *second = &history[i][slot[j] * slot_size];
+              WallStep &none = faces[j].step;
+              none.solved = none.geometry = none.touching = false;
+              second[WallCache::TOUCH] = 0.0;
+              if (settings->update)
+                for (int d = 0; d < 3; d++) second[WallCache::POINT + d] = 0.0;
+            }
+          if (settings->update)
+            for (int d = 0; d < 3; d++) cache[WallCache::POINT + d] = 0.0;
+        } else {
+          SuperEllipsoid::wall_surface_step(p.placed, face, cache, *settings, c);
+          for (int j = nc; j < n; j++)
+            if (first[j] == k)
+              SuperEllipsoid::wall_second_step(p.placed, face, c, &history[i][slot[j] * slot_size],
+                                               *settings, approach, faces[j].step);
+        }
         curved = true;
       }
     }

@@ -168,9 +168,10 @@ struct WallStep {
 
 // one step of a particle in reach of the plane through point with unit normal (into the
 // particle's side), exact (plane_contact()); cache: its WallCache::SIZE doubles (read, and
-// written as settings.update says). Returns out.geometry.
+// written as settings.update says). wall_radius: of the curvature sum (0: a plane; the rim of
+// an open curved face takes the face's, as LAMMPS does for spheres). Returns out.geometry.
 bool wall_plane_step(const PlacedBody &p, const Vec3 &point, const Vec3 &normal, double *cache,
-                     const WallStepSettings &settings, WallStep &out);
+                     const WallStepSettings &settings, WallStep &out, double wall_radius = 0.0);
 // the same for a curved face given by an oracle (surface_contact()), warm started from the
 // contact point of the last step (in the body frame); an ascent that did not converge is no
 // warm start for the next step
@@ -352,13 +353,15 @@ inline bool detail::wall_step_geometry(const PlacedBody &p, double *cache,
 }
 
 inline bool wall_plane_step(const PlacedBody &p, const Vec3 &point, const Vec3 &normal,
-                            double *cache, const WallStepSettings &set, WallStep &out)
+                            double *cache, const WallStepSettings &set, WallStep &out,
+                            double wall_radius)
 {
   out.solved = out.off_face = false;
   out.converged = true;
   out.iterations = 0;
   out.was_touching = cache[WallCache::TOUCH] != 0.0;
   out.contact = plane_contact(p.body, point, normal);
+  out.contact.wall_radius = wall_radius;
   return detail::wall_step_geometry(p, cache, set, out);
 }
 

@@ -61,7 +61,7 @@ bool have_styles()
 // --------------------------------------------------------------------------
 
 enum class Geometry { PLANES, CYLINDER, CONE, SPHERE_OUT, ROTATING_CYLINDER, UNION_CYLINDER,
-                      INTERSECT_CYLINDER };
+                      INTERSECT_CYLINDER, RIM_EDGE, RIM_FACE };
 
 // overlap of particle k with its wall at the start: -0.02 (a gap) to 0.04
 double overlap_of(int k)
@@ -103,6 +103,19 @@ std::vector<std::array<double, 3>> positions(Geometry g)
             }
             break;
         }
+        case Geometry::RIM_EDGE:
+            // in the orifice (radius 0.4, z = 0) of an open cone of half angle 45 degrees: on
+            // its rim alone (the face's tangent point would lie below it), 0.49 from it; and
+            // one on the face higher up
+            p.push_back({0.02, 0.01, sqrt(0.49 * 0.49 - pow(0.4 - sqrt(0.0005), 2))});
+            p.push_back({-(0.4 + 1.2 - 0.49 * sqrt(2.0)), 0.0, 1.2});
+            break;
+        case Geometry::RIM_FACE:
+            // the same with an orifice of radius 0.3: on the face 0.11 above the rim, poking
+            // through the orifice (the bottom 0.05 below it)
+            p.push_back({0.06, 0.0, 0.49 * sqrt(2.0) - 0.3 + 0.06});
+            p.push_back({-(0.3 + 1.2 - 0.49 * sqrt(2.0)), 0.0, 1.2});
+            break;
         case Geometry::SPHERE_OUT:
             // outside a ball of radius 1.5 centred at (0, 0, 2): Fibonacci directions
             for (int k = 0; k < 12; k++) {
@@ -177,6 +190,12 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
         case Geometry::SPHERE_OUT:
             c.emplace_back("region wall sphere 0 0 2.0 1.5 side out units box");
             break;
+        case Geometry::RIM_EDGE:
+            c.emplace_back("region wall cone z 0 0 0.4 2.4 0.0 2.0 side in open 1 units box");
+            break;
+        case Geometry::RIM_FACE:
+            c.emplace_back("region wall cone z 0 0 0.3 2.3 0.0 2.0 side in open 1 units box");
+            break;
     }
     if (g != Geometry::PLANES)
         c.push_back(
@@ -190,6 +209,13 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
             c.emplace_back("variable fx atom 0.0");
             c.emplace_back("variable fy atom 0.0");
             c.emplace_back("variable fz atom v_updown");
+            break;
+        case Geometry::RIM_EDGE:
+        case Geometry::RIM_FACE:
+            // pressed into the orifice
+            c.emplace_back("variable fx atom 0.0");
+            c.emplace_back("variable fy atom 0.0");
+            c.emplace_back("variable fz atom -30.0");
             break;
         case Geometry::SPHERE_OUT:
             c.emplace_back("variable d atom sqrt(x*x+y*y+(z-2.0)^2)");
@@ -283,6 +309,8 @@ INSTANTIATE_TEST_SUITE_P(
         SphereCase{"cylinder_hertz", Geometry::CYLINDER, HERTZ, ""},
         SphereCase{"cone_hooke", Geometry::CONE, HOOKE, ""},
         SphereCase{"cone_hertz", Geometry::CONE, HERTZ, ""},
+        SphereCase{"cone_rim_hertz", Geometry::RIM_EDGE, HERTZ, ""},
+        SphereCase{"cone_face_by_the_rim_hertz", Geometry::RIM_FACE, HERTZ, ""},
         SphereCase{"sphere_outside_rolling", Geometry::SPHERE_OUT, ROLLING, ""},
         SphereCase{"rotating_cylinder_hooke", Geometry::ROTATING_CYLINDER, HOOKE, ""},
         SphereCase{"rotating_cylinder_hertz", Geometry::ROTATING_CYLINDER, HERTZ, ""},
