@@ -25,8 +25,8 @@
      exact on a face (wall_plane_step());
    - curved faces: the deepest point by the kernel's ascent
      (wall_surface_step()) with RegionFace as the oracle; where S_c lies on
-     the rim of an open face (an edge), the plane through S_c as for the
-     edges of radius-0 faces.
+     the rim of an open face (an edge) and the face gives no contact inside
+     it, the contact with the rim point S_c (wall_edge_step()).
    The wall's velocity is the region's (Region::velocity_contact()) at the
    wall point of the contact.
 ------------------------------------------------------------------------- */
@@ -192,6 +192,9 @@ struct RegionFace {
         if (ahead == behind) return out;
         const bool particles_side = ahead == ((region->interior != 0) != flip);
         if ((particles_side ? 1.0 : -1.0) * out.normal.dot(u) < 0.0) out.normal = -out.normal;
+        // beyond the wall by the two probes: a rim all the same where X - S runs along the
+        // face (the probe away from X then lies on it)
+        if (out.normal.dot(out.point - Y) > 0.0 && on_rim(out.point, u)) return out;
         if (out.normal.dot(out.point - Y) > 0.0 && r > (Y - centre).norm())
           out.normal = -out.normal;
       }
@@ -483,13 +486,22 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                                  1e-6 * p.placed.body.shape->avg_radius,
                                  4.0 * p.placed.body.shape->bound_radius,
                                  flip};
-        // the centre's nearest point on the rim of an open face: the contact with the edge is
-        // that with the plane through it normal to m_c (as at the edges of radius-0 faces;
-        // exact for a sphere, LAMMPS' contact with the rim there, with the face's radius),
-        // no second contact
-        if (face_region->openflag && face.on_rim(centre - del, m)) {
-          SuperEllipsoid::wall_plane_step(p.placed, centre - del, m, cache, *settings, c,
-                                          rc.radius);
+        const double touched = cache[WallCache::TOUCH];
+        SuperEllipsoid::wall_surface_step(p.placed, face, cache, *settings, c);
+        for (int j = nc; j < n; j++)
+          if (first[j] == k)
+            SuperEllipsoid::wall_second_step(p.placed, face, c, &history[i][slot[j] * slot_size],
+                                             *settings, approach, faces[j].step);
+        // the centre's nearest point on the rim of an open face, and no contact inside the face
+        // (none, or one that stopped at its end): the rim's own contact where the rim point lies
+        // inside the particle, seen from its centre (edge_contact(); a sphere's contact with
+        // the rim, with the face's radius as fix wall/gran/region)
+        const bool inside_face = c.geometry && c.touching && c.converged && !c.off_face;
+        if (!inside_face && face_region->openflag && face.on_rim(centre - del, m) &&
+            SuperEllipsoid::edge_contact(p.placed.body, centre - del).touching) {
+          cache[WallCache::TOUCH] = touched;
+          SuperEllipsoid::wall_edge_step(p.placed, centre - del, rc.radius, cache, *settings, c);
+          // the face's second contact, if any, lies at its end beside the rim as well
           for (int j = nc; j < n; j++)
             if (first[j] == k) {
               double *second = &history[i][slot[j] * slot_size];
@@ -499,14 +511,6 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
               if (settings->update)
                 for (int d = 0; d < 3; d++) second[WallCache::POINT + d] = 0.0;
             }
-          if (settings->update)
-            for (int d = 0; d < 3; d++) cache[WallCache::POINT + d] = 0.0;
-        } else {
-          SuperEllipsoid::wall_surface_step(p.placed, face, cache, *settings, c);
-          for (int j = nc; j < n; j++)
-            if (first[j] == k)
-              SuperEllipsoid::wall_second_step(p.placed, face, c, &history[i][slot[j] * slot_size],
-                                               *settings, approach, faces[j].step);
         }
         curved = true;
       }

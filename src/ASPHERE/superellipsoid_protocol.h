@@ -168,10 +168,13 @@ struct WallStep {
 
 // one step of a particle in reach of the plane through point with unit normal (into the
 // particle's side), exact (plane_contact()); cache: its WallCache::SIZE doubles (read, and
-// written as settings.update says). wall_radius: of the curvature sum (0: a plane; the rim of
-// an open curved face takes the face's, as LAMMPS does for spheres). Returns out.geometry.
+// written as settings.update says). Returns out.geometry.
 bool wall_plane_step(const PlacedBody &p, const Vec3 &point, const Vec3 &normal, double *cache,
-                     const WallStepSettings &settings, WallStep &out, double wall_radius = 0.0);
+                     const WallStepSettings &settings, WallStep &out);
+// the same for a point of an edge (edge_contact()), with the wall radius wall_radius in the
+// curvature sum (the rim of an open curved face takes the face's, as LAMMPS does for spheres)
+bool wall_edge_step(const PlacedBody &p, const Vec3 &point, double wall_radius, double *cache,
+                    const WallStepSettings &settings, WallStep &out);
 // the same for a curved face given by an oracle (surface_contact()), warm started from the
 // contact point of the last step (in the body frame); an ascent that did not converge is no
 // warm start for the next step
@@ -353,14 +356,24 @@ inline bool detail::wall_step_geometry(const PlacedBody &p, double *cache,
 }
 
 inline bool wall_plane_step(const PlacedBody &p, const Vec3 &point, const Vec3 &normal,
-                            double *cache, const WallStepSettings &set, WallStep &out,
-                            double wall_radius)
+                            double *cache, const WallStepSettings &set, WallStep &out)
 {
   out.solved = out.off_face = false;
   out.converged = true;
   out.iterations = 0;
   out.was_touching = cache[WallCache::TOUCH] != 0.0;
   out.contact = plane_contact(p.body, point, normal);
+  return detail::wall_step_geometry(p, cache, set, out);
+}
+
+inline bool wall_edge_step(const PlacedBody &p, const Vec3 &point, double wall_radius,
+                           double *cache, const WallStepSettings &set, WallStep &out)
+{
+  out.solved = out.off_face = false;
+  out.converged = true;
+  out.iterations = 0;
+  out.was_touching = cache[WallCache::TOUCH] != 0.0;
+  out.contact = edge_contact(p.body, point);
   out.contact.wall_radius = wall_radius;
   return detail::wall_step_geometry(p, cache, set, out);
 }

@@ -68,6 +68,11 @@ struct WallContact {
 // plane through point with unit normal (into the particles' side), exact: the support
 // point along -normal, overlap h(-normal) - normal.(X_c - point)
 WallContact plane_contact(const Body &b, const Vec3 &point, const Vec3 &normal);
+// a point of the wall (on an edge) seen from the particle's centre X_c: the surface point X on
+// the ray from X_c through it, overlap |X - X_c| - |point - X_c|, normal from the point
+// towards X_c (for a sphere the contact of a sphere with an edge); no contact for a point at
+// the centre
+WallContact edge_contact(const Body &b, const Vec3 &point);
 
 /* ----------------------------------------------------------------------
    Curved walls. The oracle is a callable  SurfacePoint surface(const Vec3 &X)  that for a
@@ -310,6 +315,32 @@ inline WallContact plane_contact(const Body &b, const Vec3 &point, const Vec3 &n
   c.wall_radius = 0.0;
   c.status = WallStatus::CONVERGED;
   c.iterations = 0;
+  return c;
+}
+
+inline WallContact edge_contact(const Body &b, const Vec3 &point)
+{
+  WallContact c;
+  const Vec3 d = point - b.center;
+  const double dist = d.norm();
+  detail::WallPoint p;
+  c.status = WallStatus::CONVERGED;
+  c.iterations = 0;
+  c.wall_radius = 0.0;
+  if (!(dist > 0.0) || !detail::point_on_ray(*b.shape, b.rot.transpose() * d, p)) {
+    c.touching = false;
+    c.overlap = -b.shape->bound_radius;
+    c.point = c.wall_point = b.center;
+    c.branch = c.body_point = c.normal = Vec3::Zero();
+    return c;
+  }
+  c.body_point = p.local;
+  c.branch = b.rot * c.body_point;
+  c.point = b.center + c.branch;
+  c.normal = -d / dist;
+  c.overlap = c.branch.norm() - dist;
+  c.touching = c.overlap > 0.0;
+  c.wall_point = point;
   return c;
 }
 

@@ -23,6 +23,7 @@
 #include "lammps.h"
 #include "modify.h"
 #include "update.h"
+#include "variable.h"
 
 #include "wall_test_utils.h"
 
@@ -505,6 +506,62 @@ std::vector<std::string> one_particle(const std::string &shape, const std::strin
             "set group all shape " + shape,
             "set group all block " + block,
             "fix 1 all nve/asphere"};
+}
+
+// grains at the orifice (radius 0.3) of an open cone of half angle 45 degrees under gravity,
+// damped, its total energy (kinetic, rotational, potential) read every 20 steps: a disc 1 x 1 x
+// 0.5, wider than the orifice, dropped onto it settles on the face inside the rim (it neither
+// gains energy nor sinks through); a rod 0.9 x 0.3 x 0.3 tilted 60 degrees passes through the
+// orifice without touching it (0.02 from the face, 0.03 from the rim: no contact, its energy
+// conserved). Both failed with the side of the points beyond the orifice taken from the centre's
+// normal (the disc with a plane through the rim point as its contact: energy 0.5 -> 5.6; the rod:
+// 0.6 -> 22 with a contact of 600 at the rim)
+TEST(FixWallGranSuperellipsoid, grains_at_the_rim_of_an_orifice)
+{
+    if (!have_styles()) GTEST_SKIP();
+    struct Grain {
+        const char *shape, *quat;
+        double x, y, z;
+        bool touches;
+    };
+    for (const Grain &g : {Grain{"1.0 1.0 0.5", "1 0 0 0", 0.05, 0.03, 0.5, true},
+                           Grain{"0.9 0.3 0.3", "0 1 0 60", 0.01, 0.0, 0.6, false}}) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                  "boundary f f f", "region box block -6 6 -6 6 -6 6", "create_box 1 box",
+                  fmt::format("create_atoms 1 single {} {} {} units box", g.x, g.y, g.z),
+                  fmt::format("set type 1 shape {} block 2.0 2.0", g.shape), "set type 1 mass 1.0",
+                  fmt::format("set type 1 quat {}", g.quat),
+                  "region r cone z 0 0 0.3 1.5 0.0 1.2 side in open 1 open 2 units box",
+                  "fix w all wall/gran/region/superellipsoid hertz 1.0e5 20.0 tangential "
+                  "linear_history 2.0e4 1.0 0.5 damping viscoelastic region r contacts",
+                  "fix g all gravity 1.0 vector 0 0 -1", "fix i all nve/asphere",
+                  "comm_modify vel yes", "timestep 1e-4", "compute rot all erotate/asphere",
+                  "compute ke all ke", "variable e equal c_ke+c_rot+mass[1]*z[1]",
+                  "thermo_style custom step v_e", "run 0 post no"});
+        const double e0 = lmp->input->variable->compute_equal("v_e");
+        double emax = e0, contacts = 0.0;
+        for (int chunk = 0; chunk < (g.touches ? 1000 : 400); chunk++) {
+            run(lmp, {"run 20 pre no post no"});
+            emax = std::max(emax, lmp->input->variable->compute_equal("v_e"));
+            for (int d = 0; d < 3; d++)
+                contacts = std::max(contacts, std::fabs(fix_vector(lmp, "w", d)));
+        }
+        const double e1 = lmp->input->variable->compute_equal("v_e");
+        if (verbose)
+            std::cout << g.shape << ": energy " << e0 << " -> " << e1 << " (max " << emax
+                      << "), z " << lmp->atom->x[0][2] << "\n";
+        if (g.touches) {
+            EXPECT_LT(emax, e0 + 1e-3 * e0);    // an elastic energy of the contact at most
+            EXPECT_LT(e1, 0.6 * e0);
+            EXPECT_GT(lmp->atom->x[0][2], 0.2);    // held by the face above the orifice
+        } else {
+            EXPECT_NEAR(emax, e0, 1e-6 * e0);
+            EXPECT_NEAR(e1, e0, 1e-6 * e0);
+            EXPECT_EQ(contacts, 0.0);
+        }
+        destroy(lmp);
+    }
 }
 
 // a rounded cube (n = 8) at rest on a plane, at its equilibrium overlap m g / kn: the face's
