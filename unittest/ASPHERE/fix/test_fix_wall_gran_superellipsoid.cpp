@@ -192,11 +192,13 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
             c.emplace_back("region wall sphere 0 0 2.0 1.5 side out units box");
             break;
         case Geometry::RIM_EDGE:
-            c.emplace_back("region wall cone z 0 0 0.4 2.4 0.0 2.0 side in open 1 units box");
+        case Geometry::RIM_FACE: {
+            // orifice radius 0.4 or 0.3 at z = 0, half angle 45 degrees
+            const double r = (g == Geometry::RIM_EDGE) ? 0.4 : 0.3;
+            c.push_back(fmt::format("region wall cone z 0 0 {} {} 0.0 2.0 side in open 1 units box",
+                                    r, r + 2.0));
             break;
-        case Geometry::RIM_FACE:
-            c.emplace_back("region wall cone z 0 0 0.3 2.3 0.0 2.0 side in open 1 units box");
-            break;
+        }
     }
     if (g != Geometry::PLANES)
         c.push_back(
