@@ -115,7 +115,11 @@ struct RegionFace {
   bool on_rim(const Vec3 &S, const Vec3 &m) const
   {
     const bool side = inside(S + probe * m);
-    if (inside(S - probe * m) == side) return true;
+    return inside(S - probe * m) == side || wedge(S, m, side);
+  }
+  // the four probes off m of on_rim(); side: inside() along m
+  bool wedge(const Vec3 &S, const Vec3 &m, bool side) const
+  {
     int least = 0;
     for (int k = 1; k < 3; k++)
       if (std::fabs(m[k]) < std::fabs(m[least])) least = k;
@@ -194,7 +198,7 @@ struct RegionFace {
         if ((particles_side ? 1.0 : -1.0) * out.normal.dot(u) < 0.0) out.normal = -out.normal;
         // beyond the wall by the two probes: a rim all the same where X - S runs along the
         // face (the probe away from X then lies on it)
-        if (out.normal.dot(out.point - Y) > 0.0 && on_rim(out.point, u)) return out;
+        if (out.normal.dot(out.point - Y) > 0.0 && wedge(out.point, u, ahead)) return out;
         if (out.normal.dot(out.point - Y) > 0.0 && r > (Y - centre).norm())
           out.normal = -out.normal;
       }
