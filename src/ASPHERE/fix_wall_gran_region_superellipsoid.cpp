@@ -107,17 +107,18 @@ struct RegionFace {
 
   // S (a point of the surface of a region with open faces) on a rim, the edge of an open face,
   // seen along the unit m from S towards the particle: about a point of a face the region's
-  // closed shape fills a half-space, so inside() a probe length from S is the same along every
-  // direction within 80 degrees of m and the opposite along -m; about a rim it fills a wedge
-  // (the face and the open face's plane), which the probes 80 degrees off m in four directions
-  // leave (every wedge up to 150 degrees wide, as m may lie anywhere in it), and from beyond
-  // the open face's plane both probes along m and -m lie outside it
+  // closed shape fills a half-space, the plane normal to m through S separating it from the
+  // rest: inside() a probe length from S is the same along every direction within 80 degrees
+  // of m, and the opposite within 80 degrees of -m. About a rim it fills a wedge (the face and
+  // the open face's plane), which no plane separates: of the probes 80 degrees off m and off -m
+  // in four directions about m, one lies on the wrong side for every wedge up to 150 degrees
+  // wide, wherever m points (in the wedge, in the open face's direction, along the face)
   bool on_rim(const Vec3 &S, const Vec3 &m) const
   {
     const bool side = inside(S + probe * m);
     return inside(S - probe * m) == side || wedge(S, m, side);
   }
-  // the four probes off m of on_rim(); side: inside() along m
+  // the eight probes off m and -m of on_rim(); side: inside() along m
   bool wedge(const Vec3 &S, const Vec3 &m, bool side) const
   {
     int least = 0;
@@ -125,8 +126,10 @@ struct RegionFace {
       if (std::fabs(m[k]) < std::fabs(m[least])) least = k;
     const Vec3 w1 = m.cross(Vec3::Unit(least)).normalized(), w2 = m.cross(w1);
     const double along = std::cos(80.0 * M_PI / 180.0), off = std::sin(80.0 * M_PI / 180.0);
-    for (const Vec3 &w : {w1, Vec3(-w1), w2, Vec3(-w2)})
+    for (const Vec3 &w : {w1, Vec3(-w1), w2, Vec3(-w2)}) {
       if (inside(S + probe * (along * m + off * w)) != side) return true;
+      if (inside(S + probe * (off * w - along * m)) == side) return true;
+    }
     return false;
   }
 
@@ -196,8 +199,8 @@ struct RegionFace {
         if (ahead == behind) return out;
         const bool particles_side = ahead == ((region->interior != 0) != flip);
         if ((particles_side ? 1.0 : -1.0) * out.normal.dot(u) < 0.0) out.normal = -out.normal;
-        // beyond the wall by the two probes: a rim all the same where X - S runs along the
-        // face (the probe away from X then lies on it)
+        // beyond the wall by the two probes: a rim all the same where the wedge holds one of
+        // them (X straight beyond the open face's plane, or X - S along the face)
         if (out.normal.dot(out.point - Y) > 0.0 && wedge(out.point, u, ahead)) return out;
         if (out.normal.dot(out.point - Y) > 0.0 && r > (Y - centre).norm())
           out.normal = -out.normal;
