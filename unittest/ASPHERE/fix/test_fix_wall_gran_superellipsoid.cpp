@@ -566,6 +566,41 @@ TEST(FixWallGranSuperellipsoid, grains_at_the_rim_of_an_orifice)
     }
 }
 
+// no contact for grains that reach past a rim without touching the face or the rim (helper-15):
+// a rounded cube (4, 3) of width 0.9 below the orifice (radius 0.6) of an open cone, 0.13 from
+// its rim; a 3:1 ellipsoid tilted 60 degrees with its tip out of the open end of a tube, 0.1
+// from its rim. With the side of their points beyond the rim taken as a face's: forces of 2.9e4
+// and 5.4e3 at run 0
+TEST(FixWallGranSuperellipsoid, no_contact_beyond_a_rim)
+{
+    if (!have_styles()) GTEST_SKIP();
+    struct Case {
+        const char *shape, *block, *quat, *region;
+        double x, y, z;
+    };
+    for (const Case &g :
+         {Case{"0.9 0.9 0.9", "4.0 3.0", "1 0 0 0",
+               "cone z 0 0 0.6 2.938269 0 2.338269 side in open 1 open 2", 1e-6, 0.0, -0.3463},
+          Case{"1.5 0.5 0.5", "2.0 2.0", "0 1 0 60",
+               "cylinder x 0 0 0.887197 0 3 side in open 1 open 2", 2.9, 0.001, -0.2636}}) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                  "boundary f f f", "region box block -6 6 -6 6 -6 6", "create_box 1 box",
+                  fmt::format("create_atoms 1 single {} {} {} units box", g.x, g.y, g.z),
+                  fmt::format("set type 1 shape {} block {}", g.shape, g.block),
+                  "set type 1 mass 1.0", fmt::format("set type 1 quat {}", g.quat),
+                  fmt::format("region r {} units box", g.region),
+                  "fix w all wall/gran/region/superellipsoid hertz 1.0e5 20.0 tangential "
+                  "linear_history 2.0e4 1.0 0.5 damping viscoelastic region r contacts",
+                  "fix i all nve/asphere", "comm_modify vel yes", "run 0 post no"});
+        for (int d = 0; d < 3; d++) {
+            EXPECT_EQ(fix_vector(lmp, "w", d), 0.0) << g.region;
+            EXPECT_EQ(lmp->atom->f[0][d], 0.0) << g.region;
+        }
+        destroy(lmp);
+    }
+}
+
 // a rounded cube (n = 8) at rest on a plane, at its equilibrium overlap m g / kn: the face's
 // support point is its centre, the contact carries the weight exactly (the wall's load is the
 // weight, the net force and torque vanish) and nothing drifts in 10^5 steps
