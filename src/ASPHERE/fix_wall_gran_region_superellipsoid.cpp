@@ -384,9 +384,18 @@ int FixWallGranRegionSuperellipsoid::faces_in_reach(int i, double cutoff, bool s
   sc[MARGIN] = 0.0;
   if (screen_it) {
     const double skin = atom->radius[i];
-    const int found = region->surface(xi[0], xi[1], xi[2], cutoff + skin);
+    int found = region->surface(xi[0], xi[1], xi[2], cutoff + skin);
+    // none: LAMMPS' cylinders and cones report no point for a centre exactly on their axis;
+    // asked again a round-off length off every axis, the distances less that length
+    double shift = 0.0;
+    if (found == 0) {
+      const double off = 1.0e-9 * skin;
+      shift = std::sqrt(3.0) * off;
+      found = region->surface(xi[0] + off, xi[1] + off, xi[2] + off, cutoff + skin);
+    }
     double nearest = cutoff + skin;
     for (int k = 0; k < found; k++) nearest = std::min(nearest, region->contact[k].r);
+    nearest -= shift;
     const double beyond = cutoff * (1.0 + 1.0e-10);
     if (nearest > beyond) {
       for (int d = 0; d < 3; d++) sc[d] = xi[d];

@@ -601,6 +601,35 @@ TEST(FixWallGranSuperellipsoid, no_contact_beyond_a_rim)
     }
 }
 
+// a ball of diameter 0.9 started exactly on the axis of a tube of radius 0.833 (no gravity)
+// at speed 1 towards its side: LAMMPS' cylinder reports no point on its axis, so the static
+// region's screening must not take that for a margin of the bounding radius (helper-15: the
+// ball reached the side unseen, 0.07 deep, and left with 9 times its kinetic energy); now it
+// bounces at x = 0.383 as the sphere of fix wall/gran/region and comes back slower
+TEST(FixWallGranSuperellipsoid, centre_on_the_axis_bounces)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+              "boundary f f f", "region box block -6 6 -6 6 -6 6", "create_box 1 box",
+              "create_atoms 1 single 0 0 1.5 units box", "set type 1 shape 0.9 0.9 0.9 block 2 2",
+              "set type 1 mass 1.0", "velocity all set 1.0 0.0 0.0",
+              "region r cylinder z 0 0 0.833 0 3 side in open 1 open 2 units box",
+              "fix w all wall/gran/region/superellipsoid hertz 1.0e5 20.0 tangential "
+              "linear_history 2.0e4 1.0 0.5 damping viscoelastic region r contacts",
+              "fix i all nve/asphere", "comm_modify vel yes", "timestep 1e-4"});
+    double xmax = 0.0;
+    for (int chunk = 0; chunk < 60; chunk++) {
+        run(lmp, {"run 100 pre no post no"});
+        xmax = std::max(xmax, lmp->atom->x[0][0]);
+    }
+    // the contact's overlap beyond x = 0.383: fix wall/gran/region's sphere reaches 0.39492
+    EXPECT_LT(xmax, 0.3955);
+    EXPECT_LT(lmp->atom->v[0][0], 0.0);        // turned back
+    EXPECT_GT(lmp->atom->v[0][0], -1.0);       // slower: a damped contact
+    destroy(lmp);
+}
+
 // a rounded cube (n = 8) at rest on a plane, at its equilibrium overlap m g / kn: the face's
 // support point is its centre, the contact carries the weight exactly (the wall's load is the
 // weight, the net force and torque vanish) and nothing drifts in 10^5 steps
