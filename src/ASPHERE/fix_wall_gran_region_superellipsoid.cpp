@@ -116,10 +116,11 @@ struct RegionFace {
   bool on_rim(const Vec3 &S, const Vec3 &m) const
   {
     const bool side = inside(S + probe * m);
-    return inside(S - probe * m) == side || wedge(S, m, side);
+    return inside(S - probe * m) == side || wedge(S, m, side, true);
   }
-  // the eight probes off m and -m of on_rim(); side: inside() along m
-  bool wedge(const Vec3 &S, const Vec3 &m, bool side) const
+  // the probes off -m of on_rim(), and off m if both; side: inside() along m. Seen from a point
+  // beyond the wall, m lies outside the wedge of a rim, and the probes off -m suffice
+  bool wedge(const Vec3 &S, const Vec3 &m, bool side, bool both) const
   {
     int least = 0;
     for (int k = 1; k < 3; k++)
@@ -127,8 +128,8 @@ struct RegionFace {
     const Vec3 w1 = m.cross(Vec3::Unit(least)).normalized(), w2 = m.cross(w1);
     const double along = std::cos(80.0 * M_PI / 180.0), off = std::sin(80.0 * M_PI / 180.0);
     for (const Vec3 &w : {w1, Vec3(-w1), w2, Vec3(-w2)}) {
-      if (inside(S + probe * (along * m + off * w)) != side) return true;
       if (inside(S + probe * (off * w - along * m)) == side) return true;
+      if (both && inside(S + probe * (along * m + off * w)) != side) return true;
     }
     return false;
   }
@@ -201,7 +202,7 @@ struct RegionFace {
         if ((particles_side ? 1.0 : -1.0) * out.normal.dot(u) < 0.0) out.normal = -out.normal;
         // beyond the wall by the two probes: a rim all the same where the wedge holds one of
         // them (X straight beyond the open face's plane, or X - S along the face)
-        if (out.normal.dot(out.point - Y) > 0.0 && wedge(out.point, u, ahead)) return out;
+        if (out.normal.dot(out.point - Y) > 0.0 && wedge(out.point, u, ahead, false)) return out;
         if (out.normal.dot(out.point - Y) > 0.0 && r > (Y - centre).norm())
           out.normal = -out.normal;
       }
