@@ -202,9 +202,10 @@ struct RegionFace {
         if ((particles_side ? 1.0 : -1.0) * out.normal.dot(u) < 0.0) out.normal = -out.normal;
         // beyond the wall by the two probes: a rim all the same where the wedge holds one of
         // them (X straight beyond the open face's plane, or X - S along the face)
-        if (out.normal.dot(out.point - Y) > 0.0 && wedge(out.point, u, ahead, false)) return out;
-        if (out.normal.dot(out.point - Y) > 0.0 && r > (Y - centre).norm())
-          out.normal = -out.normal;
+        if (out.normal.dot(out.point - Y) > 0.0) {
+          if (wedge(out.point, u, ahead, false)) return out;
+          if (r > (Y - centre).norm()) out.normal = -out.normal;
+        }
       }
       out.found = true;
       return out;

@@ -510,6 +510,29 @@ std::vector<std::string> one_particle(const std::string &shape, const std::strin
             "fix 1 all nve/asphere"};
 }
 
+// one grain (shape: full diameters) at x, y, z in region r (its arguments before "units box"),
+// the fix with a damped hertz model, time integration
+std::vector<std::string> grain_in_region(const std::string &shape, const std::string &block,
+                                         const std::string &quat, double x, double y, double z,
+                                         const std::string &region)
+{
+    return {"units lj",
+            "atom_style ellipsoid superellipsoid",
+            "atom_modify map array",
+            "boundary f f f",
+            "region box block -6 6 -6 6 -6 6",
+            "create_box 1 box",
+            fmt::format("create_atoms 1 single {} {} {} units box", x, y, z),
+            fmt::format("set type 1 shape {} block {}", shape, block),
+            "set type 1 mass 1.0",
+            fmt::format("set type 1 quat {}", quat),
+            fmt::format("region r {} units box", region),
+            "fix w all wall/gran/region/superellipsoid hertz 1.0e5 20.0 tangential linear_history "
+            "2.0e4 1.0 0.5 damping viscoelastic region r contacts",
+            "fix i all nve/asphere",
+            "comm_modify vel yes"};
+}
+
 // grains at the orifice (radius 0.3) of an open cone of half angle 45 degrees under gravity,
 // damped, its total energy (kinetic, rotational, potential) read every 20 steps: a disc 1 x 1 x
 // 0.5, wider than the orifice, dropped onto it settles on the face inside the rim (it neither
@@ -529,18 +552,13 @@ TEST(FixWallGranSuperellipsoid, grains_at_the_rim_of_an_orifice)
     for (const Grain &g : {Grain{"1.0 1.0 0.5", "1 0 0 0", 0.05, 0.03, 0.5, true},
                            Grain{"0.9 0.3 0.3", "0 1 0 60", 0.01, 0.0, 0.6, false}}) {
         LAMMPS *lmp = make_lammps();
-        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-                  "boundary f f f", "region box block -6 6 -6 6 -6 6", "create_box 1 box",
-                  fmt::format("create_atoms 1 single {} {} {} units box", g.x, g.y, g.z),
-                  fmt::format("set type 1 shape {} block 2.0 2.0", g.shape), "set type 1 mass 1.0",
-                  fmt::format("set type 1 quat {}", g.quat),
-                  "region r cone z 0 0 0.3 1.5 0.0 1.2 side in open 1 open 2 units box",
-                  "fix w all wall/gran/region/superellipsoid hertz 1.0e5 20.0 tangential "
-                  "linear_history 2.0e4 1.0 0.5 damping viscoelastic region r contacts",
-                  "fix g all gravity 1.0 vector 0 0 -1", "fix i all nve/asphere",
-                  "comm_modify vel yes", "timestep 1e-4", "compute rot all erotate/asphere",
-                  "compute ke all ke", "variable e equal c_ke+c_rot+mass[1]*z[1]",
-                  "thermo_style custom step v_e", "run 0 post no"});
+        auto lines  = grain_in_region(g.shape, "2.0 2.0", g.quat, g.x, g.y, g.z,
+                                      "cone z 0 0 0.3 1.5 0.0 1.2 side in open 1 open 2");
+        lines.insert(lines.end(), {"fix g all gravity 1.0 vector 0 0 -1", "timestep 1e-4",
+                                   "compute rot all erotate/asphere", "compute ke all ke",
+                                   "variable e equal c_ke+c_rot+mass[1]*z[1]",
+                                   "thermo_style custom step v_e", "run 0 post no"});
+        run(lmp, lines);
         const double e0 = lmp->input->variable->compute_equal("v_e");
         double emax = e0, contacts = 0.0;
         for (int chunk = 0; chunk < (g.touches ? 1000 : 400); chunk++) {
@@ -584,15 +602,9 @@ TEST(FixWallGranSuperellipsoid, no_contact_beyond_a_rim)
           Case{"1.5 0.5 0.5", "2.0 2.0", "0 1 0 60",
                "cylinder x 0 0 0.887197 0 3 side in open 1 open 2", 2.9, 0.001, -0.2636}}) {
         LAMMPS *lmp = make_lammps();
-        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-                  "boundary f f f", "region box block -6 6 -6 6 -6 6", "create_box 1 box",
-                  fmt::format("create_atoms 1 single {} {} {} units box", g.x, g.y, g.z),
-                  fmt::format("set type 1 shape {} block {}", g.shape, g.block),
-                  "set type 1 mass 1.0", fmt::format("set type 1 quat {}", g.quat),
-                  fmt::format("region r {} units box", g.region),
-                  "fix w all wall/gran/region/superellipsoid hertz 1.0e5 20.0 tangential "
-                  "linear_history 2.0e4 1.0 0.5 damping viscoelastic region r contacts",
-                  "fix i all nve/asphere", "comm_modify vel yes", "run 0 post no"});
+        auto lines  = grain_in_region(g.shape, g.block, g.quat, g.x, g.y, g.z, g.region);
+        lines.emplace_back("run 0 post no");
+        run(lmp, lines);
         for (int d = 0; d < 3; d++) {
             EXPECT_EQ(fix_vector(lmp, "w", d), 0.0) << g.region;
             EXPECT_EQ(lmp->atom->f[0][d], 0.0) << g.region;
@@ -610,14 +622,10 @@ TEST(FixWallGranSuperellipsoid, centre_on_the_axis_bounces)
 {
     if (!have_styles()) GTEST_SKIP();
     LAMMPS *lmp = make_lammps();
-    run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-              "boundary f f f", "region box block -6 6 -6 6 -6 6", "create_box 1 box",
-              "create_atoms 1 single 0 0 1.5 units box", "set type 1 shape 0.9 0.9 0.9 block 2 2",
-              "set type 1 mass 1.0", "velocity all set 1.0 0.0 0.0",
-              "region r cylinder z 0 0 0.833 0 3 side in open 1 open 2 units box",
-              "fix w all wall/gran/region/superellipsoid hertz 1.0e5 20.0 tangential "
-              "linear_history 2.0e4 1.0 0.5 damping viscoelastic region r contacts",
-              "fix i all nve/asphere", "comm_modify vel yes", "timestep 1e-4"});
+    auto lines  = grain_in_region("0.9 0.9 0.9", "2.0 2.0", "1 0 0 0", 0.0, 0.0, 1.5,
+                                  "cylinder z 0 0 0.833 0 3 side in open 1 open 2");
+    lines.insert(lines.end(), {"velocity all set 1.0 0.0 0.0", "timestep 1e-4"});
+    run(lmp, lines);
     double xmax = 0.0;
     for (int chunk = 0; chunk < 60; chunk++) {
         run(lmp, {"run 100 pre no post no"});
