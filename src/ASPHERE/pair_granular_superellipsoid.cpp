@@ -252,8 +252,8 @@ void PairGranularSuperellipsoid::prepare_step()
    through tally(); thr: the caller's per-thread data, for tally()
 ------------------------------------------------------------------------- */
 
-void PairGranularSuperellipsoid::pair_loop(int iifrom, int iito, LoopScratch &s, double **f,
-                                           double **torque, void *thr)
+[[gnu::hot]] void PairGranularSuperellipsoid::pair_loop(int iifrom, int iito, LoopScratch &s,
+                                                        double **f, double **torque, void *thr)
 {
   // read in the pair loop: the particles (positions, bounding radii, ...), types and IDs (for
   // the pair order); accumulated: forces and torques (on ghosts too with newton pair on)
@@ -325,7 +325,6 @@ void PairGranularSuperellipsoid::pair_loop(int iifrom, int iito, LoopScratch &s,
       const double once = (newton_pair || j < nlocal || tag[i] < tag[j]) ? 1.0 : 0.0;
       const int incontact =
           pair_contact(i, j, particles[i], particles[j], history, once, true, s, cf, nullptr);
-      s.stats[STAT_CONTACTS] += once * incontact;
 
       if (twin) {
         if (!incontact) {
@@ -336,6 +335,7 @@ void PairGranularSuperellipsoid::pair_loop(int iifrom, int iito, LoopScratch &s,
         check_twin_contact(i, j, del, radsum, s);
       }
       if (!incontact) continue;
+      s.stats[STAT_CONTACTS] += once;
 
       double fi[3], ti[3], tj[3];
       for (int k = 0; k < 3; k++) {
@@ -440,19 +440,21 @@ inline double PairGranularSuperellipsoid::effective_mass(const Particle &pi, con
    or a copy; count: weight of the pair in the solver statistics; live: false
    for single() and computes (no kept planes, nothing advances).
    Returns 1 if in contact, with the force on i, the torques on i and j and the
-   heat flow into i in cf, and the geometry in report (if not null)
+   heat flow into i in cf, and the geometry in report (if not null).
+   Inline in the pair loop (most pairs end at the protocol's rejections), the
+   model's part out of line
 ------------------------------------------------------------------------- */
 
-int PairGranularSuperellipsoid::pair_contact(int i, int j, const Particle &pi, const Particle &pj,
-                                             double *history, double count, bool live,
-                                             LoopScratch &s, ContactForces &cf,
-                                             ContactReport *report)
+inline int PairGranularSuperellipsoid::pair_contact(int i, int j, const Particle &pi,
+                                                    const Particle &pj, double *history,
+                                                    double count, bool live, LoopScratch &s,
+                                                    ContactForces &cf, ContactReport *report)
 {
-  const bool swap = atom->tag[i] > atom->tag[j];
+  const tagint *const tag = atom->tag;
+  const bool swap = tag[i] > tag[j];
   const int a = swap ? j : i, b = swap ? i : j;
   const Particle &pa = swap ? pj : pi, &pb = swap ? pi : pj;
   const int atype = atom->type[a], btype = atom->type[b];
-  GranularModelSuperellipsoid *const model = s.models[atype][btype];
 
   SuperEllipsoid::PairContact c;
   if (live) {
@@ -470,18 +472,35 @@ int PairGranularSuperellipsoid::pair_contact(int i, int j, const Particle &pi, c
     s.stats[STAT_KEPT] += count * c.plane_kept;
     if (!c.converged) {
       s.stats[STAT_FAILED] += count;
-      if (s.unconverged.size() < MAX_WARNINGS)
-        s.unconverged.emplace_back(atom->tag[a], atom->tag[b]);
+      if (s.unconverged.size() < MAX_WARNINGS) s.unconverged.emplace_back(tag[a], tag[b]);
     }
   }
 
   // the model's history is zero unless the pair was in contact at the last step
-  double *const model_history = history + PairCache::SIZE;
-  const int model_size = history_size - PairCache::SIZE;
   if (!c.geometry) {
-    if (c.was_touching) std::fill(model_history, model_history + model_size, 0.0);
+    if (c.was_touching) std::fill(history + PairCache::SIZE, history + history_size, 0.0);
     return 0;
   }
+  return contact_forces(a, b, pa, pb, swap, c, history, s, cf, report);
+}
+
+/* ----------------------------------------------------------------------
+   the part of pair_contact() for a pair with a contact geometry (in contact, or
+   in reach of a model acting beyond contact): the granular model of the type
+   pair; a, b, pa, pb: the pair in the kernel's order (the lower ID first),
+   swap: that order is not the caller's
+------------------------------------------------------------------------- */
+
+[[gnu::hot]] int PairGranularSuperellipsoid::contact_forces(int a, int b, const Particle &pa,
+                                                            const Particle &pb, bool swap,
+                                                            const SuperEllipsoid::PairContact &c,
+                                                            double *history, LoopScratch &s,
+                                                            ContactForces &cf,
+                                                            ContactReport *report)
+{
+  GranularModelSuperellipsoid *const model = s.models[atom->type[a]][atom->type[b]];
+  double *const model_history = history + PairCache::SIZE;
+  const int model_size = history_size - PairCache::SIZE;
 
   // the model's inputs, in its conventions (nx from b to a)
   GranularModelSuperellipsoid::Contact k;

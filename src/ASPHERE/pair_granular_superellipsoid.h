@@ -31,6 +31,7 @@ PairStyle(granular/superellipsoid,PairGranularSuperellipsoid);
 namespace SuperEllipsoid {
 struct Shape;
 struct PairSettings;
+struct PairContact;
 }    // namespace SuperEllipsoid
 
 namespace LAMMPS_NS {
@@ -183,6 +184,9 @@ class PairGranularSuperellipsoid : public Pair {
   void finish_step();
   int pair_contact(int, int, const Particle &, const Particle &, double *, double, bool,
                    LoopScratch &, ContactForces &, ContactReport *);
+  int contact_forces(int, int, const Particle &, const Particle &, bool,
+                     const SuperEllipsoid::PairContact &, double *, LoopScratch &, ContactForces &,
+                     ContactReport *);
   void copy_history(int, int, double *);
   void allocate();
   void gather_bodies();

@@ -20,6 +20,11 @@
    2017, eqs. 22-23), the minimiser of max(F_i, F_j), where the two gradients
    are anti-parallel and F_i = F_j; branch vectors are X0 - X_i and X0 - X_j.
    The pair touches iff F_i(X0) = F_j(X0) < 0.
+
+   The functions that run at every step of a pair in contact or near it (here,
+   in superellipsoid_shape.h and superellipsoid_protocol.h) are gnu::hot: GCC
+   places them together (.text.hot), so that their code shares few
+   instruction-cache lines with the rest of LAMMPS.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_SUPERELLIPSOID_CONTACT_H
@@ -318,7 +323,7 @@ inline bool detail::obb_axis_separates(int axis, const Vec3 &a, const Vec3 &b, c
   return r > r0 + r1;
 }
 
-inline bool obb_separated(const Body &bi, const Body &bj, int &axis_cache)
+[[gnu::hot]] inline bool obb_separated(const Body &bi, const Body &bj, int &axis_cache)
 {
   const detail::ObbFrame frame = {bi.rot, bj.rot, bj.center - bi.center};
   const Vec3 &a = bi.shape->half, &b = bj.shape->half;
@@ -398,8 +403,9 @@ inline void detail::scaled_values(const Body &b, Formulation form, double L, dou
 
 // phi and g are the same with and without the Hessians, and the same as evaluate_one() of
 // each body; out of line (four call sites)
-[[gnu::noinline]] inline void detail::evaluate(const Body &bi, const Body &bj, Formulation form,
-                                               double L, const Vec3 &X, PairEval &e, bool hessian)
+[[gnu::noinline, gnu::hot]] inline void detail::evaluate(const Body &bi, const Body &bj,
+                                                         Formulation form, double L, const Vec3 &X,
+                                                         PairEval &e, bool hessian)
 {
   const Vec3 xi = bi.rot.transpose() * (X - bi.center);
   const Vec3 xj = bj.rot.transpose() * (X - bj.center);
@@ -526,8 +532,8 @@ inline bool detail::solve4(Mat4 A, Vec4 b, Vec4 &x)
 // on an axis): there A + eps I with eps = 1e-12 tr A keeps the Newton step along the
 // faces (a regularisation of the whole 4x4 system, scaled by tr(J^T J), would swamp
 // their small but real curvature and stall the solve). False if that fails too.
-inline bool detail::schur_step(const Mat3 &A_in, const Vec3 &b, const Vec3 &c, const Vec4 &r,
-                               Vec4 &p)
+[[gnu::hot]] inline bool detail::schur_step(const Mat3 &A_in, const Vec3 &b, const Vec3 &c,
+                                            const Vec4 &r, Vec4 &p)
 {
   Mat3 A = A_in;
   Mat3 adj = adjugate_symmetric(A);
@@ -549,7 +555,8 @@ inline bool detail::schur_step(const Mat3 &A_in, const Vec3 &b, const Vec3 &c, c
 
 // Newton step J p = -r; near singular J (flat faces in contact) or lambda > 0:
 // Tikhonov-regularised least squares (J^T J + lambda I) p = -J^T r
-inline Vec4 detail::newton_step(const Mat3 &A, const PairEval &e, double nu, double lambda)
+[[gnu::hot]] inline Vec4 detail::newton_step(const Mat3 &A, const PairEval &e, double nu,
+                                             double lambda)
 {
   Vec4 r;
   r.head<3>() = e.g_i + nu * e.g_j;
@@ -584,9 +591,10 @@ inline Vec4 detail::newton_step(const Mat3 &A, const PairEval &e, double nu, dou
 // noclone, and the continuation's functions noipa: one body of newton() for warm and cold solves,
 // the cold paths out of the inliner's budget for the unit (a clone of newton() for the
 // continuation's constants cost the pair loop the inlining of shape_plus_one(), +1.3%)
-[[gnu::noclone]] inline bool detail::newton(const Body &bi, const Body &bj, Formulation form,
-                                            double L, double max_step, const Tolerance &tol,
-                                            Iterate &cur, int &iterations)
+[[gnu::noclone, gnu::hot]] inline bool detail::newton(const Body &bi, const Body &bj,
+                                                      Formulation form, double L, double max_step,
+                                                      const Tolerance &tol, Iterate &cur,
+                                                      int &iterations)
 {
   double lambda = 0.0;
   Iterate trial;
@@ -718,9 +726,10 @@ inline double detail::solver_scale(const Body &bi, const Body &bj)
   }
 }
 
-inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L, const Iterate &it,
-                                      bool converged, int iterations, Formulation form,
-                                      const Vec3 *normal)
+[[gnu::hot]] inline ContactSolution detail::finish(const Body &bi, const Body &bj, double L,
+                                                   const Iterate &it, bool converged,
+                                                   int iterations, Formulation form,
+                                                   const Vec3 *normal)
 {
   ContactSolution sol;
   sol.formulation = form;
@@ -894,8 +903,9 @@ inline Shape detail::stage_shape(const Shape &s, double t)
 
 /* ---------------------------------------------------------------------- */
 
-inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation form,
-                                     const ContactGuess &guess, const SolverSettings &set)
+[[gnu::hot]] inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation form,
+                                                  const ContactGuess &guess,
+                                                  const SolverSettings &set)
 {
   const double L = detail::solver_scale(bi, bj);
   // the step clamp in units of L (x (r / r) is x exactly: unchanged unless elongated)
@@ -979,8 +989,8 @@ inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation
   return detail::finish(bi, bj, L, best, false, iterations, form);
 }
 
-inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation form,
-                                     const ContactGuess &guess)
+[[gnu::hot]] inline ContactSolution solve_contact(const Body &bi, const Body &bj, Formulation form,
+                                                  const ContactGuess &guess)
 {
   return solve_contact(bi, bj, form, guess, SolverSettings());
 }
@@ -1001,7 +1011,8 @@ inline bool detail::slab_separates(double d, double hi, double hj, double margin
 // n: unit normal (space frame) of the plane, pointing from i towards j. First with upper
 // bounds of the support functions (fast cube roots): what they separate the exact ones do.
 // support (if not null): h_i, h_j that separated
-inline bool detail::plane_separates(const Body &bi, const Body &bj, const Vec3 &n, double *support)
+[[gnu::hot]] inline bool detail::plane_separates(const Body &bi, const Body &bj, const Vec3 &n,
+                                                 double *support)
 {
   const Vec3 dir[2] = {bi.rot.transpose() * n, bj.rot.transpose() * n};
   const double d = n.dot(bj.center - bi.center);
@@ -1189,7 +1200,7 @@ struct detail::SurfaceSearch {
 };
 
 // both searches to the end, their evaluations paired while both need one
-inline void detail::surface_searches(SurfaceSearch &a, SurfaceSearch &b)
+[[gnu::hot]] inline void detail::surface_searches(SurfaceSearch &a, SurfaceSearch &b)
 {
   Vec3 ga, gb;
   double ha, hb;

@@ -198,8 +198,8 @@ inline void contact_radii(double ksum, double delta, double cap, double &curvatu
   contact_radius = capped_contact_radius(ksum, delta, cap);
 }
 
-inline bool pair_contact_step(const PlacedBody &pi, const PlacedBody &pj, double *cache,
-                              const PairSettings &set, PairContact &out)
+[[gnu::hot]] inline bool pair_contact_step(const PlacedBody &pi, const PlacedBody &pj,
+                                           double *cache, const PairSettings &set, PairContact &out)
 {
   using C = PairCache;
   const Body &bi = pi.body, &bj = pj.body;
@@ -212,20 +212,10 @@ inline bool pair_contact_step(const PlacedBody &pi, const PlacedBody &pj, double
   // a pair of a model acting beyond contact that was in contact: solved in full
   const bool in_reach = set.beyond_contact && touched;
 
-  // the separating plane found at an earlier step of this epoch, if any: its support bounds
-  // are stored for the orientations at the epoch's start and grow by R c (bound radius R,
-  // chord c of the rotation since that start)
-  const double drift_i = bi.shape->bound_radius * pi.chord;
-  const double drift_j = bj.shape->bound_radius * pj.chord;
-  KeptPlane kept;
+  // a separating plane found at an earlier step of this epoch, if any (read after the boxes)
   const bool has_plane = set.planes && cache[C::EPOCH] == set.epoch && !in_reach;
-  if (has_plane) {
-    kept.normal = Vec3(cache[C::PLANE], cache[C::PLANE + 1], cache[C::PLANE + 2]);
-    kept.support_i = cache[C::SUPPORT] + drift_i;
-    kept.support_j = cache[C::SUPPORT + 1] + drift_j;
-  } else if (set.update) {
+  if (!has_plane && set.update)
     cache[C::EPOCH] = 0.0;    // none, or of another epoch (restart file, earlier run)
-  }
 
   // oriented bounding boxes, trying the last separating axis first; not for a pair in contact
   // at the last step: its boxes intersect all but surely. Boxes that intersected at their
@@ -245,6 +235,17 @@ inline bool pair_contact_step(const PlacedBody &pi, const PlacedBody &pj, double
         return false;
       }
     }
+  }
+
+  // the kept plane's support bounds are stored for the orientations at the epoch's start and
+  // grow by R c (bound radius R, chord c of the rotation since that start)
+  const double drift_i = bi.shape->bound_radius * pi.chord;
+  const double drift_j = bj.shape->bound_radius * pj.chord;
+  KeptPlane kept;
+  if (has_plane) {
+    kept.normal = Vec3(cache[C::PLANE], cache[C::PLANE + 1], cache[C::PLANE + 2]);
+    kept.support_i = cache[C::SUPPORT] + drift_i;
+    kept.support_j = cache[C::SUPPORT + 1] + drift_j;
   }
 
   // midway point, warm started from the last step (stored relative to the centre midpoint)
