@@ -21,10 +21,11 @@
    are anti-parallel and F_i = F_j; branch vectors are X0 - X_i and X0 - X_j.
    The pair touches iff F_i(X0) = F_j(X0) < 0.
 
-   The functions that run at every step of a pair in contact or near it (here,
-   in superellipsoid_shape.h and superellipsoid_protocol.h) are gnu::hot: GCC
-   places them together (.text.hot), so that their code shares few
-   instruction-cache lines with the rest of LAMMPS.
+   The functions that run at every step of a pair in contact or near it (here
+   and in superellipsoid_protocol.h) are gnu::hot: GCC places them together
+   (.text.hot), so that their code shares few instruction-cache lines with the
+   rest of LAMMPS. Not the paired shape evaluation (superellipsoid_shape.h):
+   GCC's tuning for hot code gives it more instructions.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_SUPERELLIPSOID_CONTACT_H

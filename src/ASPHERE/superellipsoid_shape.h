@@ -767,10 +767,10 @@ template <int HESS>
 
 // the Hessians of both bodies or of neither (every solver and search evaluation): the lanes,
 // without a test of them per body; of one body only: each body alone (the same values)
-[[gnu::noinline, gnu::hot]] inline void detail::shape_plus_one_pair(const Shape &si, const Vec3 &xi,
-                                                                    Vec3 *gi, Mat3 *Hi, double &hi,
-                                                                    const Shape &sj, const Vec3 &xj,
-                                                                    Vec3 *gj, Mat3 *Hj, double &hj)
+[[gnu::noinline]] inline void detail::shape_plus_one_pair(const Shape &si, const Vec3 &xi, Vec3 *gi,
+                                                          Mat3 *Hi, double &hi, const Shape &sj,
+                                                          const Vec3 &xj, Vec3 *gj, Mat3 *Hj,
+                                                          double &hj)
 {
   if (blended_path(si) && blended_path(sj) && si.blend == sj.blend && !Hi == !Hj) {
     const Shape *const sp[2] = {&si, &sj};
