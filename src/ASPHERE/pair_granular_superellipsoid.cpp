@@ -918,6 +918,21 @@ void PairGranularSuperellipsoid::coeff(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
+   the layout of the models' contact history after the protocol's cache: per
+   sub-model kind the doubles of the largest history of that kind (every
+   model keeps it at the same offset)
+------------------------------------------------------------------------- */
+
+std::vector<int> PairGranularSuperellipsoid::models_layout() const
+{
+  std::vector<int> size_max(Granular_NS::NSUBMODELS, 0);
+  for (const auto &m : models)
+    for (int k = 0; k < Granular_NS::NSUBMODELS; k++)
+      size_max[k] = std::max(size_max[k], m->sub_models[k]->size_history);
+  return size_max;
+}
+
+/* ----------------------------------------------------------------------
    delete the models no type pair set by pair_coeff refers to (pair_coeff given
    again, mixed models of an earlier init, which init_one() mixes anew)
 ------------------------------------------------------------------------- */
@@ -996,14 +1011,12 @@ void PairGranularSuperellipsoid::init_style()
   heat_flag = 0;
   beyond_contact = 0;
   int extra_svector = 0;
-  int size_max[Granular_NS::NSUBMODELS] = {0};
   for (const auto &m : models) {
     if (m->sub_models[Granular_NS::HEAT]->name != "none") heat_flag = 1;
     if (m->acts_beyond_contact()) beyond_contact = 1;
     extra_svector = std::max(extra_svector, m->nsvector);
-    for (int k = 0; k < Granular_NS::NSUBMODELS; k++)
-      size_max[k] = std::max(size_max[k], m->sub_models[k]->size_history);
   }
+  const std::vector<int> size_max = models_layout();
   if (heat_flag && (!atom->temperature_flag || !atom->heatflow_flag))
     error->all(FLERR,
                "Pair style granular/superellipsoid: heat conduction needs the per-atom "
@@ -1011,14 +1024,28 @@ void PairGranularSuperellipsoid::init_style()
                "with fix heat/flow to integrate them)");
   int new_size = PairCache::SIZE;
   for (int k = 0; k < Granular_NS::NSUBMODELS; k++) new_size += size_max[k];
+
+  // the contact histories of a restart file, restored by the first fix neigh/history, are
+  // read with the layout of the models they were written with: other models must have it
+  if (!fix_history && !restart_layout.empty() && size_max != restart_layout) {
+    int restart_size = PairCache::SIZE;
+    for (int n : restart_layout) restart_size += n;
+    error->all(FLERR,
+               "Pair style granular/superellipsoid: the models of pair_coeff need another "
+               "contact history ({} values per pair) than those of the restart file ({}), "
+               "whose contacts cannot be continued with them: keep sub-models with the same "
+               "histories, or continue from a data file (write_data keeps no contact history)",
+               new_size, restart_size);
+  }
+
   // other models than in the earlier runs, with another history: it starts afresh (a
   // pair_style command of the same style keeps this instance, and with it the fix)
-  if (fix_history && new_size != history_size) {
+  if (fix_history && size_max != history_layout) {
     if (comm->me == 0)
       error->warning(FLERR,
-                     "Pair style granular/superellipsoid: the models of pair_coeff need a contact "
-                     "history of {} values per pair, the earlier runs' had {}: every contact "
-                     "starts afresh (friction and rolling springs, warm starts)",
+                     "Pair style granular/superellipsoid: the models of pair_coeff need another "
+                     "contact history ({} values per pair) than those of the earlier runs ({}): "
+                     "every contact starts afresh (friction and rolling springs, warm starts)",
                      new_size, history_size);
     // a fix of the same ID and style is replaced in its place
     fix_history = dynamic_cast<FixNeighHistory *>(
@@ -1026,6 +1053,7 @@ void PairGranularSuperellipsoid::init_style()
     fix_history->pair = this;
   }
   history_size = new_size;
+  history_layout = size_max;
   for (auto &m : models) {
     int offset = 0;
     for (int k = 0; k < Granular_NS::NSUBMODELS; k++) {
@@ -1088,6 +1116,7 @@ void PairGranularSuperellipsoid::init_style()
     fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(
         id_dummy, fmt::format("{} all NEIGH_HISTORY {}", id_history, history_size), 0));
     fix_history->pair = this;
+    restart_layout.clear();    // restored now
   }
 
   // largest bounding radius per type, dynamic and frozen, for the automatic cutoff and
@@ -1385,6 +1414,7 @@ void PairGranularSuperellipsoid::read_restart(FILE *fp)
     model->init_superellipsoid();
     models.push_back(std::move(model));
   }
+  restart_layout = models_layout();
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);

@@ -99,6 +99,10 @@ class PairGranularSuperellipsoid : public Pair {
   double **reach;
   int history_size;    // doubles per neighbor pair: the kernel's PairCache, then the models'
   int heat_flag;       // some model has a heat sub-model
+  // the models' part of the history (models_layout()): of the models the fix neigh/history
+  // was made for, and of the models read from a restart file until that fix restores its
+  // histories
+  std::vector<int> history_layout, restart_layout;
 
   // global settings
   double cutoff_global;
@@ -202,6 +206,7 @@ class PairGranularSuperellipsoid : public Pair {
   bool twin_image(int, int, const double *, double) const;
   void check_twin_contact(int, int, const double *, double, LoopScratch &);
   void prune_models();
+  std::vector<int> models_layout() const;
   std::string model_forms(int) const;
 };
 

@@ -547,9 +547,54 @@ TEST_F(PairGranSuperellipsoidErrors, models_with_another_history_between_runs)
     const std::string out = ::testing::internal::GetCapturedStdout();
     EXPECT_THAT(out, ::testing::ContainsRegex(
                          "WARNING: Pair style granular/superellipsoid: the models of pair_coeff "
-                         "need a contact history of 18 values per pair, the earlier runs' had 15: "
-                         "every contact starts afresh"));
+                         "need another contact history \\(18 values per pair\\) than those of "
+                         "the earlier runs \\(15\\): every contact starts afresh"));
     EXPECT_THAT(out, ::testing::ContainsRegex("Pair granular/superellipsoid contact solver"));
+}
+
+// hostile-user finding (helper-16): after read_restart, models with another history layout
+// ran on with histories that fix neigh/history had restored with the layout they were written
+// with (misread); now an error. The same models, or others with the same layout, continue
+TEST_F(PairGranSuperellipsoidErrors, restart_with_models_of_another_history)
+{
+    coeff_ok(std::string("* * hooke 1000.0 5.0") + TANG);
+    const std::string file = "gse_errors_models.restart";
+    BEGIN_HIDE_OUTPUT();
+    command("fix 1 all nve/asphere");
+    command("run 10 post no");
+    command("write_restart " + file);
+    END_HIDE_OUTPUT();
+
+    auto restart = [&](const std::string &coeff) {
+        BEGIN_HIDE_OUTPUT();
+        command("clear");
+        command("read_restart " + file);
+        command("comm_modify vel yes");
+        command("fix 1 all nve/asphere");
+        if (!coeff.empty()) command("pair_coeff " + coeff);
+        END_HIDE_OUTPUT();
+    };
+    for (const std::string &coeff :
+         {std::string("* * hooke 1000.0 5.0") + TANG + " rolling sds 100 1 0.1",
+          std::string("* * hooke 1000.0 5.0 tangential mindlin_rescale 500.0 1.0 0.5"),
+          std::string("* * hooke 1000.0 5.0 tangential linear_nohistory 1.0 0.5")}) {
+        restart(coeff);
+        TEST_FAILURE(".*ERROR: Pair style granular/superellipsoid: the models of pair_coeff "
+                     "need another contact history \\([0-9]+ values per pair\\) than those "
+                     "of the restart file \\(15\\), whose contacts cannot be continued with "
+                     "them.*",
+                     command("run 0 post no"););
+    }
+    // the same layout: the restart's models, other coefficients, another damping
+    for (const std::string &coeff :
+         {std::string(""), std::string("* * hertz 2000.0 10.0") + TANG,
+          std::string("* * hooke 1000.0 5.0 damping velocity") + TANG}) {
+        restart(coeff);
+        BEGIN_HIDE_OUTPUT();
+        command("run 10 post no");
+        END_HIDE_OUTPUT();
+    }
+    std::remove(file.c_str());
 }
 
 TEST_F(PairGranSuperellipsoidErrors, atom_style)
