@@ -21,7 +21,8 @@
      (OBB + warm solve + overlap + contact radius + force model)
    - walls: ns per plane contact (with and without the curvature there) and per
      curved-wall contact (new, and persistent under the same motion), for a
-     cylinder wall from inside and an obstacle from outside (analytic oracles);
+     cylinder wall from inside (the one-dimensional solution) and an obstacle
+     from outside (the ascent with the closed-form face);
      and per step of the wall fixes' protocol (wall_plane_step(),
      wall_surface_step(): contact, curvature and contact radius, cache), to
      compare with the pair's persistent contact-step
@@ -356,19 +357,6 @@ void bench_solver(const char *name, double n1, double n2, Formulation form, int 
               100.0 * rejected / (npairs * nsteps), kept_solve, 100.0 * proven / (npairs * nsteps));
 }
 
-// infinite cylinder along z through the origin, radius R; inside: particles in it (concave)
-struct CylinderSurface {
-  double R;
-  bool inside;
-  SurfacePoint operator()(const Vec3 &X) const
-  {
-    const double r = std::sqrt(X[0] * X[0] + X[1] * X[1]);
-    const Vec3 u = (r > 0.0) ? Vec3(X[0] / r, X[1] / r, 0.0) : Vec3(1.0, 0.0, 0.0);
-    return {true, Vec3(R * u[0], R * u[1], X[2]), inside ? Vec3(-u) : u,
-            inside ? -2.0 * R : 2.0 * R};
-  }
-};
-
 // nwalls particles against a plane (z = 0) and against a cylinder (inside, radius 5 r; outside,
 // radius r), each placed at an overlap of ~0.5% of its size, then nsteps persistent steps in
 // which it slides by 1e-3 of its size and turns by 1e-3 rad (the plane: turns only)
@@ -417,12 +405,15 @@ void bench_walls(const char *name, double n1, double n2, int nwalls, int nsteps)
   std::printf("%-16s %8.1f %8.1f %8.1f", name, plane, curved, plane_step);
 
   for (const bool inside : {true, false}) {
-    std::vector<CylinderSurface> walls(nwalls);
+    // a cylinder along z through the origin (ends far away): inside, the one-dimensional
+    // solution of the wall fix; outside, the ascent
+    std::vector<CylinderFace> walls(nwalls);
     std::vector<Vec3> drift(nwalls);
     std::vector<WallContact> contacts(nwalls);
     for (int i = 0; i < nwalls; ++i) {
       const Shape &s = shapes[i];
-      walls[i] = {inside ? 5.0 * s.bound_radius : s.bound_radius, inside};
+      const double R = inside ? 5.0 * s.bound_radius : s.bound_radius;
+      walls[i] = {Vec3::Zero(), Vec3(0, 0, 1), Vec3::Zero(), -1e6, 1e6, R, inside, false, false};
       const double phi = uniform(0.0, 2.0 * M_PI);
       const Vec3 e(std::cos(phi), std::sin(phi), 0.0);
       Body &b = bodies[i];

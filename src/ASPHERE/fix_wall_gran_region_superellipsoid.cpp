@@ -49,6 +49,8 @@
 #include <vector>
 
 using namespace LAMMPS_NS;
+using SuperEllipsoid::CylinderFace;
+using SuperEllipsoid::SphereFace;
 using SuperEllipsoid::SurfacePoint;
 using SuperEllipsoid::Vec3;
 using SuperEllipsoid::WallCache;
@@ -279,6 +281,15 @@ struct FixWallGranRegionSuperellipsoid::Face {
   WallStep step;
 };
 
+// a cylinder region's axis (0, 1, 2: x, y, z of its own frame) and ends, found = false while
+// no contact has shown them (round_face())
+struct FixWallGranRegionSuperellipsoid::CylinderAxis {
+  Region *region;
+  bool found;
+  int axis;
+  double lo, hi;
+};
+
 /* ---------------------------------------------------------------------- */
 
 FixWallGranRegionSuperellipsoid::FixWallGranRegionSuperellipsoid(LAMMPS *lmp, int narg,
@@ -329,7 +340,8 @@ void FixWallGranRegionSuperellipsoid::init()
                      idregion);
     region->reset_vel();
   }
-  // the screening starts afresh (the region may have changed between runs)
+  // the screening and the cylinders' axes start afresh (the region may have changed)
+  cylinders.clear();
   for (int i = 0; i < atom->nlocal; i++) screen[i][MARGIN] = 0.0;
   if (motion_resetflag) {
     if (comm->me == 0)
@@ -409,6 +421,137 @@ int FixWallGranRegionSuperellipsoid::faces_in_reach(int i, double cutoff, bool s
   return region->surface(xi[0], xi[1], xi[2], cutoff);
 }
 
+/* ----------------------------------------------------------------------
+   the axis (x, y or z of its own frame) and the ends of a cylinder region
+   with the particles inside, from the region alone (the same in every run
+   and rank): its bounding box's centre is on the axis (the box of the moved
+   region is that of its moved corners); the side contact of a point off the
+   axis there has a zero component along the axis only (RegCylinder sets it
+   to 0); the ends are the last points inside() along the axis (bisection to
+   adjacent doubles, an INF end is LAMMPS' 1e200). found = false where the
+   region has no bounding box or the point's contact does not show the axis
+------------------------------------------------------------------------- */
+
+void FixWallGranRegionSuperellipsoid::find_axis(Region *r, CylinderAxis &c)
+{
+  c.found = false;
+  if (!r->bboxflag) return;
+  double q[3] = {0.5 * (r->extent_xlo + r->extent_xhi), 0.5 * (r->extent_ylo + r->extent_yhi),
+                 0.5 * (r->extent_zlo + r->extent_zhi)};
+  if (r->dynamic) r->inverse_transform(q[0], q[1], q[2]);
+  if (!r->inside(q[0], q[1], q[2])) return;
+  // a point a little off the axis in a direction with three distinct components
+  const double span = std::min({r->extent_xhi - r->extent_xlo, r->extent_yhi - r->extent_ylo,
+                                r->extent_zhi - r->extent_zlo});
+  const double off[3] = {0.11 * span, 0.07 * span, 0.05 * span};
+  double p[3] = {q[0] + off[0], q[1] + off[1], q[2] + off[2]};
+  int axis = -1;
+  const int n = r->surface_interior(p, BIG);
+  for (int k = 0; k < n; k++) {
+    const Region::Contact &rc = r->contact[k];
+    if (rc.radius == 0.0) continue;
+    const double del[3] = {rc.delx, rc.dely, rc.delz};
+    int zeros = 0;
+    for (int d = 0; d < 3; d++)
+      if (del[d] == 0.0) {
+        axis = d;
+        zeros++;
+      }
+    if (zeros != 1) return;
+  }
+  if (axis < 0) return;
+  double a[3] = {q[0], q[1], q[2]};
+  const auto in = [&](double s) {
+    a[axis] = s;
+    return r->inside(a[0], a[1], a[2]) != 0;
+  };
+  const double s0 = q[axis];
+  double ends[2];
+  for (int side = 0; side < 2; side++) {
+    const double dir = side ? 1.0 : -1.0;
+    double good = s0, step = std::max(std::fabs(s0), span), bad = s0 + dir * step;
+    while (in(bad) && std::fabs(bad) < 1e300) {
+      good = bad;
+      step *= 2.0;
+      bad = good + dir * step;
+    }
+    for (;;) {
+      const double mid = 0.5 * (good + bad);
+      if (mid == good || mid == bad) break;
+      (in(mid) ? good : bad) = mid;
+    }
+    ends[side] = good;
+  }
+  c = {r, true, axis, ends[0], ends[1]};
+}
+
+/* ----------------------------------------------------------------------
+   the closed form of face wall of region r (face_of(): a region itself or
+   a sub-region of a union or intersect) for a particle at centre whose
+   curved contact with it is del (from its nearest point S_c to the centre),
+   with the contact's radius: 1 (sphere, SphereFace) or 2 (the side of a
+   cylinder with the particles inside, CylinderFace), 0 where the region
+   oracle answers (other regions, cylinders with the particles outside, a
+   face seen from its other side (flip), a cylinder whose axis find_axis()
+   could not find). The centre of a sphere is S_c -+ R m_c, m_c = del/|del|;
+   a point of a cylinder's axis S_c + R m_c, its axis and ends found once per
+   run, its motion now (forward_transform())
+------------------------------------------------------------------------- */
+
+int FixWallGranRegionSuperellipsoid::round_face(Region *r, int wall, bool flip,
+                                                const double *centre, const double *del,
+                                                double radius, SphereFace &sphere,
+                                                CylinderFace &cylinder)
+{
+  if (flip || wall < 0 || radius == 0.0) return 0;
+  const bool inside = r->interior != 0;
+  if (inside != (radius < 0.0)) return 0;
+  const Vec3 X(centre[0], centre[1], centre[2]), d(del[0], del[1], del[2]);
+  const double dist = d.norm();
+  if (!(dist > 0.0)) return 0;
+  const Vec3 S = X - d, m = d / dist;
+  if (strcmp(r->style, "sphere") == 0) {
+    sphere.R = std::fabs(radius);
+    sphere.inside = inside;
+    sphere.centre = S + (inside ? sphere.R : -sphere.R) * m;
+    return 1;
+  }
+  if (!inside || wall != 2 || strcmp(r->style, "cylinder") != 0) return 0;
+
+  CylinderAxis *known = nullptr;
+  for (CylinderAxis &c : cylinders)
+    if (c.region == r) known = &c;
+  if (!known) {
+    cylinders.push_back({r, false, 0, 0.0, 0.0});
+    known = &cylinders.back();
+    find_axis(r, *known);
+  }
+  if (!known->found) return 0;
+
+  // the axis and the frame's origin in space (the region's motion now)
+  double o[3] = {0.0, 0.0, 0.0}, t[3] = {0.0, 0.0, 0.0};
+  t[known->axis] = 1.0;
+  Vec3 axis = Vec3::Unit(known->axis);
+  if (r->dynamic) {
+    r->forward_transform(o[0], o[1], o[2]);
+    if (r->rotateflag) {
+      r->forward_transform(t[0], t[1], t[2]);
+      axis = Vec3(t[0] - o[0], t[1] - o[1], t[2] - o[2]).normalized();
+    }
+  }
+  const double R = 0.5 * std::fabs(radius);
+  cylinder.axis = axis;
+  cylinder.origin = Vec3(o[0], o[1], o[2]);
+  cylinder.axis_point = S + R * m;
+  cylinder.lo = known->lo;
+  cylinder.hi = known->hi;
+  cylinder.R = R;
+  cylinder.inside = true;
+  cylinder.open_lo = r->open_faces[0] != 0;
+  cylinder.open_hi = r->open_faces[1] != 0;
+  return 2;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
@@ -431,6 +574,8 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
   Particle p;
   std::vector<int> iwall(tmax);
   std::vector<int> first(tmax);    // of each second contact, its face
+  SphereFace sphere_face;
+  CylinderFace cylinder_face;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
 
@@ -505,11 +650,27 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                                  4.0 * p.placed.body.shape->bound_radius,
                                  flip};
         const double touched = cache[WallCache::TOUCH];
-        SuperEllipsoid::wall_surface_step(p.placed, face, cache, *settings, c);
-        for (int j = nc; j < n; j++)
-          if (first[j] == k)
-            SuperEllipsoid::wall_second_step(p.placed, face, c, &history[i][slot[j] * slot_size],
-                                             *settings, approach, faces[j].step);
+        // the face's contact and that of its second contact, if any, with the oracle
+        const auto solve = [&](const auto &oracle) {
+          SuperEllipsoid::wall_surface_step(p.placed, oracle, cache, *settings, c);
+          for (int j = nc; j < n; j++)
+            if (first[j] == k)
+              SuperEllipsoid::wall_second_step(p.placed, oracle, c,
+                                               &history[i][slot[j] * slot_size], *settings,
+                                               approach, faces[j].step);
+        };
+        const double rdel[3] = {rc.delx, rc.dely, rc.delz};
+        switch (round_face(face_region, face_wall, flip, x[i], rdel, rc.radius, sphere_face,
+                           cylinder_face)) {
+          case 1:
+            solve(sphere_face);
+            break;
+          case 2:
+            solve(cylinder_face);
+            break;
+          default:
+            solve(face);
+        }
         // the centre's nearest point on the rim of an open face, and no contact inside the face
         // (none, or one that stopped at its end): the rim's own contact where the rim point lies
         // inside the particle, seen from its centre (edge_contact(); a sphere's contact with

@@ -42,10 +42,16 @@ class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
   // per face in reach of the particle's centre: the region's contact and the kernel's step
   struct Face;
   Face *faces;
+  // per cylinder region: its axis and ends in its own frame, once found (round_face())
+  struct CylinderAxis;
+  std::vector<CylinderAxis> cylinders;
 
   int count_beyond() override;
   bool screened(int, double) const;
   int faces_in_reach(int, double, bool);
+  void find_axis(class Region *, CylinderAxis &);
+  int round_face(class Region *, int, bool, const double *, const double *, double,
+                 SuperEllipsoid::SphereFace &, SuperEllipsoid::CylinderFace &);
 };
 
 }    // namespace LAMMPS_NS

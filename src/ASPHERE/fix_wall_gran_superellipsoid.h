@@ -31,6 +31,8 @@ FixStyle(wall/gran/superellipsoid,FixWallGranSuperellipsoid);
 namespace SuperEllipsoid {
 struct WallStep;
 struct WallStepSettings;
+struct SphereFace;
+struct CylinderFace;
 }    // namespace SuperEllipsoid
 
 namespace LAMMPS_NS {

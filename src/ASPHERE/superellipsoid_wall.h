@@ -34,6 +34,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace SuperEllipsoid {
 
@@ -104,6 +105,67 @@ struct SurfacePoint {
   double radius;    // signed mean radius (LAMMPS' Contact::radius), 0 flat
 };
 
+// Oracles in closed form for the curved faces of LAMMPS' sphere and cylinder regions, the
+// nearest points their surface queries give (Region::surface(), as the adapter asks them):
+// radial projections, without the region's calls.
+// The sphere of centre c and radius R: S = c + R u, u = (X - c) / |X - c|, m = -u with the
+// particles inside (concave, radius -R), +u outside (radius R); none for X = c.
+struct SphereFace {
+  Vec3 centre;
+  double R;
+  bool inside;    // the particles' side
+  SurfacePoint operator()(const Vec3 &X) const
+  {
+    SurfacePoint out = {false, X, Vec3::Zero(), inside ? -R : R};
+    const Vec3 d = X - centre;
+    const double r = d.norm();
+    if (!(r > 0.0)) return out;
+    const Vec3 u = d / r;
+    out.point = centre + R * u;
+    out.normal = inside ? Vec3(-u) : u;
+    out.found = true;
+    return out;
+  }
+};
+
+// The side of a cylinder of radius R about the axis through `axis_point` along the unit
+// `axis`, with the ends lo <= s <= hi of the axial coordinate s = axis.(X - origin) (radius
+// -2R with the particles inside, 2R outside). X with s in [lo, hi]: S = the projection
+// normal to the axis, m = -u inside, +u outside (u the direction from the axis to X). Beyond
+// an end: none where that end is open or where X lies within the radius (the end's cap, a flat
+// face, answers there); outside the radius the rim point S (s clamped to the end), m = the
+// unit (S - X) inside (X beyond the wall), (X - S) outside (X on the particles' side)
+struct CylinderFace {
+  Vec3 axis_point, axis, origin;
+  double lo, hi, R;
+  bool inside;              // the particles' side
+  bool open_lo, open_hi;    // the ends' caps are open faces
+  SurfacePoint operator()(const Vec3 &X) const
+  {
+    SurfacePoint out = {false, X, Vec3::Zero(), inside ? -2.0 * R : 2.0 * R};
+    const double s = axis.dot(X - origin);
+    const Vec3 d = X - axis_point;
+    const Vec3 perp = d - axis.dot(d) * axis;
+    const double r = perp.norm();
+    if (!(r > 0.0)) return out;
+    const Vec3 u = perp / r;
+    if (s >= lo && s <= hi) {
+      out.point = X + (R - r) * u;
+      out.normal = inside ? Vec3(-u) : u;
+    } else {
+      if ((s < lo) ? open_lo : open_hi) return out;
+      if (!(r > R)) return out;
+      out.point = X + (R - r) * u + (((s < lo) ? lo : hi) - s) * axis;
+      const Vec3 away = X - out.point;
+      const double dist = away.norm();
+      if (!(dist > 0.0)) return out;
+      out.normal = (inside ? -1.0 / dist : 1.0 / dist) * away;
+    }
+    out.found = true;
+    return out;
+  }
+};
+
 // warm start: WallContact::body_point of the last step (any point but the centre: it is
 // projected onto the surface along its ray). History: 3 doubles; all zero (a fresh LAMMPS
 // history) can stand for no guess, as the centre is never a surface point.
@@ -145,6 +207,16 @@ WallContact surface_contact(const Body &b, const Surface &surface, const WallGue
 // the local maxima near it, the ends of the ascents apart from first); 0 if it touches
 template <class Surface>
 WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 &first,
+                                   double apart, const WallSettings &set,
+                                   double *clearance = nullptr);
+
+// Inside a cylinder (CylinderFace with the particles inside) the deepest point is found in
+// one dimension (below, detail::ray_ascend()) when the particle's bounding sphere lies between
+// the face's ends, where every surface point is on the face; otherwise (and outside a
+// cylinder) by the templates above. The same contacts as they find, to the tolerances.
+WallContact surface_contact(const Body &b, const CylinderFace &face, const WallGuess &guess,
+                            const WallSettings &settings = WallSettings());
+WallContact second_surface_contact(const Body &b, const CylinderFace &face, const Vec3 &first,
                                    double apart, const WallSettings &set,
                                    double *clearance = nullptr);
 
@@ -677,6 +749,292 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
     return none;
   }
   return detail::wall_result(b, best, status, iterations);
+}
+
+/* ----------------------------------------------------------------------
+   Inside a cylinder of radius R about the axis through A: the depth of a particle point X is
+   |X_perp| - R (X_perp its offset from the axis), and
+     max_X |X_perp| = max_X max_u u.(X - A) = max_u h(u),  u unit normal to the axis,
+   h(u) = u.(X(u) - A) with X(u) the support point along u. The deepest point is X(u*) with u*
+   maximising D(theta) = h(u(theta)) - R, u = cos(theta) e1 + sin(theta) e2, u_t = du/dtheta:
+     D'  = u_t.(X - A)                       (dh/du = X - A, the envelope theorem)
+     D'' = u_t.W^-1 u_t - (R + D)            (dX/dtheta = W^-1 u_t, W the particle's shape
+                                              operator at X: W^-1 its radii of curvature)
+   with the maxima where D' = 0, D'' <= 0 (the particle's radius of curvature about the axis
+   below the wall's). Newton on D' where D'' < 0, else a step up the slope bounded to an arc
+   max_step L at the wall; a backtracking line search on D (halved up to 8 times). X_perp is
+   ((R + D) u + D' u_t): the ascent's residual |m + n| (m = -X_perp/|X_perp|, n = u) is
+   2 sin(phi/2), tan(phi) = |D'|/(R + D), converged at angle_tol as the ascent; the result
+   takes the wall's normal and point from the face at X as the ascent does. Starts: the
+   warm start's angle, else those of the centre and of the ascent's 14 seed points (the
+   particle's tips and corners), the deepest `starts` of them.
+------------------------------------------------------------------------- */
+
+namespace detail {
+  struct RayPoint {
+    double theta;     // NaN: not yet needed (ray_ascend() sets it from u)
+    Vec3 u, ut;       // u(theta) and du/dtheta
+    Vec3 local, x;    // the support point along u, body and space frame
+    double D, D1;     // depth u.(X - A) - R and D'
+    double residual;
+  };
+
+  struct RayFrame {
+    Vec3 e1, e2;    // normal to the axis
+    double angle(const Vec3 &d) const { return std::atan2(e2.dot(d), e1.dot(d)); }
+  };
+
+  // the support point along u = u(theta) (its derivative ut)
+  inline void ray_point(const Body &b, const CylinderFace &f, const Vec3 &u, const Vec3 &ut,
+                        double theta, RayPoint &p)
+  {
+    p.theta = theta;
+    p.u = u;
+    p.ut = ut;
+    p.local = support_point(*b.shape, b.rot.transpose() * p.u);
+    p.x = b.center + b.rot * p.local;
+    const Vec3 d = p.x - f.axis_point;
+    p.D = p.u.dot(d) - f.R;
+    p.D1 = p.ut.dot(d);
+    // 2 sin(phi/2) = sqrt(2 (1 - cos(phi))), 1 - cos(phi) = t^2 / (h (h + r)), h = |(r, t)|
+    const double r = f.R + p.D, t = std::fabs(p.D1), h = std::sqrt(r * r + t * t);
+    p.residual = (t > 0.0) ? t * std::sqrt(2.0 / (h * (h + r))) : 0.0;
+  }
+  inline void ray_point(const Body &b, const CylinderFace &f, const RayFrame &fr, double theta,
+                        RayPoint &p)
+  {
+    const double c = std::cos(theta), s = std::sin(theta);
+    ray_point(b, f, c * fr.e1 + s * fr.e2, c * fr.e2 - s * fr.e1, theta, p);
+  }
+
+  // D'' at p: u_t.W^-1 u_t from the shape operator K in the tangent basis (u_t, n x u_t) of
+  // the body frame, (K^-1)_11 = K_22 / det K: infinite where K is singular along a direction
+  // with a u_t component (the point slides along a flat direction as u turns); 1 / K_11 where
+  // it is singular along n x u_t alone (K_12 = K_22 = 0: a face flat along the axis, the
+  // section normal to it curved), the limit of K_22 / det K there
+  inline double ray_curvature(const Body &b, const CylinderFace &f, const RayPoint &p)
+  {
+    Vec3 g;
+    Mat3 H;
+    shape_local(*b.shape, p.local, &g, &H);
+    const Vec3 n = b.rot.transpose() * p.u, t1 = b.rot.transpose() * p.ut, t2 = n.cross(t1);
+    const Vec3 Ht1 = H * t1, Ht2 = H * t2;
+    const double k11 = t1.dot(Ht1), k12 = 0.5 * (t1.dot(Ht2) + t2.dot(Ht1)), k22 = t2.dot(Ht2);
+    const double det = k11 * k22 - k12 * k12, tiny = 1e-12 * (std::fabs(k11) + std::fabs(k22));
+    double q = std::numeric_limits<double>::infinity();
+    if (k11 > 0.0 && std::fabs(k12) <= tiny && std::fabs(k22) <= tiny)
+      q = g.norm() / k11;
+    else if (det > 0.0 && k22 >= 0.0)
+      q = g.norm() * k22 / det;
+    return q - (f.R + p.D);
+  }
+
+  inline WallStatus ray_ascend(const Body &b, const CylinderFace &f, const RayFrame &fr,
+                               const WallSettings &set, RayPoint &cur, int &iterations)
+  {
+    const double max_turn = set.max_step * b.shape->avg_radius / f.R;
+    if (std::isnan(cur.theta)) cur.theta = fr.angle(cur.u);
+    for (int it = 0; it < set.max_iterations; ++it, ++iterations) {
+      if (cur.residual <= set.angle_tol) return WallStatus::CONVERGED;
+      const double D2 = ray_curvature(b, f, cur);
+      double step = (D2 < 0.0) ? -cur.D1 / D2 : std::copysign(max_turn, cur.D1);
+      step = std::max(-max_turn, std::min(max_turn, step));
+      const double slack = 1e-14 * (cur.x.norm() + f.axis_point.norm() + f.R);
+      RayPoint trial;
+      bool accepted = false;
+      double alpha = 1.0;
+      for (int ls = 0; ls < 9; ++ls, alpha *= 0.5) {
+        ray_point(b, f, fr, cur.theta + alpha * step, trial);
+        if (std::isfinite(trial.D) && trial.D >= cur.D - slack) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted)
+        return (cur.residual <= set.floor_tol) ? WallStatus::CONVERGED : WallStatus::NOT_CONVERGED;
+      const double before = cur.residual;
+      cur = trial;
+      if (cur.residual <= set.floor_tol && cur.residual > 0.5 * before) {
+        ++iterations;
+        return WallStatus::CONVERGED;
+      }
+    }
+    return (cur.residual <= set.angle_tol) ? WallStatus::CONVERGED : WallStatus::NOT_CONVERGED;
+  }
+
+  // inside the cylinder, and no point of the particle beyond a closed end (its bounding
+  // sphere): beyond a closed end outside the radius the face's rim is nearer than its side.
+  // Beyond an open end the face has no points: a result there is off the face (ray_on_face())
+  inline bool ray_applies(const Body &b, const CylinderFace &f)
+  {
+    const double s = f.axis.dot(b.center - f.origin), r = b.shape->bound_radius;
+    return f.inside && f.R > 0.0 && (f.open_lo || s - r > f.lo) && (f.open_hi || s + r < f.hi);
+  }
+  inline bool ray_on_face(const CylinderFace &f, const RayPoint &p)
+  {
+    const double s = f.axis.dot(p.x - f.origin);
+    return s >= f.lo && s <= f.hi;
+  }
+
+  inline RayFrame ray_frame(const CylinderFace &f)
+  {
+    RayFrame fr;
+    fr.e1 = f.axis.unitOrthogonal();
+    fr.e2 = f.axis.cross(fr.e1);
+    return fr;
+  }
+
+  // the seeds of the ascent's cold start (cold_starts()), with the same depths |X_perp| - R:
+  // the support point along u of the centre's direction from the axis, the particle's 6 tips
+  // and 8 corners; the `wanted` deepest, deepest first, as the starts of ray_ascend() (the
+  // support point along the direction of the seed from the axis)
+  struct RaySeed {
+    double depth;
+    Vec3 x, perp;    // the point, its offset normal to the axis
+  };
+  inline int ray_seeds(const Body &b, const CylinderFace &f, int wanted, RaySeed *seed)
+  {
+    const Shape &s = *b.shape;
+    int count = 0;
+    const auto consider = [&](const Vec3 &x) {
+      const Vec3 d = x - f.axis_point;
+      RaySeed p;
+      p.x = x;
+      p.perp = d - f.axis.dot(d) * f.axis;
+      const double r = p.perp.norm();
+      if (!(r > 0.0)) return;
+      p.depth = r - f.R;
+      int k = std::min(count, wanted - 1);
+      if (count == wanted && !(p.depth > seed[k].depth)) return;
+      for (; k > 0 && seed[k - 1].depth < p.depth; --k) seed[k] = seed[k - 1];
+      seed[k] = p;
+      count = std::min(count + 1, wanted);
+    };
+    const Vec3 c = b.center - f.axis_point, cp = c - f.axis.dot(c) * f.axis;
+    if (cp.squaredNorm() > 0.0) consider(support_point(b, cp));
+    // the tips along the body axes; the corners mirrored from the one along (1, 1, 1)
+    for (int k = 0; k < 3; ++k)
+      for (double sign : {-1.0, 1.0}) consider(b.center + (sign * s.half[k]) * b.rot.col(k));
+    const Vec3 corner = support_point(s, Vec3::Ones());
+    for (int m = 0; m < 8; ++m) {
+      const Vec3 local((m & 1) ? corner[0] : -corner[0], (m & 2) ? corner[1] : -corner[1],
+                       (m & 4) ? corner[2] : -corner[2]);
+      consider(b.center + b.rot * local);
+    }
+    return count;
+  }
+
+  // the start of an ascent from a seed: the support point along its direction from the axis
+  inline void ray_start(const Body &b, const CylinderFace &f, const RaySeed &seed, RayPoint &p)
+  {
+    const Vec3 u = seed.perp.normalized();
+    ray_point(b, f, u, f.axis.cross(u), std::numeric_limits<double>::quiet_NaN(), p);
+  }
+
+  // the contact at p, the wall's normal and point from the face as the ascent's result
+  inline WallContact ray_result(const Body &b, const CylinderFace &f, const RayPoint &p,
+                                WallStatus status, int iterations)
+  {
+    WallPoint w;
+    w.local = p.local;
+    w.x = p.x;
+    w.wall = f(p.x);
+    if (!w.wall.found) {    // X on the axis (a particle wider than the cylinder)
+      w.wall = {true, p.x - p.D * p.u, -p.u, -2.0 * f.R};
+    }
+    w.depth = w.wall.normal.dot(w.wall.point - p.x);
+    return wall_result(b, w, status, iterations);
+  }
+}    // namespace detail
+
+inline WallContact surface_contact(const Body &b, const CylinderFace &f, const WallGuess &guess,
+                                   const WallSettings &set)
+{
+  if (!detail::ray_applies(b, f)) return surface_contact<CylinderFace>(b, f, guess, set);
+  const detail::RayFrame fr = detail::ray_frame(f);
+  detail::RayPoint cur;
+  int iterations = 0;
+  // warm: along the particle's normal at the guess (the support point's direction: a converged
+  // point is found again, to round-off, in no step), or the guess's direction from the axis
+  if (guess.valid && guess.point.allFinite() && guess.point != Vec3::Zero()) {
+    Vec3 g;
+    shape_local(*b.shape, guess.point, &g, nullptr);
+    Vec3 n = b.rot * g;
+    n -= f.axis.dot(n) * f.axis;
+    if (!(n.squaredNorm() > 1e-12 * g.squaredNorm()) || !n.allFinite()) {
+      n = b.center + b.rot * guess.point - f.axis_point;
+      n -= f.axis.dot(n) * f.axis;
+    }
+    if (n.squaredNorm() > 0.0 && n.allFinite()) {
+      const Vec3 u = n.normalized();
+      detail::ray_point(b, f, u, f.axis.cross(u), std::numeric_limits<double>::quiet_NaN(), cur);
+      const WallStatus status = detail::ray_ascend(b, f, fr, set, cur, iterations);
+      if (!detail::ray_on_face(f, cur)) return surface_contact<CylinderFace>(b, f, guess, set);
+      return detail::ray_result(b, f, cur, status, iterations);
+    }
+  }
+  // cold: as surface_contact(), the deepest of the ascents from the best seeds
+  detail::RaySeed seed[detail::MAX_STARTS];
+  const int wanted = set.seeds ? std::min(std::max(set.starts, 1), detail::MAX_STARTS) : 1;
+  const int count = detail::ray_seeds(b, f, set.seeds ? wanted : 1, seed);
+  WallStatus status = WallStatus::NO_SURFACE;
+  for (int k = 0; k < count; ++k) {
+    detail::RayPoint p;
+    detail::ray_start(b, f, seed[k], p);
+    const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
+    const double slack = 1e-14 * (p.x.norm() + f.axis_point.norm() + b.shape->avg_radius);
+    if (k == 0 || p.D > cur.D + slack || (p.D >= cur.D - slack && p.residual < cur.residual)) {
+      cur = p;
+      status = st;
+    }
+  }
+  if (count == 0 || !detail::ray_on_face(f, cur))
+    return surface_contact<CylinderFace>(b, f, guess, set);
+  return detail::ray_result(b, f, cur, status, iterations);
+}
+
+inline WallContact second_surface_contact(const Body &b, const CylinderFace &f, const Vec3 &first,
+                                          double apart, const WallSettings &set, double *clearance)
+{
+  if (!detail::ray_applies(b, f))
+    return second_surface_contact<CylinderFace>(b, f, first, apart, set, clearance);
+  const detail::RayFrame fr = detail::ray_frame(f);
+  // as second_surface_contact(), with the same seeds, their depths and the same gain
+  detail::RaySeed seed[detail::MAX_STARTS];
+  const int count = detail::ray_seeds(b, f, detail::MAX_STARTS, seed);
+  WallStatus status = WallStatus::NO_SURFACE;
+  int iterations = 0;
+  const double gain = 0.25 * b.shape->bound_radius;
+  double highest = -b.shape->bound_radius;
+  if (count > 0) highest = seed[0].depth + gain;
+  detail::RayPoint best;
+  for (int k = 0; k < count; ++k) {
+    if (seed[k].depth < -gain) break;
+    if ((seed[k].x - first).norm() <= apart) continue;
+    detail::RayPoint p;
+    detail::ray_start(b, f, seed[k], p);
+    if ((p.x - first).norm() <= apart) continue;    // its first step is at the first contact
+    const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
+    if (!detail::ray_on_face(f, p))
+      return second_surface_contact<CylinderFace>(b, f, first, apart, set, clearance);
+    if ((p.x - first).norm() <= apart) continue;
+    highest = std::max(highest, p.D);
+    if (status == WallStatus::NO_SURFACE || p.D > best.D) {
+      best = p;
+      status = st;
+    }
+  }
+  if (clearance) *clearance = std::max(-highest, 0.0);
+  if (status == WallStatus::NO_SURFACE) {
+    WallContact none = {};
+    none.status = status;
+    none.touching = false;
+    none.iterations = iterations;
+    none.overlap = -b.shape->bound_radius;
+    none.point = none.wall_point = b.center;
+    return none;
+  }
+  return detail::ray_result(b, f, best, status, iterations);
 }
 
 /* ---------------------------------------------------------------------- */

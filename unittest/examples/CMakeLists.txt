@@ -67,11 +67,13 @@ add_example_test(drum drum/in.drum RANKS 2 CONTACTS
                  CHECKS --value angle "dynamic angle of repose [^:]*: ([0-9.]+) \\+-" 2 80
                  VARS -var nsettle 2000 -var nspin 2000 -var nmeasure 2000 -var images no)
 # the container check, short: 200 mixed grains settled in a cylinder on a floor, none escaped,
-# floor + side wall loads = weight within 0.1% (check.sh runs 2000 grains for 1e5 steps)
+# floor + side wall loads = weight within 0.1% (check.sh runs 2000 grains for 1e5 steps); 16000
+# steps: after 11000 the pile can still move (kinetic energy 4e-5 falling to 9e-6 in the
+# averaging window, a momentum change of 0.17% of the weight over it)
 add_example_test(container container/in.container RANKS 1 CONTACTS
                  CHECKS --value escaped "escaped: ([0-9]+) grains" 0 0
                         --value balance "force balance error: (-?[0-9.]+e[-+][0-9]+)" -0.001 0.001
-                 VARS -var ngrains 200 -var radius 0.05 -var nsteps 12000 -var images no)
+                 VARS -var ngrains 200 -var radius 0.05 -var nsteps 16000 -var images no)
 if(EXISTS "${_examples}/flagship/in.flagship")
   add_example_test(flagship flagship/in.flagship RANKS 2 CONTACTS
                    VARS -var nsteps 2000 -var nlayers 2)

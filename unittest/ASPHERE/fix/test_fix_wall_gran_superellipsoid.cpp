@@ -1011,6 +1011,108 @@ TEST(FixWallGranSuperellipsoid, concave_second_contacts_static_equals_dynamic)
 }
 
 // --------------------------------------------------------------------------
+// the curved side of a cylinder in closed form (CylinderFace, its deepest points in one
+// dimension) gives the contacts the region's queries give: the same cylinder as a cone of equal
+// radii (the ascent with RegCone's nearest points), static and rotating about its axis. Grains
+// of two shapes pushed against the side (gravity across the axis, viscous damping; flat faces
+// on the concave wall: second contacts), read from a data file (cold starts): forces and torques
+// at run 0 within 1e-9 of the gravity force, positions, forces and torques after 200 steps
+// within 1e-8 (measured: 2.8e-10 and 2.8e-9; each solver stops where the normals agree to 1e-10
+// rad, or 1e-8 at its round-off floor, so that the two contact points differ by that much)
+// --------------------------------------------------------------------------
+
+const std::vector<std::string> grains_against_side_setup = {
+    "units lj",
+    "atom_style ellipsoid superellipsoid",
+    "atom_modify map array",
+    "boundary f f f",
+    "comm_modify vel yes",
+    "region box block -4 4 -4 4 -4 4",
+    "create_box 2 box",
+};
+const std::string grains_against_side_model =
+    "hertz 1.0e5 20.0 tangential linear_history 5.0e4 1.0 0.5 damping viscoelastic";
+
+// the settled grains in a data file (once)
+const std::string &grains_against_side_data()
+{
+    static const std::string file = "wall-gse-against-side.data";
+    static bool written           = false;
+    if (written) return file;
+    LAMMPS *lmp = make_lammps();
+    run(lmp, grains_against_side_setup);
+    run(lmp, {"region cloud cylinder z 0 0 2.0 -2.0 2.0 units box",
+              "create_atoms 1 random 16 7719 cloud overlap 1.3 units box",
+              "set type 1 type/fraction 2 0.5 991",
+              "set group all mass 1.0",
+              "set type 1 shape 1.0 0.7 0.5 block 4.0 3.0",
+              "set type 2 shape 0.9 0.9 0.6 block 8.0 8.0",
+              "set group all quat/random 3371",
+              "region drum cylinder z 0 0 3.0 -3.5 3.5 side in units box",
+              "fix w all wall/gran/region/superellipsoid " + grains_against_side_model +
+                  " region drum",
+              "fix 1 all nve/asphere",
+              "fix g all gravity 1.0 vector 1 0 0",
+              "fix damp all viscous 2.0",
+              "timestep 0.0005",
+              "run 20000 post no",
+              "write_data " + file});
+    destroy(lmp);
+    written = true;
+    return file;
+}
+
+PerAtom grains_against_side(const std::string &shape, const std::string &motion, int steps,
+                            double &load, std::string &log)
+{
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+              "boundary f f f", "comm_modify vel yes",
+              "read_data " + grains_against_side_data()});
+    log           = run_capture(lmp, {"variable theta equal 0.5*elapsed*dt",
+                                      "region drum " + shape + " side in units box" + motion,
+                                      "fix w all wall/gran/region/superellipsoid " +
+                                          grains_against_side_model + " region drum",
+                                      "fix 1 all nve/asphere", "fix g all gravity 1.0 vector 1 0 0",
+                                      "timestep 0.0005", fmt::format("run {} post no", steps)});
+    load          = fix_vector(lmp, "w", 0);
+    PerAtom state = gather(lmp, "x");
+    for (auto &[id, v] : gather(lmp, "f"))
+        state[id + 1000] = v;
+    for (auto &[id, v] : gather(lmp, "torque"))
+        state[id + 2000] = v;
+    destroy(lmp);
+    return state;
+}
+
+TEST(FixWallGranSuperellipsoid, cylinder_in_closed_form_equals_region_queries)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const std::string cylinder = "cylinder z 0 0 3.0 -3.5 3.5";
+    const std::string cone     = "cone z 0 0 3.0 3.0 -3.5 3.5";
+    for (const std::string motion : {"", " rotate v_theta 0 0 0 0 0 1"}) {
+        double load0 = 0.0, load0_cone = 0.0, load = 0.0, load_cone = 0.0;
+        std::string log, log_cone;
+        const PerAtom a0 = grains_against_side(cylinder, motion, 0, load0, log);
+        const PerAtom b0 = grains_against_side(cone, motion, 0, load0_cone, log_cone);
+        EXPECT_GT(load0, 0.1) << motion;    // grains in contact with the wall
+        EXPECT_LT(max_diff(a0, b0), 1e-9) << motion;
+        const PerAtom a = grains_against_side(cylinder, motion, 200, load, log);
+        const PerAtom b = grains_against_side(cone, motion, 200, load_cone, log_cone);
+        ASSERT_EQ(a.size(), 48u);
+        EXPECT_LT(max_diff(a, b), 1e-8) << motion;
+        EXPECT_NEAR(load, load_cone, 1e-8) << motion;
+        // (the ascent of the region's queries does not converge once in the rotating drum, a
+        // flat face of an (8,8) grain on the concave wall, 6 Newton steps per ascent against 3.2:
+        // its deepest point found is within the tolerance above all the same)
+        EXPECT_THAT(log, ContainsRegex(" 0 not converged, 0 stopped at a face's end"));
+        if (verbose)
+            std::cout << "cylinder against cone" << motion << ": run 0 " << max_diff(a0, b0)
+                      << ", 200 steps " << max_diff(a, b) << ", wall load " << load0 << "\n";
+    }
+}
+
+// --------------------------------------------------------------------------
 // history through atom sorting: walls only, so that every particle's trajectory is its own
 // and sorting every step must not change a bit of it
 // --------------------------------------------------------------------------

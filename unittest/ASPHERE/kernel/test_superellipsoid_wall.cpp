@@ -997,3 +997,177 @@ TEST(SuperellipsoidWall, plane_contact_cost)
                 per * std::chrono::duration<double>(t3 - t2).count(), sink == 0.123 ? " " : "");
   }
 }
+
+// inside a cylinder (CylinderFace, the particle between its ends) the deepest point is found
+// in one dimension: cold and warm against the brute force and against the two-dimensional
+// ascent with the same face (the template), which must agree to the tolerances (the same
+// local maximum: overlap to 1e-9, normal to 1e-8 of the bounding radius), and the second
+// contact of a blocky particle lying flat against the wall (both its lower edges touch)
+TEST(SuperellipsoidWall, inside_cylinder_in_one_dimension)
+{
+  Random rng(57);
+  int differ = 0, cases = 0, warm_steps = 0, iterations_1d = 0, iterations_2d = 0;
+  for (const ShapeClass &sc : shape_classes()) {
+    Errors err;
+    for (int t = 0; t < 30; ++t) {
+      const Shape s = sc.make(rng);
+      const double rb = s.bound_radius;
+      const double R = log_uniform(rng, 1.2, 20.0) * rb;
+      const Vec3 axis = rng.unit(), base(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+      const Vec3 origin = base + rng.uniform(-2, 2) * axis;
+      const CylinderFace face = {base, axis, origin, -50.0 * rb, 50.0 * rb, R, true, false, false};
+      const Mat3 rot = rng.rotation();
+      const Vec3 e = radial(rng, axis);
+      const double delta = log_uniform(rng, 1e-5, 0.2) * rb;
+      const double d = R - support_function(s, rot.transpose() * e) + delta;
+      Body b = {&s, base + rng.uniform(-3, 3) * axis + d * e, rot};
+      // the one-dimensional path applies (the bounding sphere between the ends)
+      ASSERT_TRUE(detail::ray_applies(b, face));
+      const WallContact c1 = surface_contact(b, face, {false, Vec3::Zero()});
+      const WallContact c2 = surface_contact<CylinderFace>(b, face, {false, Vec3::Zero()});
+      const Truth truth = deepest_point(b, face);
+      err.add(c1, truth, rb);
+      ++cases;
+      EXPECT_EQ(c1.status, WallStatus::CONVERGED) << sc.name;
+      EXPECT_LT(std::fabs(c1.overlap - truth.overlap), 1e-6 * rb) << sc.name << " " << t;
+      EXPECT_LT((c1.normal - truth.normal).norm(), 1e-6) << sc.name << " " << t;
+      EXPECT_LT(std::fabs(radial_local(s, c1.body_point, nullptr, nullptr)), 1e-12);
+      EXPECT_LT((c1.point + c1.overlap * c1.normal - c1.wall_point).norm(), 1e-12 * rb);
+      EXPECT_DOUBLE_EQ(c1.wall_radius, -2.0 * R);
+      // the two ascents' starts can end at different local maxima; the deeper is the truth
+      if (std::fabs(c1.overlap - c2.overlap) > 1e-9 * rb) {
+        ++differ;
+        EXPECT_GE(c1.overlap, c2.overlap - 1e-9 * rb) << sc.name << " " << t;
+      } else {
+        EXPECT_LT((c1.normal - c2.normal).norm(), 1e-8) << sc.name << " " << t;
+      }
+      // warm: 100 steps sliding along the wall and turning, each path from its own last point
+      const Vec3 spin = rng.unit(), drift = radial(rng, e);
+      WallContact w1 = c1, w2 = c1;
+      for (int step = 1; step <= 100; ++step) {
+        b.rot = Eigen::AngleAxisd(2e-3, spin).toRotationMatrix() * b.rot;
+        b.center += 1e-3 * rb * drift -
+            1e-2 * rb * (std::sin(0.05 * step) - std::sin(0.05 * (step - 1))) * w1.normal;
+        w1 = surface_contact(b, face, {true, w1.body_point});
+        w2 = surface_contact<CylinderFace>(b, face, {true, w2.body_point});
+        ++warm_steps;
+        iterations_1d += w1.iterations;
+        iterations_2d += w2.iterations;
+        ASSERT_TRUE(w1.point.allFinite() && w1.normal.allFinite());
+        EXPECT_EQ(w1.status, WallStatus::CONVERGED) << sc.name << " " << t << " " << step;
+        if (w2.status == WallStatus::CONVERGED && (w1.point - w2.point).norm() < 0.1 * rb) {
+          EXPECT_LT(std::fabs(w1.overlap - w2.overlap), 1e-9 * rb) << sc.name << " " << step;
+          EXPECT_LT((w1.normal - w2.normal).norm(), 1e-8) << sc.name << " " << step;
+        }
+      }
+      // a wall of radius 5 rb and more: one deepest point (it may have moved to another local
+      // maximum in a narrower one, which the second contact follows)
+      EXPECT_GE(w1.overlap, w2.overlap - 1e-9 * rb) << sc.name << " " << t;
+      if (R >= 5.0 * rb) {
+        const Truth late = deepest_point(b, face);
+        EXPECT_LT(std::fabs(w1.overlap - late.overlap), 1e-6 * rb) << sc.name << " " << t;
+      }
+    }
+    print_errors("inside cylinder", sc.name, err);
+  }
+  std::printf("[ INFO ] one dimension: %d cold cases, %d ended at another local maximum than "
+              "the ascent (the deeper); warm %.2f iterations (ascent %.2f)\n",
+              cases, differ, double(iterations_1d) / warm_steps,
+              double(iterations_2d) / warm_steps);
+
+  // a blocky (8,8) particle flat against the inside of a cylinder of radius 3: its face
+  // spans 2.4 (chord sagitta 0.25 about), pushed in by 0.2 beyond its box's touch
+  const Shape cube = make_shape(1.2, 0.5, 1.2, 8.0, 8.0);
+  const double R = 3.0;
+  const CylinderFace face = {Vec3::Zero(), Vec3(0, 0, 1), Vec3::Zero(), -10.0, 10.0, R, true,
+                             false, false};
+  // the body's y axis along the radius: its lower edges at x = +-1.2, 0.5 beyond the centre
+  const Body b = {&cube, Vec3(0.0, std::sqrt(R * R - 1.2 * 1.2) - 0.5 + 0.2, 0.0),
+                  Mat3::Identity()};
+  const WallContact first = surface_contact(b, face, {false, Vec3::Zero()});
+  const WallContact ref_first = surface_contact<CylinderFace>(b, face, {false, Vec3::Zero()});
+  ASSERT_TRUE(first.touching);
+  EXPECT_NEAR(first.overlap, ref_first.overlap, 1e-9);
+  double clearance1 = -1.0, clearance2 = -1.0;
+  const double apart = 0.25 * cube.avg_radius;
+  const WallContact second =
+      second_surface_contact(b, face, first.point, apart, WallSettings(), &clearance1);
+  const WallContact ref_second = second_surface_contact<CylinderFace>(
+      b, face, first.point, apart, WallSettings(), &clearance2);
+  ASSERT_TRUE(second.touching);
+  ASSERT_TRUE(ref_second.touching);
+  EXPECT_NEAR(second.overlap, ref_second.overlap, 1e-9);
+  EXPECT_NEAR(second.overlap, first.overlap, 1e-9);    // mirror images
+  EXPECT_NEAR(second.point[0], -first.point[0], 1e-6);
+  EXPECT_GT((second.point - first.point).norm(), 2.0);
+  EXPECT_EQ(clearance1, 0.0);
+  EXPECT_EQ(clearance2, 0.0);
+  EXPECT_EQ(first.status, WallStatus::CONVERGED);
+  EXPECT_EQ(second.status, WallStatus::CONVERGED);
+
+  // a (4,3) plate with its flat face across a cylinder along y, both lower edges near the wall,
+  // aligned with the axes: the shape operator is singular along the axis at its support points
+  // (zero curvature along y at y = 0); both contacts converge, as deep as the ascent's
+  const Shape plate = make_shape(0.5, 0.3, 0.2, 4.0, 3.0);
+  const CylinderFace along_y = {Vec3::Zero(), Vec3(0, 1, 0), Vec3::Zero(), -4.0, 4.0, 3.0, true,
+                                false, false};
+  for (const double dz : {-0.01, 0.0, 0.01}) {
+    const Body p = {&plate, Vec3(0.0, 0.0, -std::sqrt(9.0 - 0.25) + 0.2 + dz), Mat3::Identity()};
+    const double gap = 0.25 * plate.avg_radius;
+    const WallContact a = surface_contact(p, along_y, {false, Vec3::Zero()});
+    const WallContact a2 = surface_contact<CylinderFace>(p, along_y, {false, Vec3::Zero()});
+    const WallContact c = second_surface_contact(p, along_y, a.point, gap, WallSettings());
+    const WallContact c2 =
+        second_surface_contact<CylinderFace>(p, along_y, a2.point, gap, WallSettings());
+    EXPECT_EQ(a.status, WallStatus::CONVERGED) << dz;
+    EXPECT_EQ(c.status, WallStatus::CONVERGED) << dz;
+    EXPECT_NEAR(a.overlap, a2.overlap, 1e-12) << dz;
+    EXPECT_NEAR(c.overlap, c2.overlap, 1e-12) << dz;
+    EXPECT_NEAR(c.point[0], -a.point[0], 1e-9) << dz;    // the other edge
+  }
+}
+
+// the closed-form faces against the test's walls (independent formulas), at random points on
+// both sides: nearest point, normal into the particles' side, LAMMPS' radius; a cylinder's ends:
+// beyond a closed end outside the radius the rim point, the normal along the way to it; within
+// the radius, or beyond an open end, none
+TEST(SuperellipsoidWall, closed_form_faces)
+{
+  Random rng(58);
+  for (int t = 0; t < 200; ++t) {
+    const Vec3 c(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2)), axis = rng.unit();
+    const double R = log_uniform(rng, 0.1, 10.0);
+    const bool inside = t % 2 == 0;
+    const SphereFace sphere = {c, R, inside};
+    const SphereWall sphere_ref = {c, R, inside};
+    const CylinderFace cyl = {c, axis, c - 3.0 * axis, -1e3, 1e3, R, inside, false, false};
+    const CylinderWall cyl_ref = {c, axis, R, inside};
+    for (int k = 0; k < 20; ++k) {
+      const Vec3 X = c + log_uniform(rng, 0.01, 3.0) * R * rng.unit();
+      for (int which = 0; which < 2; ++which) {
+        const SurfacePoint a = which ? cyl(X) : sphere(X);
+        const SurfacePoint b = which ? cyl_ref(X) : sphere_ref(X);
+        ASSERT_TRUE(a.found);
+        EXPECT_LT((a.point - b.point).norm(), 1e-12 * (R + X.norm()));
+        EXPECT_LT((a.normal - b.normal).norm(), 1e-12);
+        EXPECT_EQ(a.radius, b.radius);
+      }
+    }
+  }
+  // the ends of a cylinder along z, radius 2, 0 <= z <= 5
+  for (const bool inside : {true, false}) {
+    const CylinderFace closed = {Vec3::Zero(), Vec3(0, 0, 1), Vec3::Zero(), 0.0, 5.0, 2.0,
+                                 inside, false, false};
+    CylinderFace open = closed;
+    open.open_lo = true;
+    const SurfacePoint rim = closed(Vec3(3.0, 0.0, -1.0));
+    ASSERT_TRUE(rim.found);
+    EXPECT_LT((rim.point - Vec3(2.0, 0.0, 0.0)).norm(), 1e-15);
+    const Vec3 away = Vec3(1.0, 0.0, -1.0).normalized();    // from the rim to the point
+    EXPECT_LT((rim.normal - (inside ? Vec3(-away) : away)).norm(), 1e-15);
+    EXPECT_FALSE(closed(Vec3(1.0, 0.0, -1.0)).found);    // below the cap: the cap answers
+    EXPECT_FALSE(open(Vec3(3.0, 0.0, -1.0)).found);      // beyond the open end
+    EXPECT_TRUE(open(Vec3(3.0, 0.0, 6.0)).found);        // the closed top's rim
+    EXPECT_FALSE(closed(Vec3(0.0, 0.0, 1.0)).found);     // on the axis
+  }
+}
