@@ -762,7 +762,10 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
                                               operator at X: W^-1 its radii of curvature)
    with the maxima where D' = 0, D'' <= 0 (the particle's radius of curvature about the axis
    below the wall's). Newton on D' where D'' < 0, else a step up the slope bounded to an arc
-   max_step L at the wall; a backtracking line search on D (halved up to 8 times). X_perp is
+   max_step L at the wall; a backtracking line search on D, halved up to 39 times (a flat
+   particle face on the wall: D varies by 1e-10 of itself over 1e-4 rad, its curvature changing
+   sign, where a step of 2^-8 of the bound overshoots; rare, and a halving costs one support
+   point). X_perp is
    ((R + D) u + D' u_t): the ascent's residual |m + n| (m = -X_perp/|X_perp|, n = u) is
    2 sin(phi/2), tan(phi) = |D'|/(R + D), converged at angle_tol as the ascent; the result
    takes the wall's normal and point from the face at X as the ascent does. Starts: the
@@ -843,7 +846,7 @@ namespace detail {
       RayPoint trial;
       bool accepted = false;
       double alpha = 1.0;
-      for (int ls = 0; ls < 9; ++ls, alpha *= 0.5) {
+      for (int ls = 0; ls < 40; ++ls, alpha *= 0.5) {
         ray_point(b, f, fr, cur.theta + alpha * step, trial);
         if (std::isfinite(trial.D) && trial.D >= cur.D - slack) {
           accepted = true;

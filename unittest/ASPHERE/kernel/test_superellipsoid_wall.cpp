@@ -1125,6 +1125,29 @@ TEST(SuperellipsoidWall, inside_cylinder_in_one_dimension)
     EXPECT_NEAR(c.overlap, c2.overlap, 1e-12) << dz;
     EXPECT_NEAR(c.point[0], -a.point[0], 1e-9) << dz;    // the other edge
   }
+
+  // a rounded cube (6,6) with a face nearly flat on the wall of the drum example (R = 14 half
+  // sides), warm from a point of that face (drum example, step 44397): D varies by 1e-10 of
+  // itself over 1e-4 rad with D'' changing sign; the line search must reach below 2^-8 of the
+  // bounded step (it stopped there, not converged, before)
+  const Shape cube6 = make_shape(0.005, 0.005, 0.005, 6.0, 6.0);
+  Mat3 rot;
+  rot << 0.010322203498914925, 0.50934243033021831, 0.86050202834173151, 0.99993892429125153,
+      -0.0018587240105517183, -0.010894624009473941, -0.0039496584893121134,
+      0.86056192909654083, -0.50933050800777546;
+  const Body flat = {&cube6, Vec3(-0.025523370258441813, 0.023271099583438485, -0.059515626059756722),
+                     rot};
+  const CylinderFace drum = {Vec3(0.0, 0.023271099583438485, 0.0), Vec3(0, 1, 0), Vec3::Zero(),
+                             -1e200, 1e200, 0.07, true, false, false};
+  const detail::RayFrame fr = detail::ray_frame(drum);
+  detail::RayPoint start;
+  detail::ray_point(flat, drum, fr, -1.2053511480509593, start);
+  const WallContact warm = surface_contact(flat, drum, {true, start.local});
+  const WallContact ascent = surface_contact<CylinderFace>(flat, drum, {false, Vec3::Zero()});
+  EXPECT_EQ(warm.status, WallStatus::CONVERGED);
+  EXPECT_EQ(ascent.status, WallStatus::CONVERGED);
+  EXPECT_NEAR(warm.overlap, ascent.overlap, 1e-15);    // 1.2275e-4
+  EXPECT_LT((warm.normal - ascent.normal).norm(), 1e-8);
 }
 
 // the closed-form faces against the test's walls (independent formulas), at random points on
