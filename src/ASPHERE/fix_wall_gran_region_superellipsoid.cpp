@@ -24,7 +24,9 @@
      through the centre's nearest point S_c normal to m_c = (X_c - S_c)/r,
      exact on a face (wall_plane_step());
    - curved faces: the deepest point by the kernel's ascent
-     (wall_surface_step()) with RegionFace as the oracle; where S_c lies on
+     (wall_surface_step()) with RegionFace as the oracle, or for spheres and
+     the sides of cylinders with the kernel's closed-form faces (round_face(),
+     inside a cylinder the one-dimensional solution); where S_c lies on
      the rim of an open face (an edge) and the face gives no contact inside
      it, the contact with the rim point S_c (wall_edge_step()).
    The wall's velocity is the region's (Region::velocity_contact()) at the
