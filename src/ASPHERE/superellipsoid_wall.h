@@ -13,9 +13,8 @@
 
 /* ----------------------------------------------------------------------
    Contact geometry of a superellipsoid and a wall (a body of infinite mass and
-   radius): plane walls in closed form, curved wall surfaces through a
-   nearest-point oracle (LAMMPS regions; spheres and cylinders in closed form),
-   the inside of a cylinder in one dimension. Header only, no LAMMPS classes.
+   radius): plane walls in closed form, curved wall surfaces known only through
+   a nearest-point oracle (LAMMPS regions). Header only, no LAMMPS classes.
 
    Conventions, written once: the wall normal m is a unit vector pointing from the
    wall into the side where the particles live (LAMMPS' dx / r). The contact point
@@ -91,9 +90,7 @@ WallContact edge_contact(const Body &b, const Vec3 &point);
      edges and corners of an exterior region): plane_contact() with the plane through S_c
      normal to m_c: exact on a face, on an edge or a corner LAMMPS' rule for spheres (the
      plane normal to the direction from the nearest point to the centre).
-   - sphere regions and the sides of cylinder regions: surface_contact() with SphereFace or
-     CylinderFace (below), the regions' nearest points in closed form;
-   - other curved faces: surface_contact() with an oracle calling, for X on the particles' side,
+   - curved faces: surface_contact() with an oracle calling, for X on the particles' side,
      surface_interior (interior region; the contact of the same iwall) or surface_exterior
      (exterior region): S = X - del, m = del / r; for X beyond the wall the other of the two
      (for an exterior region the nearest face): S = X - del, m = -del / r; radius that of the
@@ -265,7 +262,6 @@ namespace detail {
   int cold_starts(const Body &b, const Surface &surface, const WallSettings &set,
                   WallPoint start[MAX_STARTS]);
   WallContact wall_result(const Body &b, const WallPoint &p, WallStatus status, int iterations);
-  WallContact no_second_contact(const Body &b, int iterations);
 }    // namespace detail
 
 /* ----------------------------------------------------------------------
@@ -418,18 +414,6 @@ inline WallContact edge_contact(const Body &b, const Vec3 &point)
   c.touching = c.overlap > 0.0;
   c.wall_point = point;
   return c;
-}
-
-// second_surface_contact() without a second contact: not touching, the centre
-inline WallContact detail::no_second_contact(const Body &b, int iterations)
-{
-  WallContact none = {};
-  none.status = WallStatus::NO_SURFACE;
-  none.touching = false;
-  none.iterations = iterations;
-  none.overlap = -b.shape->bound_radius;
-  none.point = none.wall_point = b.center;
-  return none;
 }
 
 /* ----------------------------------------------------------------------
@@ -755,7 +739,15 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
     }
   }
   if (clearance) *clearance = std::max(-highest, 0.0);
-  if (status == WallStatus::NO_SURFACE) return detail::no_second_contact(b, iterations);
+  if (status == WallStatus::NO_SURFACE) {
+    WallContact none = {};
+    none.status = status;
+    none.touching = false;
+    none.iterations = iterations;
+    none.overlap = -b.shape->bound_radius;
+    none.point = none.wall_point = b.center;
+    return none;
+  }
   return detail::wall_result(b, best, status, iterations);
 }
 
@@ -769,11 +761,13 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
      D'' = u_t.W^-1 u_t - (R + D)            (dX/dtheta = W^-1 u_t, W the particle's shape
                                               operator at X: W^-1 its radii of curvature)
    with the maxima where D' = 0, D'' <= 0 (the particle's radius of curvature about the axis
-   below the wall's). Newton on D' where D'' < 0, else a step up the slope bounded to an arc
-   max_step L at the wall; a backtracking line search on D, halved up to 39 times (a flat
-   particle face on the wall: D varies by 1e-10 of itself over 1e-4 rad, its curvature changing
-   sign, where a step of 2^-8 of the bound overshoots; rare, and a halving costs one support
-   point). X_perp is
+   below the wall's). Newton on D' where D'' < 0, its turn at most MAX_NEWTON_TURN (in a wide
+   cylinder a turn of the particle moves its deepest point by an arc of many L at the wall),
+   else a step up the slope bounded to an arc of max_step L at the wall (a flat face of the
+   particle, whose support point crosses it); a backtracking line search on D, halved up to
+   39 times (a face nearly flat on the wall: D varies by 1e-10 of itself over 1e-4 rad and
+   D'' changes sign there, where 2^-8 of the bounded step overshoots; rare, and a halving
+   costs one support point). X_perp is
    ((R + D) u + D' u_t): the ascent's residual |m + n| (m = -X_perp/|X_perp|, n = u) is
    2 sin(phi/2), tan(phi) = |D'|/(R + D), converged at angle_tol as the ascent; the result
    takes the wall's normal and point from the face at X as the ascent does. Starts: the
@@ -840,6 +834,8 @@ namespace detail {
     return q - (f.R + p.D);
   }
 
+  constexpr double MAX_NEWTON_TURN = 0.5;    // radians
+
   inline WallStatus ray_ascend(const Body &b, const CylinderFace &f, const RayFrame &fr,
                                const WallSettings &set, RayPoint &cur, int &iterations)
   {
@@ -848,8 +844,8 @@ namespace detail {
     for (int it = 0; it < set.max_iterations; ++it, ++iterations) {
       if (cur.residual <= set.angle_tol) return WallStatus::CONVERGED;
       const double D2 = ray_curvature(b, f, cur);
-      double step = (D2 < 0.0) ? -cur.D1 / D2 : std::copysign(max_turn, cur.D1);
-      step = std::max(-max_turn, std::min(max_turn, step));
+      double step = std::copysign(max_turn, cur.D1);
+      if (D2 < 0.0) step = std::max(-MAX_NEWTON_TURN, std::min(MAX_NEWTON_TURN, -cur.D1 / D2));
       const double slack = 1e-14 * (cur.x.norm() + f.axis_point.norm() + f.R);
       RayPoint trial;
       bool accepted = false;
@@ -1036,7 +1032,15 @@ inline WallContact second_surface_contact(const Body &b, const CylinderFace &f, 
     }
   }
   if (clearance) *clearance = std::max(-highest, 0.0);
-  if (status == WallStatus::NO_SURFACE) return detail::no_second_contact(b, iterations);
+  if (status == WallStatus::NO_SURFACE) {
+    WallContact none = {};
+    none.status = status;
+    none.touching = false;
+    none.iterations = iterations;
+    none.overlap = -b.shape->bound_radius;
+    none.point = none.wall_point = b.center;
+    return none;
+  }
   return detail::ray_result(b, f, best, status, iterations);
 }
 

@@ -1075,6 +1075,35 @@ TEST(SuperellipsoidWall, inside_cylinder_in_one_dimension)
               cases, differ, double(iterations_1d) / warm_steps,
               double(iterations_2d) / warm_steps);
 
+  // wide cylinders (1e3 to 1e4 bounding radii, a drum of powder): a turn of the particle moves
+  // its deepest point by an arc of many of its sizes at the wall; warm steps turning by 2e-3 rad
+  // converge in a few Newton steps (they took up to 40, not converged, with the turns bounded
+  // to half an average radius at the wall)
+  for (const ShapeClass &sc : shape_classes()) {
+    for (const double scale : {1e3, 1e4}) {
+      const Shape s = sc.make(rng);
+      const double rb = s.bound_radius, R = scale * rb;
+      const CylinderFace wide = {Vec3::Zero(), Vec3(0, 0, 1), Vec3::Zero(), -10.0 * rb,
+                                 10.0 * rb, R, true, false, false};
+      Body b = {&s, Vec3::Zero(), rng.rotation()};
+      const Vec3 e(1.0, 0.0, 0.0);
+      b.center = (R - support_function(s, b.rot.transpose() * e) + 1e-3 * rb) * e;
+      WallContact w = surface_contact(b, wide, {false, Vec3::Zero()});
+      const Vec3 spin = rng.unit();
+      int iterations = 0;
+      for (int step = 1; step <= 50; ++step) {
+        b.rot = Eigen::AngleAxisd(2e-3, spin).toRotationMatrix() * b.rot;
+        w = surface_contact(b, wide, {true, w.body_point});
+        iterations += w.iterations;
+        EXPECT_EQ(w.status, WallStatus::CONVERGED) << sc.name << " " << scale << " " << step;
+      }
+      EXPECT_LT(iterations, 4 * 50) << sc.name << " " << scale;
+      const WallContact ascent = surface_contact<CylinderFace>(b, wide, {true, w.body_point});
+      EXPECT_NEAR(w.overlap, ascent.overlap, 1e-9 * rb) << sc.name << " " << scale;
+      EXPECT_LT((w.normal - ascent.normal).norm(), 1e-8) << sc.name << " " << scale;
+    }
+  }
+
   // a blocky (8,8) particle flat against the inside of a cylinder of radius 3: its face
   // spans 2.4 (chord sagitta 0.25 about), pushed in by 0.2 beyond its box's touch
   const Shape cube = make_shape(1.2, 0.5, 1.2, 8.0, 8.0);
