@@ -400,20 +400,22 @@ int FixWallGranRegionSuperellipsoid::faces_in_reach(int i, double cutoff, bool s
   sc[MARGIN] = 0.0;
   if (screen_it) {
     const double skin = atom->radius[i];
-    int found = region->surface(xi[0], xi[1], xi[2], cutoff + skin);
-    // none: LAMMPS' cylinders and cones report no point for a centre exactly on their axis;
-    // asked again a round-off length off every axis, the distances less that length
-    double shift = 0.0;
-    if (found == 0) {
-      const double off = 1.0e-9 * skin;
-      shift = std::sqrt(3.0) * off;
-      found = region->surface(xi[0] + off, xi[1] + off, xi[2] + off, cutoff + skin);
-    }
+    // LAMMPS' cylinders and cones report no point of their side for a centre exactly on their
+    // axis (where it has no nearest point), which would leave the side out of the margin (a
+    // grain in a narrow tube, its cap in reach: unseen while it sinks into the side): asked a
+    // round-off length off the centre, along a direction no axis of a region takes but by
+    // design, the distances less that length (no screening where that point lies beyond the
+    // surface: the centre is at the wall)
+    const double off = 1.0e-9 * skin;
+    const double shift = off * std::sqrt(1.0 + 0.49 + 0.09);
+    const double q[3] = {xi[0] + off, xi[1] + 0.7 * off, xi[2] + 0.3 * off};
+    const int found =
+        region->match(q[0], q[1], q[2]) ? region->surface(q[0], q[1], q[2], cutoff + skin) : -1;
     double nearest = cutoff + skin;
     for (int k = 0; k < found; k++) nearest = std::min(nearest, region->contact[k].r);
     nearest -= shift;
     const double beyond = cutoff * (1.0 + 1.0e-10);
-    if (nearest > beyond) {
+    if (found >= 0 && nearest > beyond) {
       for (int d = 0; d < 3; d++) sc[d] = xi[d];
       sc[MARGIN] = nearest - beyond;
       sc[CUTOFF] = cutoff;

@@ -35,6 +35,7 @@
 #include <cstdio>
 #include <cstring>
 #include <mpi.h>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -1110,6 +1111,79 @@ TEST(FixWallGranSuperellipsoid, cylinder_in_closed_form_equals_region_queries)
             std::cout << "cylinder against cone" << motion << ": run 0 " << max_diff(a0, b0)
                       << ", 200 steps " << max_diff(a, b) << ", wall load " << load0 << "\n";
     }
+}
+
+// --------------------------------------------------------------------------
+// a grain whose centre starts exactly on the axis of a static narrow tube with a cap in reach
+// (helper-17's S1): LAMMPS reports no side point for a centre on the axis, and the screening
+// took the cap's distance for its margin, so that the grain sank 0.081 into the side unseen
+// for 4000 steps and was thrown out (|F| 814). Now static (screened), INF and dynamic (zero
+// motion) tubes, cylinder and cone, give the same run: the first contact at step 10400 with
+// |F| 0.24, the largest force below 5
+// --------------------------------------------------------------------------
+
+PerAtom grain_on_tube_axis(const std::string &tube, double &fmax)
+{
+    LAMMPS *lmp = make_lammps();
+    const std::string log =
+        run_capture(lmp, {"units lj",
+                          "atom_style ellipsoid superellipsoid",
+                          "atom_modify map array",
+                          "boundary f f f",
+                          "region box block -8 8 -3 3 -3 3 units box",
+                          "create_box 1 box",
+                          "create_atoms 1 single -5.25 0.0 0.0 units box",
+                          "set group all mass 1.0",
+                          "set group all shape 1.0 0.6 0.4",
+                          "set group all block 2 2",
+                          "set group all quat 0.5557 0.8084 -0.1844 262.2",
+                          "velocity all set -0.1857 -0.1092 0.3152",
+                          "variable zero equal 0.0",
+                          "region tube " + tube + " side in units box",
+                          "fix w all wall/gran/region/superellipsoid hertz 1e5 300 tangential "
+                          "linear_history 5e4 1.0 0.5 damping viscoelastic region tube",
+                          "fix g all gravity 1.0 vector 0 0 -1",
+                          "fix vv all viscous 10",
+                          "fix 1 all nve/asphere",
+                          "timestep 2e-4",
+                          "variable fmag equal sqrt(fx[1]^2+fy[1]^2+fz[1]^2)",
+                          "thermo_style custom step v_fmag",
+                          "thermo_modify format float %20.12g",
+                          "thermo 10",
+                          "run 15500 post no"});
+    // the thermo lines: step |F|
+    fmax = 0.0;
+    std::istringstream lines(log);
+    std::string line;
+    while (std::getline(lines, line)) {
+        std::istringstream words(line);
+        long step = -1;
+        double f  = 0.0;
+        if ((words >> step >> f) && words.eof()) fmax = std::max(fmax, f);
+    }
+    PerAtom x = gather(lmp, "x");
+    destroy(lmp);
+    return x;
+}
+
+TEST(FixWallGranSuperellipsoid, grain_on_the_axis_of_a_capped_tube)
+{
+    if (!have_styles()) GTEST_SKIP();
+    double f_static = 0.0, f_inf = 0.0, f_dynamic = 0.0, f_cone = 0.0;
+    const PerAtom screened = grain_on_tube_axis("cylinder x 0 0 0.65 -6 6", f_static);
+    const PerAtom inf      = grain_on_tube_axis("cylinder x 0 0 0.65 INF INF", f_inf);
+    const PerAtom dynamic  = grain_on_tube_axis("cylinder x 0 0 0.65 -6 6 move NULL NULL v_zero",
+                                                f_dynamic);
+    const PerAtom cone     = grain_on_tube_axis("cone x 0 0 0.65 0.65 -6 6", f_cone);
+    EXPECT_LT(f_static, 5.0);    // before: 814
+    EXPECT_LT(f_cone, 5.0);
+    EXPECT_LT(max_diff(screened, dynamic), 1e-12);
+    EXPECT_LT(max_diff(screened, inf), 1e-9);
+    EXPECT_LT(max_diff(screened, cone), 1e-6);
+    if (verbose)
+        std::cout << "grain on the axis: largest |F| " << f_static << " " << f_inf << " "
+                  << f_dynamic << " " << f_cone << "; differences " << max_diff(screened, dynamic)
+                  << " " << max_diff(screened, inf) << " " << max_diff(screened, cone) << "\n";
 }
 
 // --------------------------------------------------------------------------
