@@ -13,8 +13,9 @@
 
 /* ----------------------------------------------------------------------
    Contact geometry of a superellipsoid and a wall (a body of infinite mass and
-   radius): plane walls in closed form, curved wall surfaces known only through
-   a nearest-point oracle (LAMMPS regions). Header only, no LAMMPS classes.
+   radius): plane walls in closed form, curved wall surfaces through a
+   nearest-point oracle (LAMMPS regions; spheres and cylinders in closed form),
+   the inside of a cylinder in one dimension. Header only, no LAMMPS classes.
 
    Conventions, written once: the wall normal m is a unit vector pointing from the
    wall into the side where the particles live (LAMMPS' dx / r). The contact point
@@ -90,7 +91,9 @@ WallContact edge_contact(const Body &b, const Vec3 &point);
      edges and corners of an exterior region): plane_contact() with the plane through S_c
      normal to m_c: exact on a face, on an edge or a corner LAMMPS' rule for spheres (the
      plane normal to the direction from the nearest point to the centre).
-   - curved faces: surface_contact() with an oracle calling, for X on the particles' side,
+   - sphere regions and the sides of cylinder regions: surface_contact() with SphereFace or
+     CylinderFace (below), the regions' nearest points in closed form;
+   - other curved faces: surface_contact() with an oracle calling, for X on the particles' side,
      surface_interior (interior region; the contact of the same iwall) or surface_exterior
      (exterior region): S = X - del, m = del / r; for X beyond the wall the other of the two
      (for an exterior region the nearest face): S = X - del, m = -del / r; radius that of the
@@ -262,6 +265,7 @@ namespace detail {
   int cold_starts(const Body &b, const Surface &surface, const WallSettings &set,
                   WallPoint start[MAX_STARTS]);
   WallContact wall_result(const Body &b, const WallPoint &p, WallStatus status, int iterations);
+  WallContact no_second_contact(const Body &b, int iterations);
 }    // namespace detail
 
 /* ----------------------------------------------------------------------
@@ -414,6 +418,18 @@ inline WallContact edge_contact(const Body &b, const Vec3 &point)
   c.touching = c.overlap > 0.0;
   c.wall_point = point;
   return c;
+}
+
+// second_surface_contact() without a second contact: not touching, the centre
+inline WallContact detail::no_second_contact(const Body &b, int iterations)
+{
+  WallContact none = {};
+  none.status = WallStatus::NO_SURFACE;
+  none.touching = false;
+  none.iterations = iterations;
+  none.overlap = -b.shape->bound_radius;
+  none.point = none.wall_point = b.center;
+  return none;
 }
 
 /* ----------------------------------------------------------------------
@@ -739,15 +755,7 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
     }
   }
   if (clearance) *clearance = std::max(-highest, 0.0);
-  if (status == WallStatus::NO_SURFACE) {
-    WallContact none = {};
-    none.status = status;
-    none.touching = false;
-    none.iterations = iterations;
-    none.overlap = -b.shape->bound_radius;
-    none.point = none.wall_point = b.center;
-    return none;
-  }
+  if (status == WallStatus::NO_SURFACE) return detail::no_second_contact(b, iterations);
   return detail::wall_result(b, best, status, iterations);
 }
 
@@ -1032,15 +1040,7 @@ inline WallContact second_surface_contact(const Body &b, const CylinderFace &f, 
     }
   }
   if (clearance) *clearance = std::max(-highest, 0.0);
-  if (status == WallStatus::NO_SURFACE) {
-    WallContact none = {};
-    none.status = status;
-    none.touching = false;
-    none.iterations = iterations;
-    none.overlap = -b.shape->bound_radius;
-    none.point = none.wall_point = b.center;
-    return none;
-  }
+  if (status == WallStatus::NO_SURFACE) return detail::no_second_contact(b, iterations);
   return detail::ray_result(b, f, best, status, iterations);
 }
 
