@@ -775,12 +775,13 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
    particle, whose support point crosses it); a backtracking line search on D, halved up to
    39 times (a face nearly flat on the wall: D varies by 1e-10 of itself over 1e-4 rad and
    D'' changes sign there, where 2^-8 of the bounded step overshoots; rare, and a halving
-   costs one support point). X_perp is
-   ((R + D) u + D' u_t): the ascent's residual |m + n| (m = -X_perp/|X_perp|, n = u) is
-   2 sin(phi/2), tan(phi) = |D'|/(R + D), converged at angle_tol as the ascent; the result
-   takes the wall's normal and point from the face at X as the ascent does. Starts: the
-   warm start's angle, else those of the centre and of the ascent's 14 seed points (the
-   particle's tips and corners), the deepest `starts` of them.
+   costs one support point). X_perp is ((R + D) u + D' u_t): the ascent's residual |m + n|
+   (m = -X_perp/|X_perp|, n = u) is 2 sin(phi/2), tan(phi) = |D'|/(R + D), converged at
+   angle_tol as the ascent; the result takes the wall's normal and point from the face at X
+   as the ascent does. Starts: along the particle's normal at the warm start's point (a
+   converged point is found again in no step), else the directions from the axis of the
+   ascent's seeds (the centre's support point, the 6 tips, the 8 corners; ray_seeds()), the
+   deepest `starts` of them.
 ------------------------------------------------------------------------- */
 
 namespace detail {
