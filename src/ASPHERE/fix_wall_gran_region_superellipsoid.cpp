@@ -24,9 +24,10 @@
      through the centre's nearest point S_c normal to m_c = (X_c - S_c)/r,
      exact on a face (wall_plane_step());
    - curved faces: the deepest point by the kernel's ascent
-     (wall_surface_step()) with RegionFace as the oracle, or for spheres and
-     the sides of cylinders with the kernel's closed-form faces (round_face(),
-     inside a cylinder the one-dimensional solution); where S_c lies on
+     (wall_surface_step()) with RegionFace as the oracle, or for spheres, the
+     sides of cylinders and, where the particle is clear of their rims, the
+     insides of cones with the kernel's closed-form faces (round_face(),
+     inside a cylinder or cone the one-dimensional solution); where S_c lies on
      the rim of an open face (an edge) and the face gives no contact inside
      it, the contact with the rim point S_c (wall_edge_step()).
    The wall's velocity is the region's (Region::velocity_contact()) at the
@@ -51,6 +52,7 @@
 #include <vector>
 
 using namespace LAMMPS_NS;
+using SuperEllipsoid::ConeFace;
 using SuperEllipsoid::CylinderFace;
 using SuperEllipsoid::SphereFace;
 using SuperEllipsoid::SurfacePoint;
@@ -283,13 +285,14 @@ struct FixWallGranRegionSuperellipsoid::Face {
   WallStep step;
 };
 
-// a cylinder region's axis (0, 1, 2: x, y, z of its own frame) and ends, found = false while
-// no contact has shown them (round_face())
-struct FixWallGranRegionSuperellipsoid::CylinderAxis {
+// a cylinder or cone region's axis (0, 1, 2: x, y, z of its own frame), ends and the slope
+// dR/ds of its side along the axis (0 for a cylinder), found = false while no contact has shown
+// them (round_face())
+struct FixWallGranRegionSuperellipsoid::RegionAxis {
   Region *region;
   bool found;
   int axis;
-  double lo, hi;
+  double lo, hi, slope;
 };
 
 /* ---------------------------------------------------------------------- */
@@ -342,8 +345,8 @@ void FixWallGranRegionSuperellipsoid::init()
                      idregion);
     region->reset_vel();
   }
-  // the screening and the cylinders' axes start afresh (the region may have changed)
-  cylinders.clear();
+  // the screening and the cylinders' and cones' axes start afresh (the region may have changed)
+  axes.clear();
   for (int i = 0; i < atom->nlocal; i++) screen[i][MARGIN] = 0.0;
   if (motion_resetflag) {
     if (comm->me == 0)
@@ -426,17 +429,20 @@ int FixWallGranRegionSuperellipsoid::faces_in_reach(int i, double cutoff, bool s
 }
 
 /* ----------------------------------------------------------------------
-   the axis (x, y or z of its own frame) and the ends of a cylinder region
-   with the particles inside, from the region alone (the same in every run
-   and rank): its bounding box's centre is on the axis (the box of the moved
-   region is that of its moved corners); the side contact of a point off the
-   axis there has a zero component along the axis only (RegCylinder sets it
-   to 0); the ends are the last points inside() along the axis (bisection to
-   adjacent doubles, an INF end is LAMMPS' 1e200). found = false where the
-   region has no bounding box or the point's contact does not show the axis
+   the axis (x, y or z of its own frame), the ends and the side's slope of a
+   cylinder or cone region with the particles inside, from the region alone
+   (the same in every run and rank): its bounding box's centre is on the
+   axis (the box of the moved region is that of its moved corners); the side
+   contact of a point off the axis there has, for a cylinder, a zero
+   component along the axis only (RegCylinder sets it to 0), for a cone its
+   nearest point S at the distance R(S) = -radius/2 from the axis along the
+   axis only, and the slope from two such points; the ends are the last
+   points inside() along the axis (bisection to adjacent doubles, an INF end
+   is LAMMPS' 1e200). found = false where the region has no bounding box or
+   the points' contacts do not show the axis
 ------------------------------------------------------------------------- */
 
-void FixWallGranRegionSuperellipsoid::find_axis(Region *r, CylinderAxis &c)
+void FixWallGranRegionSuperellipsoid::find_axis(Region *r, RegionAxis &c)
 {
   c.found = false;
   if (!r->bboxflag) return;
@@ -444,24 +450,62 @@ void FixWallGranRegionSuperellipsoid::find_axis(Region *r, CylinderAxis &c)
                  0.5 * (r->extent_zlo + r->extent_zhi)};
   if (r->dynamic) r->inverse_transform(q[0], q[1], q[2]);
   if (!r->inside(q[0], q[1], q[2])) return;
-  // a point a little off the axis in a direction with three distinct components
+  // points a little off the axis in directions with three distinct components
   const double span = std::min({r->extent_xhi - r->extent_xlo, r->extent_yhi - r->extent_ylo,
                                 r->extent_zhi - r->extent_zlo});
   const double off[3] = {0.11 * span, 0.07 * span, 0.05 * span};
-  double p[3] = {q[0] + off[0], q[1] + off[1], q[2] + off[2]};
+  const bool cone = strcmp(r->style, "cone") == 0;
   int axis = -1;
-  const int n = r->surface_interior(p, BIG);
-  for (int k = 0; k < n; k++) {
-    const Region::Contact &rc = r->contact[k];
-    if (rc.radius == 0.0) continue;
-    const double del[3] = {rc.delx, rc.dely, rc.delz};
-    int zeros = 0;
-    for (int d = 0; d < 3; d++)
-      if (del[d] == 0.0) {
-        axis = d;
-        zeros++;
+  double slope = 0.0;
+  if (!cone) {
+    double p[3] = {q[0] + off[0], q[1] + off[1], q[2] + off[2]};
+    const int n = r->surface_interior(p, BIG);
+    for (int k = 0; k < n; k++) {
+      const Region::Contact &rc = r->contact[k];
+      if (rc.radius == 0.0) continue;
+      const double del[3] = {rc.delx, rc.dely, rc.delz};
+      int zeros = 0;
+      for (int d = 0; d < 3; d++)
+        if (del[d] == 0.0) {
+          axis = d;
+          zeros++;
+        }
+      if (zeros != 1) return;
+    }
+  } else {
+    // the side's nearest points of q + off and q - off, with their radii
+    double S[2][3], R[2];
+    for (int side = 0; side < 2; side++) {
+      double p[3];
+      for (int d = 0; d < 3; d++) p[d] = q[d] + (side ? -off[d] : off[d]);
+      const int n = r->surface_interior(p, BIG);
+      int found = 0;
+      for (int k = 0; k < n; k++) {
+        const Region::Contact &rc = r->contact[k];
+        if (rc.radius == 0.0) continue;
+        S[side][0] = p[0] - rc.delx;
+        S[side][1] = p[1] - rc.dely;
+        S[side][2] = p[2] - rc.delz;
+        R[side] = -0.5 * rc.radius;
+        found++;
       }
-    if (zeros != 1) return;
+      if (found != 1 || !(R[side] > 0.0)) return;
+    }
+    for (int k = 0; k < 3; k++) {
+      bool on = true;
+      for (int side = 0; side < 2; side++) {
+        double d2 = 0.0;
+        for (int d = 0; d < 3; d++)
+          if (d != k) d2 += (S[side][d] - q[d]) * (S[side][d] - q[d]);
+        on = on && std::fabs(std::sqrt(d2) - R[side]) <= 1e-9 * R[side];
+      }
+      if (on) {
+        if (axis >= 0) return;
+        axis = k;
+      }
+    }
+    if (axis < 0 || S[1][axis] == S[0][axis]) return;
+    slope = (R[1] - R[0]) / (S[1][axis] - S[0][axis]);
   }
   if (axis < 0) return;
   double a[3] = {q[0], q[1], q[2]};
@@ -486,48 +530,56 @@ void FixWallGranRegionSuperellipsoid::find_axis(Region *r, CylinderAxis &c)
     }
     ends[side] = good;
   }
-  c = {r, true, axis, ends[0], ends[1]};
+  c = {r, true, axis, ends[0], ends[1], slope};
 }
 
 /* ----------------------------------------------------------------------
    the closed form of face wall of region r (face_of(): a region itself or
-   a sub-region of a union or intersect) for a particle at centre whose
-   curved contact with it is del (from its nearest point S_c to the centre),
-   with the contact's radius: 1 (sphere, SphereFace) or 2 (the side of a
-   cylinder with the particles inside, CylinderFace), 0 where the region
-   oracle answers (other regions, cylinders with the particles outside, a
-   face seen from its other side (flip), a cylinder whose axis find_axis()
-   could not find). The centre of a sphere is S_c -+ R m_c, m_c = del/|del|;
-   a point of a cylinder's axis S_c + R m_c, its axis and ends found once per
-   run, its motion now (forward_transform())
+   a sub-region of a union or intersect) for a particle (body) whose curved
+   contact with it is del (from its nearest point S_c to the centre), with
+   the contact's radius: 1 (sphere, SphereFace), 2 (the side of a cylinder
+   with the particles inside, CylinderFace), 3 (the side of a cone with the
+   particles inside, ConeFace, where the particle's bounding sphere is clear
+   of its rims and the cone's radii, ends and centre are not variables), 0
+   where the region oracle answers (other regions, cylinders and cones with
+   the particles outside, a face seen from its other side (flip), a cylinder
+   or cone whose axis find_axis() could not find, S_c not on a cone's side
+   but on a rim). The centre of a sphere is S_c -+ R m_c, m_c = del/|del|; a
+   point of a cylinder's axis S_c + R m_c, of a cone's axis S_c + R(S_c)
+   times the unit part of m_c normal to the axis (m_c = sin(alpha) axis -
+   cos(alpha) u); their axis, ends and slope found once per run, their motion
+   now (forward_transform())
 ------------------------------------------------------------------------- */
 
 int FixWallGranRegionSuperellipsoid::round_face(Region *r, int wall, bool flip,
-                                                const double *centre, const double *del,
-                                                double radius, SphereFace &sphere,
-                                                CylinderFace &cylinder)
+                                                const SuperEllipsoid::Body &body,
+                                                const double *del, double radius,
+                                                SphereFace &sphere, CylinderFace &cylinder,
+                                                ConeFace &cone)
 {
   if (flip || wall < 0 || radius == 0.0) return 0;
   const bool inside = r->interior != 0;
   if (inside != (radius < 0.0)) return 0;
-  const Vec3 X(centre[0], centre[1], centre[2]), d(del[0], del[1], del[2]);
+  const Vec3 d(del[0], del[1], del[2]);
   const double dist = d.norm();
   if (!(dist > 0.0)) return 0;
-  const Vec3 S = X - d, m = d / dist;
+  const Vec3 S = body.center - d, m = d / dist;
   if (strcmp(r->style, "sphere") == 0) {
     sphere.R = std::fabs(radius);
     sphere.inside = inside;
     sphere.centre = S + (inside ? sphere.R : -sphere.R) * m;
     return 1;
   }
-  if (!inside || wall != 2 || strcmp(r->style, "cylinder") != 0) return 0;
+  const bool is_cone = strcmp(r->style, "cone") == 0;
+  if (!inside || wall != 2 || (!is_cone && strcmp(r->style, "cylinder") != 0)) return 0;
+  if (is_cone && r->varshape) return 0;
 
-  CylinderAxis *known = nullptr;
-  for (CylinderAxis &c : cylinders)
+  RegionAxis *known = nullptr;
+  for (RegionAxis &c : axes)
     if (c.region == r) known = &c;
   if (!known) {
-    cylinders.push_back({r, false, 0, 0.0, 0.0});
-    known = &cylinders.back();
+    axes.push_back({r, false, 0, 0.0, 0.0, 0.0});
+    known = &axes.back();
     find_axis(r, *known);
   }
   if (!known->found) return 0;
@@ -543,17 +595,35 @@ int FixWallGranRegionSuperellipsoid::round_face(Region *r, int wall, bool flip,
       axis = Vec3(t[0] - o[0], t[1] - o[1], t[2] - o[2]).normalized();
     }
   }
+  const Vec3 origin(o[0], o[1], o[2]);
   const double R = 0.5 * std::fabs(radius);
-  cylinder.axis = axis;
-  cylinder.origin = Vec3(o[0], o[1], o[2]);
-  cylinder.axis_point = S + R * m;
-  cylinder.lo = known->lo;
-  cylinder.hi = known->hi;
-  cylinder.R = R;
-  cylinder.inside = true;
-  cylinder.open_lo = r->open_faces[0] != 0;
-  cylinder.open_hi = r->open_faces[1] != 0;
-  return 2;
+  if (!is_cone) {
+    cylinder.axis = axis;
+    cylinder.origin = origin;
+    cylinder.axis_point = S + R * m;
+    cylinder.lo = known->lo;
+    cylinder.hi = known->hi;
+    cylinder.R = R;
+    cylinder.inside = true;
+    cylinder.open_lo = r->open_faces[0] != 0;
+    cylinder.open_hi = r->open_faces[1] != 0;
+    return 2;
+  }
+  const double cos_a = 1.0 / std::sqrt(1.0 + known->slope * known->slope),
+               sin_a = known->slope * cos_a;
+  const Vec3 normal = m - m.dot(axis) * axis;
+  const double n = normal.norm();
+  if (!(n > 0.0) || std::fabs(m.dot(axis) - sin_a) > 1e-9) return 0;
+  cone.axis = axis;
+  cone.axis_point = S + (R / n) * normal;
+  cone.R = R;
+  cone.cos_a = cos_a;
+  cone.sin_a = sin_a;
+  const double s = axis.dot(cone.axis_point - origin);
+  cone.lo = known->lo - s;
+  cone.hi = known->hi - s;
+  cone.radius = radius;
+  return SuperEllipsoid::detail::ray_applies(body, cone) ? 3 : 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -580,6 +650,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
   std::vector<int> first(tmax);    // of each second contact, its face
   SphereFace sphere_face;
   CylinderFace cylinder_face;
+  ConeFace cone_face;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
 
@@ -664,13 +735,16 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                                                approach, faces[j].step);
         };
         const double rdel[3] = {rc.delx, rc.dely, rc.delz};
-        switch (round_face(face_region, face_wall, flip, x[i], rdel, rc.radius, sphere_face,
-                           cylinder_face)) {
+        switch (round_face(face_region, face_wall, flip, p.placed.body, rdel, rc.radius,
+                           sphere_face, cylinder_face, cone_face)) {
           case 1:
             solve(sphere_face);
             break;
           case 2:
             solve(cylinder_face);
+            break;
+          case 3:
+            solve(cone_face);
             break;
           default:
             solve(face);

@@ -42,16 +42,18 @@ class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
   // per face in reach of the particle's centre: the region's contact and the kernel's step
   struct Face;
   Face *faces;
-  // per cylinder region: its axis and ends in its own frame, once found (round_face())
-  struct CylinderAxis;
-  std::vector<CylinderAxis> cylinders;
+  // per cylinder or cone region: its axis, ends and side's slope in its own frame, once found
+  // (round_face())
+  struct RegionAxis;
+  std::vector<RegionAxis> axes;
 
   int count_beyond() override;
   bool screened(int, double) const;
   int faces_in_reach(int, double, bool);
-  void find_axis(class Region *, CylinderAxis &);
-  int round_face(class Region *, int, bool, const double *, const double *, double,
-                 SuperEllipsoid::SphereFace &, SuperEllipsoid::CylinderFace &);
+  void find_axis(class Region *, RegionAxis &);
+  int round_face(class Region *, int, bool, const SuperEllipsoid::Body &, const double *, double,
+                 SuperEllipsoid::SphereFace &, SuperEllipsoid::CylinderFace &,
+                 SuperEllipsoid::ConeFace &);
 };
 
 }    // namespace LAMMPS_NS

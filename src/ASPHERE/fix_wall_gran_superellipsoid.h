@@ -33,6 +33,8 @@ struct WallStep;
 struct WallStepSettings;
 struct SphereFace;
 struct CylinderFace;
+struct ConeFace;
+struct Body;
 }    // namespace SuperEllipsoid
 
 namespace LAMMPS_NS {

@@ -169,6 +169,44 @@ struct CylinderFace {
   }
 };
 
+// The side of a cone region with the particles inside, near a particle whose every point is
+// nearest to the side itself, not to a rim (detail::ray_applies()): about the axis through
+// axis_point along the unit axis, radius R at axis_point and R + s tan(alpha) at the axial
+// coordinate s = axis.(X - axis_point), from s = lo to s = hi (alpha > 0: widening along
+// axis). X off the axis with its generator coordinate (the distance along the side from the
+// rim at lo, in the meridian plane of X) in [0, length]: the outward normal n = cos(alpha) u -
+// sin(alpha) axis (u the direction from the axis to X), S = X - depth n with depth = n.(X -
+// axis_point) - R cos(alpha), m = -n; none elsewhere. radius: the centre's contact's (LAMMPS'
+// -2 R(S_c)), reported only, as for the faces the region answers
+struct ConeFace {
+  Vec3 axis_point, axis;
+  double R, cos_a, sin_a;
+  double lo, hi;
+  double radius;
+  // of a point at radius r from the axis and axial coordinate s: (r - R_lo) sin + (s - lo) cos
+  double generator(double r, double s) const
+  {
+    return (r - (R + lo * sin_a / cos_a)) * sin_a + (s - lo) * cos_a;
+  }
+  double length() const { return (hi - lo) / cos_a; }
+  SurfacePoint operator()(const Vec3 &X) const
+  {
+    SurfacePoint out = {false, X, Vec3::Zero(), radius};
+    const Vec3 d = X - axis_point;
+    const double s = axis.dot(d);
+    const Vec3 perp = d - s * axis;
+    const double r = perp.norm();
+    if (!(r > 0.0)) return out;
+    const double t = generator(r, s);
+    if (!(t >= 0.0 && t <= length())) return out;
+    const Vec3 n = (cos_a / r) * perp - sin_a * axis;
+    out.point = X - (n.dot(d) - R * cos_a) * n;
+    out.normal = -n;
+    out.found = true;
+    return out;
+  }
+};
+
 // warm start: WallContact::body_point of the last step (any point but the centre: it is
 // projected onto the surface along its ray). History: 3 doubles; all zero (a fresh LAMMPS
 // history) can stand for no guess, as the centre is never a surface point.
@@ -216,10 +254,17 @@ WallContact second_surface_contact(const Body &b, const Surface &surface, const 
 // Inside a cylinder (CylinderFace with the particles inside) the deepest point is found in
 // one dimension (below, detail::ray_ascend()) when the particle's bounding sphere lies between
 // the face's ends, where every surface point is on the face; otherwise (and outside a
-// cylinder) by the templates above. The same contacts as they find, to the tolerances.
+// cylinder) by the templates above; inside a cone (ConeFace) the same where its bounding
+// sphere lies between the side's rims. The same contacts as the templates find, to the
+// tolerances.
 WallContact surface_contact(const Body &b, const CylinderFace &face, const WallGuess &guess,
                             const WallSettings &settings = WallSettings());
 WallContact second_surface_contact(const Body &b, const CylinderFace &face, const Vec3 &first,
+                                   double apart, const WallSettings &set,
+                                   double *clearance = nullptr);
+WallContact surface_contact(const Body &b, const ConeFace &face, const WallGuess &guess,
+                            const WallSettings &settings = WallSettings());
+WallContact second_surface_contact(const Body &b, const ConeFace &face, const Vec3 &first,
                                    double apart, const WallSettings &set,
                                    double *clearance = nullptr);
 
@@ -769,14 +814,21 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
      D'' = u_t.W^-1 u_t - (R + D)            (dX/dtheta = W^-1 u_t, W the particle's shape
                                               operator at X: W^-1 its radii of curvature)
    with the maxima where D' = 0, D'' <= 0 (the particle's radius of curvature about the axis
-   below the wall's). Newton on D' where D'' < 0, its turn at most MAX_NEWTON_TURN (in a wide
-   cylinder a turn of the particle moves its deepest point by an arc of many L at the wall),
-   else a step up the slope bounded to an arc of max_step L at the wall (a flat face of the
-   particle, whose support point crosses it); a backtracking line search on D, halved up to
-   39 times (a face nearly flat on the wall: D varies by 1e-10 of itself over 1e-4 rad and
-   D'' changes sign there, where 2^-8 of the bounded step overshoots; rare, and a halving
-   costs one support point). X_perp is ((R + D) u + D' u_t): the ascent's residual |m + n|
-   (m = -X_perp/|X_perp|, n = u) is 2 sin(phi/2), tan(phi) = |D'|/(R + D), converged at
+   below the wall's). Inside a cone of half angle alpha (radius R at A, R + s tan(alpha) at
+   the axial coordinate s) the depth of X in its meridian plane is cos(alpha) |X_perp| -
+   sin(alpha) s - R cos(alpha) = max_u w(u).(X - A) - R cos(alpha), w = cos(alpha) u -
+   sin(alpha) axis the side's outward normal, so that h is taken along w(theta), unit and
+   normal to w_t = cos(alpha) u_t:
+     D'  = cos(alpha) u_t.(X - A),   D'' = cos(alpha)^2 u_t.W^-1 u_t - cos(alpha) u.(X - A)
+   (w'' = -cos(alpha) u); the cylinder is alpha = 0. Newton on D' where D'' < 0, its turn at
+   most MAX_NEWTON_TURN (in a wide cylinder a turn of the particle moves its deepest point by
+   an arc of many L at the wall), else a step up the slope bounded to an arc of max_step L at
+   the wall (a flat face of the particle, whose support point crosses it); a backtracking line
+   search on D, halved up to 39 times (a face nearly flat on the wall: D varies by 1e-10 of
+   itself over 1e-4 rad and D'' changes sign there, where 2^-8 of the bounded step overshoots;
+   rare, and a halving costs one support point). X_perp is (r u + u_t.(X - A) u_t), r =
+   u.(X - A) (R + D in the cylinder): the ascent's residual |m + n| (m = -w at the direction of
+   X_perp, n = w) is cos(alpha) 2 sin(phi/2), tan(phi) = |u_t.(X - A)| / r, converged at
    angle_tol as the ascent; the result takes the wall's normal and point from the face at X
    as the ascent does. Starts: along the particle's normal at the warm start's point (a
    converged point is found again in no step), else the directions from the axis of the
@@ -788,8 +840,8 @@ namespace detail {
   struct RayPoint {
     double theta;     // NaN: not yet needed (ray_ascend() sets it from u)
     Vec3 u, ut;       // u(theta) and du/dtheta
-    Vec3 local, x;    // the support point along u, body and space frame
-    double D, D1;     // depth u.(X - A) - R and D'
+    Vec3 local, x;    // the support point along w(u), body and space frame
+    double D, D1;     // depth and D'
     double residual;
   };
 
@@ -798,40 +850,92 @@ namespace detail {
     double angle(const Vec3 &d) const { return std::atan2(e2.dot(d), e1.dot(d)); }
   };
 
-  // the support point along u = u(theta) (its derivative ut)
-  inline void ray_point(const Body &b, const CylinderFace &f, const Vec3 &u, const Vec3 &ut,
-                        double theta, RayPoint &p)
+  // what the two faces differ in: the support direction w(u), the depth of a point X at
+  // d = X - A, its radius from the axis r (and D' with u_t), D'' from the particle's radius of
+  // curvature q along u_t, the radius a result takes where the face has no nearest point
+  inline Vec3 ray_direction(const CylinderFace &, const Vec3 &u)
+  {
+    return u;
+  }
+  inline Vec3 ray_direction(const ConeFace &f, const Vec3 &u)
+  {
+    return f.cos_a * u - f.sin_a * f.axis;
+  }
+  inline double ray_depth(const CylinderFace &f, const Vec3 &, double r)
+  {
+    return r - f.R;
+  }
+  inline double ray_depth(const ConeFace &f, const Vec3 &d, double r)
+  {
+    return f.cos_a * r - f.sin_a * f.axis.dot(d) - f.R * f.cos_a;
+  }
+  // 2 sin(phi/2) = sqrt(2 (1 - cos(phi))), 1 - cos(phi) = t^2 / (h (h + r)), h = |(r, t)|
+  inline double ray_residual(double r, double t)
+  {
+    const double h = std::sqrt(r * r + t * t);
+    return (t > 0.0) ? t * std::sqrt(2.0 / (h * (h + r))) : 0.0;
+  }
+  inline void ray_depths(const CylinderFace &f, const Vec3 &d, RayPoint &p)
+  {
+    p.D = p.u.dot(d) - f.R;
+    p.D1 = p.ut.dot(d);
+    p.residual = ray_residual(f.R + p.D, std::fabs(p.D1));
+  }
+  inline void ray_depths(const ConeFace &f, const Vec3 &d, RayPoint &p)
+  {
+    const double r = p.u.dot(d), t = p.ut.dot(d);
+    p.D = ray_depth(f, d, r);
+    p.D1 = f.cos_a * t;
+    p.residual = f.cos_a * ray_residual(r, std::fabs(t));
+  }
+  inline double ray_second(const CylinderFace &f, const RayPoint &p, double q)
+  {
+    return q - (f.R + p.D);
+  }
+  inline double ray_second(const ConeFace &f, const RayPoint &p, double q)
+  {
+    return f.cos_a * f.cos_a * q - f.cos_a * p.u.dot(p.x - f.axis_point);
+  }
+  inline double ray_wall_radius(const CylinderFace &f)
+  {
+    return -2.0 * f.R;
+  }
+  inline double ray_wall_radius(const ConeFace &f)
+  {
+    return f.radius;
+  }
+
+  // the support point along w(u) = w(u(theta)) (u's derivative ut)
+  template <class Face>
+  inline void ray_point(const Body &b, const Face &f, const Vec3 &u, const Vec3 &ut, double theta,
+                        RayPoint &p)
   {
     p.theta = theta;
     p.u = u;
     p.ut = ut;
-    p.local = support_point(*b.shape, b.rot.transpose() * p.u);
+    p.local = support_point(*b.shape, b.rot.transpose() * ray_direction(f, p.u));
     p.x = b.center + b.rot * p.local;
-    const Vec3 d = p.x - f.axis_point;
-    p.D = p.u.dot(d) - f.R;
-    p.D1 = p.ut.dot(d);
-    // 2 sin(phi/2) = sqrt(2 (1 - cos(phi))), 1 - cos(phi) = t^2 / (h (h + r)), h = |(r, t)|
-    const double r = f.R + p.D, t = std::fabs(p.D1), h = std::sqrt(r * r + t * t);
-    p.residual = (t > 0.0) ? t * std::sqrt(2.0 / (h * (h + r))) : 0.0;
+    ray_depths(f, p.x - f.axis_point, p);
   }
-  inline void ray_point(const Body &b, const CylinderFace &f, const RayFrame &fr, double theta,
-                        RayPoint &p)
+  template <class Face>
+  inline void ray_point(const Body &b, const Face &f, const RayFrame &fr, double theta, RayPoint &p)
   {
     const double c = std::cos(theta), s = std::sin(theta);
     ray_point(b, f, c * fr.e1 + s * fr.e2, c * fr.e2 - s * fr.e1, theta, p);
   }
 
   // D'' at p: u_t.W^-1 u_t from the shape operator K in the tangent basis (u_t, n x u_t) of
-  // the body frame, (K^-1)_11 = K_22 / det K: infinite where K is singular along a direction
-  // with a u_t component (the point slides along a flat direction as u turns); 1 / K_11 where
-  // it is singular along n x u_t alone (K_12 = K_22 = 0: a face flat along the axis, the
-  // section normal to it curved), the limit of K_22 / det K there
-  inline double ray_curvature(const Body &b, const CylinderFace &f, const RayPoint &p)
+  // the body frame (n = w), (K^-1)_11 = K_22 / det K: infinite where K is singular along a
+  // direction with a u_t component (the point slides along a flat direction as u turns); 1 /
+  // K_11 where it is singular along n x u_t alone (K_12 = K_22 = 0: a face flat along the
+  // axis, the section normal to it curved), the limit of K_22 / det K there
+  template <class Face> inline double ray_curvature(const Body &b, const Face &f, const RayPoint &p)
   {
     Vec3 g;
     Mat3 H;
     shape_local(*b.shape, p.local, &g, &H);
-    const Vec3 n = b.rot.transpose() * p.u, t1 = b.rot.transpose() * p.ut, t2 = n.cross(t1);
+    const Vec3 n = b.rot.transpose() * ray_direction(f, p.u), t1 = b.rot.transpose() * p.ut,
+               t2 = n.cross(t1);
     const Vec3 Ht1 = H * t1, Ht2 = H * t2;
     const double k11 = t1.dot(Ht1), k12 = 0.5 * (t1.dot(Ht2) + t2.dot(Ht1)), k22 = t2.dot(Ht2);
     const double det = k11 * k22 - k12 * k12, tiny = 1e-12 * (std::fabs(k11) + std::fabs(k22));
@@ -840,12 +944,13 @@ namespace detail {
       q = g.norm() / k11;
     else if (det > 0.0 && k22 >= 0.0)
       q = g.norm() * k22 / det;
-    return q - (f.R + p.D);
+    return ray_second(f, p, q);
   }
 
   constexpr double MAX_NEWTON_TURN = 0.5;    // radians
 
-  inline WallStatus ray_ascend(const Body &b, const CylinderFace &f, const RayFrame &fr,
+  template <class Face>
+  inline WallStatus ray_ascend(const Body &b, const Face &f, const RayFrame &fr,
                                const WallSettings &set, RayPoint &cur, int &iterations)
   {
     const double max_turn = set.max_step * b.shape->avg_radius / f.R;
@@ -891,8 +996,24 @@ namespace detail {
     const double s = f.axis.dot(p.x - f.origin);
     return s >= f.lo && s <= f.hi;
   }
+  // inside a cone: every point of the bounding sphere nearest to the side itself, its
+  // generator coordinate strictly between the rims (that coordinate changes by at most the
+  // displacement), the cone's radius positive there
+  inline bool ray_applies(const Body &b, const ConeFace &f)
+  {
+    const Vec3 d = b.center - f.axis_point;
+    const double s = f.axis.dot(d), r = (d - s * f.axis).norm(), rb = b.shape->bound_radius;
+    const double t = f.generator(r, s);
+    return f.cos_a > 0.0 && f.R > 0.0 && t - rb > 0.0 && t + rb < f.length();
+  }
+  inline bool ray_on_face(const ConeFace &f, const RayPoint &p)
+  {
+    const Vec3 d = p.x - f.axis_point;
+    const double s = f.axis.dot(d), t = f.generator((d - s * f.axis).norm(), s);
+    return t >= 0.0 && t <= f.length();
+  }
 
-  inline RayFrame ray_frame(const CylinderFace &f)
+  template <class Face> inline RayFrame ray_frame(const Face &f)
   {
     RayFrame fr;
     fr.e1 = f.axis.unitOrthogonal();
@@ -900,7 +1021,7 @@ namespace detail {
     return fr;
   }
 
-  // the seeds of the ascent's cold start (cold_starts()), with the same depths |X_perp| - R:
+  // the seeds of the ascent's cold start (cold_starts()), with the same depths (|X_perp| - R):
   // the support point along u of the centre's direction from the axis, the particle's 6 tips
   // and 8 corners; the `wanted` deepest, deepest first, as the starts of ray_ascend() (the
   // support point along the direction of the seed from the axis)
@@ -908,7 +1029,8 @@ namespace detail {
     double depth;
     Vec3 x, perp;    // the point, its offset normal to the axis
   };
-  inline int ray_seeds(const Body &b, const CylinderFace &f, int wanted, RaySeed *seed)
+  template <class Face>
+  inline int ray_seeds(const Body &b, const Face &f, int wanted, RaySeed *seed)
   {
     const Shape &s = *b.shape;
     int count = 0;
@@ -919,7 +1041,7 @@ namespace detail {
       p.perp = d - f.axis.dot(d) * f.axis;
       const double r = p.perp.norm();
       if (!(r > 0.0)) return;
-      p.depth = r - f.R;
+      p.depth = ray_depth(f, d, r);
       int k = std::min(count, wanted - 1);
       if (count == wanted && !(p.depth > seed[k].depth)) return;
       for (; k > 0 && seed[k - 1].depth < p.depth; --k) seed[k] = seed[k - 1];
@@ -941,108 +1063,133 @@ namespace detail {
   }
 
   // the start of an ascent from a seed: the support point along its direction from the axis
-  inline void ray_start(const Body &b, const CylinderFace &f, const RaySeed &seed, RayPoint &p)
+  template <class Face>
+  inline void ray_start(const Body &b, const Face &f, const RaySeed &seed, RayPoint &p)
   {
     const Vec3 u = seed.perp.normalized();
     ray_point(b, f, u, f.axis.cross(u), std::numeric_limits<double>::quiet_NaN(), p);
   }
 
   // the contact at p, the wall's normal and point from the face as the ascent's result
-  inline WallContact ray_result(const Body &b, const CylinderFace &f, const RayPoint &p,
-                                WallStatus status, int iterations)
+  template <class Face>
+  inline WallContact ray_result(const Body &b, const Face &f, const RayPoint &p, WallStatus status,
+                                int iterations)
   {
     WallPoint w;
     w.local = p.local;
     w.x = p.x;
     w.wall = f(p.x);
     if (!w.wall.found) {    // X on the axis (a particle wider than the cylinder)
-      w.wall = {true, p.x - p.D * p.u, -p.u, -2.0 * f.R};
+      const Vec3 n = ray_direction(f, p.u);
+      w.wall = {true, p.x - p.D * n, -n, ray_wall_radius(f)};
     }
     w.depth = w.wall.normal.dot(w.wall.point - p.x);
     return wall_result(b, w, status, iterations);
+  }
+
+  template <class Face>
+  inline WallContact ray_contact(const Body &b, const Face &f, const WallGuess &guess,
+                                 const WallSettings &set)
+  {
+    if (!detail::ray_applies(b, f)) return surface_contact<Face>(b, f, guess, set);
+    const detail::RayFrame fr = detail::ray_frame(f);
+    detail::RayPoint cur;
+    int iterations = 0;
+    // warm: along the particle's normal at the guess (the support point's direction: a converged
+    // point is found again, to round-off, in no step), or the guess's direction from the axis
+    if (guess.valid && guess.point.allFinite() && guess.point != Vec3::Zero()) {
+      Vec3 g;
+      shape_local(*b.shape, guess.point, &g, nullptr);
+      Vec3 n = b.rot * g;
+      n -= f.axis.dot(n) * f.axis;
+      if (!(n.squaredNorm() > 1e-12 * g.squaredNorm()) || !n.allFinite()) {
+        n = b.center + b.rot * guess.point - f.axis_point;
+        n -= f.axis.dot(n) * f.axis;
+      }
+      if (n.squaredNorm() > 0.0 && n.allFinite()) {
+        const Vec3 u = n.normalized();
+        detail::ray_point(b, f, u, f.axis.cross(u), std::numeric_limits<double>::quiet_NaN(), cur);
+        const WallStatus status = detail::ray_ascend(b, f, fr, set, cur, iterations);
+        if (!detail::ray_on_face(f, cur)) return surface_contact<Face>(b, f, guess, set);
+        return detail::ray_result(b, f, cur, status, iterations);
+      }
+    }
+    // cold: as surface_contact(), the deepest of the ascents from the best seeds
+    detail::RaySeed seed[detail::MAX_STARTS];
+    const int wanted = set.seeds ? std::min(std::max(set.starts, 1), detail::MAX_STARTS) : 1;
+    const int count = detail::ray_seeds(b, f, set.seeds ? wanted : 1, seed);
+    WallStatus status = WallStatus::NO_SURFACE;
+    for (int k = 0; k < count; ++k) {
+      detail::RayPoint p;
+      detail::ray_start(b, f, seed[k], p);
+      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
+      const double slack = 1e-14 * (p.x.norm() + f.axis_point.norm() + b.shape->avg_radius);
+      if (k == 0 || p.D > cur.D + slack || (p.D >= cur.D - slack && p.residual < cur.residual)) {
+        cur = p;
+        status = st;
+      }
+    }
+    if (count == 0 || !detail::ray_on_face(f, cur)) return surface_contact<Face>(b, f, guess, set);
+    return detail::ray_result(b, f, cur, status, iterations);
+  }
+
+  template <class Face>
+  inline WallContact ray_second_contact(const Body &b, const Face &f, const Vec3 &first,
+                                        double apart, const WallSettings &set, double *clearance)
+  {
+    if (!detail::ray_applies(b, f))
+      return second_surface_contact<Face>(b, f, first, apart, set, clearance);
+    const detail::RayFrame fr = detail::ray_frame(f);
+    // as second_surface_contact(), with the same seeds, their depths and the same gain
+    detail::RaySeed seed[detail::MAX_STARTS];
+    const int count = detail::ray_seeds(b, f, detail::MAX_STARTS, seed);
+    WallStatus status = WallStatus::NO_SURFACE;
+    int iterations = 0;
+    const double gain = 0.25 * b.shape->bound_radius;
+    double highest = -b.shape->bound_radius;
+    if (count > 0) highest = seed[0].depth + gain;
+    detail::RayPoint best;
+    for (int k = 0; k < count; ++k) {
+      if (seed[k].depth < -gain) break;
+      if ((seed[k].x - first).norm() <= apart) continue;
+      detail::RayPoint p;
+      detail::ray_start(b, f, seed[k], p);
+      if ((p.x - first).norm() <= apart) continue;    // its first step is at the first contact
+      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
+      if (!detail::ray_on_face(f, p))
+        return second_surface_contact<Face>(b, f, first, apart, set, clearance);
+      if ((p.x - first).norm() <= apart) continue;
+      highest = std::max(highest, p.D);
+      if (status == WallStatus::NO_SURFACE || p.D > best.D) {
+        best = p;
+        status = st;
+      }
+    }
+    if (clearance) *clearance = std::max(-highest, 0.0);
+    if (status == WallStatus::NO_SURFACE) return detail::no_second_contact(b, iterations);
+    return detail::ray_result(b, f, best, status, iterations);
   }
 }    // namespace detail
 
 inline WallContact surface_contact(const Body &b, const CylinderFace &f, const WallGuess &guess,
                                    const WallSettings &set)
 {
-  if (!detail::ray_applies(b, f)) return surface_contact<CylinderFace>(b, f, guess, set);
-  const detail::RayFrame fr = detail::ray_frame(f);
-  detail::RayPoint cur;
-  int iterations = 0;
-  // warm: along the particle's normal at the guess (the support point's direction: a converged
-  // point is found again, to round-off, in no step), or the guess's direction from the axis
-  if (guess.valid && guess.point.allFinite() && guess.point != Vec3::Zero()) {
-    Vec3 g;
-    shape_local(*b.shape, guess.point, &g, nullptr);
-    Vec3 n = b.rot * g;
-    n -= f.axis.dot(n) * f.axis;
-    if (!(n.squaredNorm() > 1e-12 * g.squaredNorm()) || !n.allFinite()) {
-      n = b.center + b.rot * guess.point - f.axis_point;
-      n -= f.axis.dot(n) * f.axis;
-    }
-    if (n.squaredNorm() > 0.0 && n.allFinite()) {
-      const Vec3 u = n.normalized();
-      detail::ray_point(b, f, u, f.axis.cross(u), std::numeric_limits<double>::quiet_NaN(), cur);
-      const WallStatus status = detail::ray_ascend(b, f, fr, set, cur, iterations);
-      if (!detail::ray_on_face(f, cur)) return surface_contact<CylinderFace>(b, f, guess, set);
-      return detail::ray_result(b, f, cur, status, iterations);
-    }
-  }
-  // cold: as surface_contact(), the deepest of the ascents from the best seeds
-  detail::RaySeed seed[detail::MAX_STARTS];
-  const int wanted = set.seeds ? std::min(std::max(set.starts, 1), detail::MAX_STARTS) : 1;
-  const int count = detail::ray_seeds(b, f, set.seeds ? wanted : 1, seed);
-  WallStatus status = WallStatus::NO_SURFACE;
-  for (int k = 0; k < count; ++k) {
-    detail::RayPoint p;
-    detail::ray_start(b, f, seed[k], p);
-    const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
-    const double slack = 1e-14 * (p.x.norm() + f.axis_point.norm() + b.shape->avg_radius);
-    if (k == 0 || p.D > cur.D + slack || (p.D >= cur.D - slack && p.residual < cur.residual)) {
-      cur = p;
-      status = st;
-    }
-  }
-  if (count == 0 || !detail::ray_on_face(f, cur))
-    return surface_contact<CylinderFace>(b, f, guess, set);
-  return detail::ray_result(b, f, cur, status, iterations);
+  return detail::ray_contact(b, f, guess, set);
 }
-
+inline WallContact surface_contact(const Body &b, const ConeFace &f, const WallGuess &guess,
+                                   const WallSettings &set)
+{
+  return detail::ray_contact(b, f, guess, set);
+}
 inline WallContact second_surface_contact(const Body &b, const CylinderFace &f, const Vec3 &first,
                                           double apart, const WallSettings &set, double *clearance)
 {
-  if (!detail::ray_applies(b, f))
-    return second_surface_contact<CylinderFace>(b, f, first, apart, set, clearance);
-  const detail::RayFrame fr = detail::ray_frame(f);
-  // as second_surface_contact(), with the same seeds, their depths and the same gain
-  detail::RaySeed seed[detail::MAX_STARTS];
-  const int count = detail::ray_seeds(b, f, detail::MAX_STARTS, seed);
-  WallStatus status = WallStatus::NO_SURFACE;
-  int iterations = 0;
-  const double gain = 0.25 * b.shape->bound_radius;
-  double highest = -b.shape->bound_radius;
-  if (count > 0) highest = seed[0].depth + gain;
-  detail::RayPoint best;
-  for (int k = 0; k < count; ++k) {
-    if (seed[k].depth < -gain) break;
-    if ((seed[k].x - first).norm() <= apart) continue;
-    detail::RayPoint p;
-    detail::ray_start(b, f, seed[k], p);
-    if ((p.x - first).norm() <= apart) continue;    // its first step is at the first contact
-    const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
-    if (!detail::ray_on_face(f, p))
-      return second_surface_contact<CylinderFace>(b, f, first, apart, set, clearance);
-    if ((p.x - first).norm() <= apart) continue;
-    highest = std::max(highest, p.D);
-    if (status == WallStatus::NO_SURFACE || p.D > best.D) {
-      best = p;
-      status = st;
-    }
-  }
-  if (clearance) *clearance = std::max(-highest, 0.0);
-  if (status == WallStatus::NO_SURFACE) return detail::no_second_contact(b, iterations);
-  return detail::ray_result(b, f, best, status, iterations);
+  return detail::ray_second_contact(b, f, first, apart, set, clearance);
+}
+inline WallContact second_surface_contact(const Body &b, const ConeFace &f, const Vec3 &first,
+                                          double apart, const WallSettings &set, double *clearance)
+{
+  return detail::ray_second_contact(b, f, first, apart, set, clearance);
 }
 
 /* ---------------------------------------------------------------------- */

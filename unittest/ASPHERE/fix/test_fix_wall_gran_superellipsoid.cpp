@@ -34,7 +34,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <mpi.h>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -1012,14 +1014,17 @@ TEST(FixWallGranSuperellipsoid, concave_second_contacts_static_equals_dynamic)
 }
 
 // --------------------------------------------------------------------------
-// the curved side of a cylinder in closed form (CylinderFace, its deepest points in one
-// dimension) gives the contacts the region's queries give: the same cylinder as a cone of equal
-// radii (the ascent with RegCone's nearest points), static and rotating about its axis. Grains
-// of two shapes pushed against the side (gravity across the axis, viscous damping; flat faces
-// on the concave wall: second contacts), read from a data file (cold starts): forces and torques
-// at run 0 within 1e-9 of the gravity force, positions, forces and torques after 200 steps
-// within 1e-8 (measured: 2.8e-10 and 2.8e-9; each solver stops where the normals agree to 1e-10
-// rad, or 1e-8 at its round-off floor, so that the two contact points differ by that much)
+// the curved sides of cylinders and cones in closed form (CylinderFace, ConeFace, their deepest
+// points in one dimension) give the contacts the region's queries give: the same cylinder or
+// cone as a cone with its radii given as equal-style variables (a varshape cone, which the fix
+// leaves to the ascent with RegCone's nearest points), static and rotating about its axis.
+// Grains of two shapes pushed against the side (gravity across the axis, viscous damping; flat
+// faces on the concave wall: second contacts), read from a data file (cold starts): forces and
+// torques at run 0 within 1e-9 of the gravity force, positions, forces and torques after 200
+// steps within 1e-8 (measured: cylinder 2.8e-10 and 2.8e-9, cone 2.5e-10 and 1.6e-9; each
+// solver stops where the normals agree to 1e-10 rad, or 1e-8 at its round-off floor, so that
+// the two contact points differ by that much); the one-dimensional solution takes fewer Newton
+// steps per ascent (cylinder 3.2 against 6)
 // --------------------------------------------------------------------------
 
 const std::vector<std::string> grains_against_side_setup = {
@@ -1034,12 +1039,11 @@ const std::vector<std::string> grains_against_side_setup = {
 const std::string grains_against_side_model =
     "hertz 1.0e5 20.0 tangential linear_history 5.0e4 1.0 0.5 damping viscoelastic";
 
-// the settled grains in a data file (once)
-const std::string &grains_against_side_data()
+// the grains settled against the side of `wall` (side in) in a data file (once per file)
+std::string grains_against_side_data(const std::string &wall, const std::string &file)
 {
-    static const std::string file = "wall-gse-against-side.data";
-    static bool written           = false;
-    if (written) return file;
+    static std::map<std::string, bool> written;
+    if (written[file]) return file;
     LAMMPS *lmp = make_lammps();
     run(lmp, grains_against_side_setup);
     run(lmp, {"region cloud cylinder z 0 0 2.0 -2.0 2.0 units box",
@@ -1049,7 +1053,7 @@ const std::string &grains_against_side_data()
               "set type 1 shape 1.0 0.7 0.5 block 4.0 3.0",
               "set type 2 shape 0.9 0.9 0.6 block 8.0 8.0",
               "set group all quat/random 3371",
-              "region drum cylinder z 0 0 3.0 -3.5 3.5 side in units box",
+              "region drum " + wall + " side in units box",
               "fix w all wall/gran/region/superellipsoid " + grains_against_side_model +
                   " region drum",
               "fix 1 all nve/asphere",
@@ -1059,18 +1063,19 @@ const std::string &grains_against_side_data()
               "run 20000 post no",
               "write_data " + file});
     destroy(lmp);
-    written = true;
+    written[file] = true;
     return file;
 }
 
-PerAtom grains_against_side(const std::string &shape, const std::string &motion, int steps,
-                            double &load, std::string &log)
+PerAtom grains_against_side(const std::string &data, const std::string &shape,
+                            const std::string &motion, int steps, double &load, std::string &log)
 {
     LAMMPS *lmp = make_lammps();
     run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-              "boundary f f f", "comm_modify vel yes",
-              "read_data " + grains_against_side_data()});
+              "boundary f f f", "comm_modify vel yes", "read_data " + data});
     log           = run_capture(lmp, {"variable theta equal 0.5*elapsed*dt",
+                                      "variable r equal 3.0", "variable rlo equal 2.4",
+                                      "variable rhi equal 3.6",
                                       "region drum " + shape + " side in units box" + motion,
                                       "fix w all wall/gran/region/superellipsoid " +
                                           grains_against_side_model + " region drum",
@@ -1086,31 +1091,58 @@ PerAtom grains_against_side(const std::string &shape, const std::string &motion,
     return state;
 }
 
+// Newton steps per ascent of the curved faces in a run's statistics line
+double newton_steps(const std::string &log)
+{
+    std::smatch m;
+    if (!std::regex_search(log, m, std::regex("ascents, ([0-9.]+) Newton steps each"))) return -1.0;
+    return std::stod(m[1]);
+}
+
+void closed_form_equals_region_queries(const std::string &data, const std::string &closed,
+                                       const std::string &queried)
+{
+    for (const std::string motion : {"", " rotate v_theta 0 0 0 0 0 1"}) {
+        double load0 = 0.0, load0_queried = 0.0, load = 0.0, load_queried = 0.0;
+        std::string log, log_queried;
+        const PerAtom a0 = grains_against_side(data, closed, motion, 0, load0, log);
+        const PerAtom b0 = grains_against_side(data, queried, motion, 0, load0_queried, log_queried);
+        EXPECT_GT(load0, 0.1) << closed << motion;    // grains in contact with the wall
+        EXPECT_LT(max_diff(a0, b0), 1e-9) << closed << motion;
+        const PerAtom a = grains_against_side(data, closed, motion, 200, load, log);
+        const PerAtom b = grains_against_side(data, queried, motion, 200, load_queried, log_queried);
+        ASSERT_EQ(a.size(), 48u);
+        EXPECT_LT(max_diff(a, b), 1e-8) << closed << motion;
+        EXPECT_NEAR(load, load_queried, 1e-8) << closed << motion;
+        // (the ascent of the region's queries does not converge once in the rotating drum, a
+        // flat face of an (8,8) grain on the concave wall: its deepest point found is within
+        // the tolerance above all the same)
+        EXPECT_THAT(log, ContainsRegex(" 0 not converged, 0 stopped at a face's end"));
+        EXPECT_LT(newton_steps(log), 0.8 * newton_steps(log_queried)) << closed << motion;
+        if (verbose)
+            std::cout << closed << " against " << queried << motion << ": run 0 "
+                      << max_diff(a0, b0) << ", 200 steps " << max_diff(a, b) << ", wall load "
+                      << load0 << ", Newton steps per ascent " << newton_steps(log) << " against "
+                      << newton_steps(log_queried) << "\n";
+    }
+}
+
 TEST(FixWallGranSuperellipsoid, cylinder_in_closed_form_equals_region_queries)
 {
     if (!have_styles()) GTEST_SKIP();
-    const std::string cylinder = "cylinder z 0 0 3.0 -3.5 3.5";
-    const std::string cone     = "cone z 0 0 3.0 3.0 -3.5 3.5";
-    for (const std::string motion : {"", " rotate v_theta 0 0 0 0 0 1"}) {
-        double load0 = 0.0, load0_cone = 0.0, load = 0.0, load_cone = 0.0;
-        std::string log, log_cone;
-        const PerAtom a0 = grains_against_side(cylinder, motion, 0, load0, log);
-        const PerAtom b0 = grains_against_side(cone, motion, 0, load0_cone, log_cone);
-        EXPECT_GT(load0, 0.1) << motion;    // grains in contact with the wall
-        EXPECT_LT(max_diff(a0, b0), 1e-9) << motion;
-        const PerAtom a = grains_against_side(cylinder, motion, 200, load, log);
-        const PerAtom b = grains_against_side(cone, motion, 200, load_cone, log_cone);
-        ASSERT_EQ(a.size(), 48u);
-        EXPECT_LT(max_diff(a, b), 1e-8) << motion;
-        EXPECT_NEAR(load, load_cone, 1e-8) << motion;
-        // (the ascent of the region's queries does not converge once in the rotating drum, a
-        // flat face of an (8,8) grain on the concave wall, 6 Newton steps per ascent against 3.2:
-        // its deepest point found is within the tolerance above all the same)
-        EXPECT_THAT(log, ContainsRegex(" 0 not converged, 0 stopped at a face's end"));
-        if (verbose)
-            std::cout << "cylinder against cone" << motion << ": run 0 " << max_diff(a0, b0)
-                      << ", 200 steps " << max_diff(a, b) << ", wall load " << load0 << "\n";
-    }
+    const std::string data =
+        grains_against_side_data("cylinder z 0 0 3.0 -3.5 3.5", "wall-gse-against-side.data");
+    closed_form_equals_region_queries(data, "cylinder z 0 0 3.0 -3.5 3.5",
+                                      "cone z 0 0 v_r v_r -3.5 3.5");
+}
+
+TEST(FixWallGranSuperellipsoid, cone_in_closed_form_equals_region_queries)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const std::string data =
+        grains_against_side_data("cone z 0 0 2.4 3.6 -3.5 3.5", "wall-gse-against-cone.data");
+    closed_form_equals_region_queries(data, "cone z 0 0 2.4 3.6 -3.5 3.5",
+                                      "cone z 0 0 v_rlo v_rhi -3.5 3.5");
 }
 
 // --------------------------------------------------------------------------

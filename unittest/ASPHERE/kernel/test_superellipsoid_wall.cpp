@@ -1179,6 +1179,152 @@ TEST(SuperellipsoidWall, inside_cylinder_in_one_dimension)
   EXPECT_LT((warm.normal - ascent.normal).norm(), 1e-8);
 }
 
+// inside a cone (ConeFace, the particle's bounding sphere between the side's rims) the same
+// one-dimensional solution as inside a cylinder, along the side's outward normal w = cos(alpha)
+// u - sin(alpha) axis: cold against the brute force with the test's own cone (ConeWall) and
+// against the two-dimensional ascent with the same face, warm along 100 steps, cones widening
+// and narrowing along their axis (sin(alpha) < 0), and the second contact of a plate lying
+// flat against the side
+TEST(SuperellipsoidWall, inside_cone_in_one_dimension)
+{
+  Random rng(59);
+  int differ = 0, cases = 0, warm_steps = 0, iterations_1d = 0, iterations_2d = 0;
+  // the face about the wall's apex and axis, radius R at s0 from the apex, the face's axis
+  // reversed (narrowing along it) when flip
+  const auto face_of = [](const ConeWall &w, double s0, bool flip) {
+    const double ca = std::cos(w.alpha), sa = std::sin(w.alpha);
+    ConeFace f;
+    f.axis_point = w.apex + s0 * w.axis;
+    f.axis = flip ? Vec3(-w.axis) : w.axis;
+    f.R = s0 * sa / ca;
+    f.cos_a = ca;
+    f.sin_a = flip ? -sa : sa;
+    f.lo = flip ? -3.0 * s0 : -0.95 * s0;
+    f.hi = flip ? 0.95 * s0 : 3.0 * s0;
+    f.radius = -2.0 * f.R;
+    return f;
+  };
+  for (const ShapeClass &sc : shape_classes()) {
+    Errors err;
+    for (int t = 0; t < 30; ++t) {
+      const Shape s = sc.make(rng);
+      const double rb = s.bound_radius;
+      const double R = log_uniform(rng, 1.2, 20.0) * rb;
+      const double alpha = rng.uniform(5.0, 40.0) * M_PI / 180.0;
+      const ConeWall wall = {Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)),
+                             rng.unit(), alpha};
+      const double s0 = R / std::tan(alpha);
+      const ConeFace face = face_of(wall, s0, t % 2 == 1);
+      // the particle touching the side at the generator point of radial direction e at s0
+      const Vec3 e = radial(rng, wall.axis);
+      const Vec3 n = std::cos(alpha) * e - std::sin(alpha) * wall.axis;
+      const Mat3 rot = rng.rotation();
+      const double delta = log_uniform(rng, 1e-5, 0.2) * rb;
+      const Vec3 W = wall.apex + s0 * wall.axis + R * e;
+      Body b = {&s, W - (support_function(s, rot.transpose() * n) - delta) * n, rot};
+      ASSERT_TRUE(detail::ray_applies(b, face)) << sc.name << " " << t;
+      const WallContact c1 = surface_contact(b, face, {false, Vec3::Zero()});
+      const WallContact c2 = surface_contact<ConeFace>(b, face, {false, Vec3::Zero()});
+      const Truth truth = deepest_point(b, wall);
+      err.add(c1, truth, rb);
+      ++cases;
+      EXPECT_EQ(c1.status, WallStatus::CONVERGED) << sc.name;
+      EXPECT_LT(std::fabs(c1.overlap - truth.overlap), 1e-6 * rb) << sc.name << " " << t;
+      EXPECT_LT((c1.normal - truth.normal).norm(), 1e-6) << sc.name << " " << t;
+      EXPECT_LT(std::fabs(radial_local(s, c1.body_point, nullptr, nullptr)), 1e-12);
+      EXPECT_LT((c1.point + c1.overlap * c1.normal - c1.wall_point).norm(), 1e-12 * rb);
+      EXPECT_EQ(c1.wall_radius, face.radius);
+      if (std::fabs(c1.overlap - c2.overlap) > 1e-9 * rb) {
+        ++differ;
+        EXPECT_GE(c1.overlap, c2.overlap - 1e-9 * rb) << sc.name << " " << t;
+      } else {
+        EXPECT_LT((c1.normal - c2.normal).norm(), 1e-8) << sc.name << " " << t;
+      }
+      const Vec3 spin = rng.unit(), drift = radial(rng, e);
+      WallContact w1 = c1, w2 = c1;
+      for (int step = 1; step <= 100; ++step) {
+        b.rot = Eigen::AngleAxisd(2e-3, spin).toRotationMatrix() * b.rot;
+        b.center += 1e-3 * rb * drift -
+            1e-2 * rb * (std::sin(0.05 * step) - std::sin(0.05 * (step - 1))) * w1.normal;
+        ASSERT_TRUE(detail::ray_applies(b, face));
+        w1 = surface_contact(b, face, {true, w1.body_point});
+        w2 = surface_contact<ConeFace>(b, face, {true, w2.body_point});
+        ++warm_steps;
+        iterations_1d += w1.iterations;
+        iterations_2d += w2.iterations;
+        ASSERT_TRUE(w1.point.allFinite() && w1.normal.allFinite());
+        EXPECT_EQ(w1.status, WallStatus::CONVERGED) << sc.name << " " << t << " " << step;
+        if (w2.status == WallStatus::CONVERGED && (w1.point - w2.point).norm() < 0.1 * rb) {
+          EXPECT_LT(std::fabs(w1.overlap - w2.overlap), 1e-9 * rb) << sc.name << " " << step;
+          EXPECT_LT((w1.normal - w2.normal).norm(), 1e-8) << sc.name << " " << step;
+        }
+      }
+      EXPECT_GE(w1.overlap, w2.overlap - 1e-9 * rb) << sc.name << " " << t;
+      if (R >= 5.0 * rb) {
+        const Truth late = deepest_point(b, wall);
+        EXPECT_LT(std::fabs(w1.overlap - late.overlap), 1e-6 * rb) << sc.name << " " << t;
+      }
+    }
+    print_errors("inside cone", sc.name, err);
+  }
+  std::printf("[ INFO ] one dimension, cone: %d cold cases, %d ended at another local maximum "
+              "than the ascent (the deeper); warm %.2f iterations (ascent %.2f)\n",
+              cases, differ, double(iterations_1d) / warm_steps,
+              double(iterations_2d) / warm_steps);
+
+  // a blocky (8,8) particle flat against the side of a 15-degree cone (radius 3 at its level),
+  // pushed in by 0.2 beyond its box's touch, both lower edges touching: the second contact as
+  // the ascent finds it, the mirror image
+  const Shape plate = make_shape(1.2, 0.5, 1.2, 8.0, 8.0);
+  const double alpha = 15.0 * M_PI / 180.0, R = 3.0, s0 = R / std::tan(alpha);
+  const ConeWall wall = {Vec3(0.0, 0.0, -s0), Vec3(0, 0, 1), alpha};
+  const ConeFace face = face_of(wall, s0, false);
+  // the plate's y axis along the side's normal at +y, its x axis across the side
+  const Vec3 n(0.0, std::cos(alpha), -std::sin(alpha));
+  Mat3 rot;
+  rot.col(0) = Vec3(1, 0, 0);
+  rot.col(1) = n;
+  rot.col(2) = Vec3(1, 0, 0).cross(n);
+  const Vec3 W(0.0, std::sqrt(R * R - 1.2 * 1.2), 0.0);
+  const Body b = {&plate, W - (0.5 - 0.2) * n, rot};
+  ASSERT_TRUE(detail::ray_applies(b, face));
+  const WallContact first = surface_contact(b, face, {false, Vec3::Zero()});
+  const WallContact ref_first = surface_contact<ConeFace>(b, face, {false, Vec3::Zero()});
+  ASSERT_TRUE(first.touching);
+  EXPECT_NEAR(first.overlap, ref_first.overlap, 1e-9);
+  const double apart = 0.25 * plate.avg_radius;
+  const WallContact second = second_surface_contact(b, face, first.point, apart, WallSettings());
+  const WallContact ref_second =
+      second_surface_contact<ConeFace>(b, face, first.point, apart, WallSettings());
+  ASSERT_TRUE(second.touching);
+  ASSERT_TRUE(ref_second.touching);
+  EXPECT_NEAR(second.overlap, ref_second.overlap, 1e-9);
+  EXPECT_NEAR(second.overlap, first.overlap, 1e-9);    // mirror images
+  EXPECT_NEAR(second.point[0], -first.point[0], 1e-6);
+  EXPECT_EQ(second.status, WallStatus::CONVERGED);
+
+  // the face's nearest points against the test's cone at random points on both sides of the
+  // side; none beyond the rims' generator coordinates or on the axis
+  for (int t = 0; t < 200; ++t) {
+    const ConeWall w = {rng.unit(), rng.unit(), rng.uniform(2.0, 60.0) * M_PI / 180.0};
+    const double level = rng.uniform(1.0, 5.0);
+    const ConeFace f = face_of(w, level, t % 2 == 1);
+    const Vec3 e = radial(rng, w.axis);
+    const double r = f.R * rng.uniform(0.5, 1.5), z = rng.uniform(-0.5, 0.5) * level;
+    const Vec3 X = f.axis_point + z * w.axis + r * e;
+    const SurfacePoint a = f(X), ref = w(X);
+    ASSERT_TRUE(a.found);
+    EXPECT_LT((a.point - ref.point).norm(), 1e-12 * (level + X.norm()));
+    EXPECT_LT((a.normal - ref.normal).norm(), 1e-12);
+    EXPECT_EQ(a.radius, f.radius);
+  }
+  const ConeFace unit = face_of(ConeWall{Vec3::Zero(), Vec3(0, 0, 1), M_PI / 4}, 2.0, false);
+  EXPECT_TRUE(unit(Vec3(2.5, 0.0, 2.0)).found);
+  EXPECT_FALSE(unit(Vec3(0.0, 0.0, 2.0)).found);     // on the axis
+  EXPECT_FALSE(unit(Vec3(9.0, 0.0, 8.5)).found);     // beyond the rim at hi (z = 8)
+  EXPECT_FALSE(unit(Vec3(-0.05, 0.0, -0.5)).found);  // below the rim at lo (z = 0.1)
+}
+
 // the closed-form faces against the test's walls (independent formulas), at random points on
 // both sides: nearest point, normal into the particles' side, LAMMPS' radius; a cylinder's ends:
 // beyond a closed end outside the radius the rim point, the normal along the way to it; within
