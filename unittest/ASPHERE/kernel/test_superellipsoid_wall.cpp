@@ -998,6 +998,76 @@ TEST(SuperellipsoidWall, plane_contact_cost)
   }
 }
 
+// the one-dimensional solution for particle b touching face at its radial direction e (local
+// wall radius R, reported radius wall_radius), where it applies: cold against the brute force
+// with the wall `truth_wall` and against the two-dimensional ascent with the same face (the
+// same local maximum, or the deeper: overlap to 1e-9, normal to 1e-8 of the bounding radius),
+// then 100 warm steps sliding along the wall and turning, each path from its own last point
+struct OneDimension {
+  int differ = 0, cases = 0, warm_steps = 0, iterations_1d = 0, iterations_2d = 0;
+  void print(const char *wall) const
+  {
+    std::printf("[ INFO ] one dimension, %s: %d cold cases, %d ended at another local maximum "
+                "than the ascent (the deeper); warm %.2f iterations (ascent %.2f)\n",
+                wall, cases, differ, double(iterations_1d) / warm_steps,
+                double(iterations_2d) / warm_steps);
+  }
+};
+
+template <class Face, class Wall>
+void check_one_dimension(Random &rng, const ShapeClass &sc, int t, const Face &face,
+                         const Wall &truth_wall, Body b, const Vec3 &e, double R,
+                         double wall_radius, Errors &err, OneDimension &count)
+{
+  const Shape &s = *b.shape;
+  const double rb = s.bound_radius;
+  ASSERT_TRUE(detail::ray_applies(b, face)) << sc.name << " " << t;
+  const WallContact c1 = surface_contact(b, face, {false, Vec3::Zero()});
+  const WallContact c2 = surface_contact<Face>(b, face, {false, Vec3::Zero()});
+  const Truth truth = deepest_point(b, truth_wall);
+  err.add(c1, truth, rb);
+  ++count.cases;
+  EXPECT_EQ(c1.status, WallStatus::CONVERGED) << sc.name;
+  EXPECT_LT(std::fabs(c1.overlap - truth.overlap), 1e-6 * rb) << sc.name << " " << t;
+  EXPECT_LT((c1.normal - truth.normal).norm(), 1e-6) << sc.name << " " << t;
+  EXPECT_LT(std::fabs(radial_local(s, c1.body_point, nullptr, nullptr)), 1e-12);
+  EXPECT_LT((c1.point + c1.overlap * c1.normal - c1.wall_point).norm(), 1e-12 * rb);
+  EXPECT_DOUBLE_EQ(c1.wall_radius, wall_radius);
+  // the two ascents' starts can end at different local maxima; the deeper is the truth
+  if (std::fabs(c1.overlap - c2.overlap) > 1e-9 * rb) {
+    ++count.differ;
+    EXPECT_GE(c1.overlap, c2.overlap - 1e-9 * rb) << sc.name << " " << t;
+  } else {
+    EXPECT_LT((c1.normal - c2.normal).norm(), 1e-8) << sc.name << " " << t;
+  }
+  const Vec3 spin = rng.unit(), drift = radial(rng, e);
+  WallContact w1 = c1, w2 = c1;
+  for (int step = 1; step <= 100; ++step) {
+    b.rot = Eigen::AngleAxisd(2e-3, spin).toRotationMatrix() * b.rot;
+    b.center += 1e-3 * rb * drift -
+        1e-2 * rb * (std::sin(0.05 * step) - std::sin(0.05 * (step - 1))) * w1.normal;
+    ASSERT_TRUE(detail::ray_applies(b, face));
+    w1 = surface_contact(b, face, {true, w1.body_point});
+    w2 = surface_contact<Face>(b, face, {true, w2.body_point});
+    ++count.warm_steps;
+    count.iterations_1d += w1.iterations;
+    count.iterations_2d += w2.iterations;
+    ASSERT_TRUE(w1.point.allFinite() && w1.normal.allFinite());
+    EXPECT_EQ(w1.status, WallStatus::CONVERGED) << sc.name << " " << t << " " << step;
+    if (w2.status == WallStatus::CONVERGED && (w1.point - w2.point).norm() < 0.1 * rb) {
+      EXPECT_LT(std::fabs(w1.overlap - w2.overlap), 1e-9 * rb) << sc.name << " " << step;
+      EXPECT_LT((w1.normal - w2.normal).norm(), 1e-8) << sc.name << " " << step;
+    }
+  }
+  // a wall of radius 5 rb and more: one deepest point (it may have moved to another local
+  // maximum in a narrower one, which the second contact follows)
+  EXPECT_GE(w1.overlap, w2.overlap - 1e-9 * rb) << sc.name << " " << t;
+  if (R >= 5.0 * rb) {
+    const Truth late = deepest_point(b, truth_wall);
+    EXPECT_LT(std::fabs(w1.overlap - late.overlap), 1e-6 * rb) << sc.name << " " << t;
+  }
+}
+
 // inside a cylinder (CylinderFace, the particle between its ends) the deepest point is found
 // in one dimension: cold and warm against the brute force and against the two-dimensional
 // ascent with the same face (the template), which must agree to the tolerances (the same
@@ -1006,7 +1076,7 @@ TEST(SuperellipsoidWall, plane_contact_cost)
 TEST(SuperellipsoidWall, inside_cylinder_in_one_dimension)
 {
   Random rng(57);
-  int differ = 0, cases = 0, warm_steps = 0, iterations_1d = 0, iterations_2d = 0;
+  OneDimension count;
   for (const ShapeClass &sc : shape_classes()) {
     Errors err;
     for (int t = 0; t < 30; ++t) {
@@ -1021,59 +1091,11 @@ TEST(SuperellipsoidWall, inside_cylinder_in_one_dimension)
       const double delta = log_uniform(rng, 1e-5, 0.2) * rb;
       const double d = R - support_function(s, rot.transpose() * e) + delta;
       Body b = {&s, base + rng.uniform(-3, 3) * axis + d * e, rot};
-      // the one-dimensional path applies (the bounding sphere between the ends)
-      ASSERT_TRUE(detail::ray_applies(b, face));
-      const WallContact c1 = surface_contact(b, face, {false, Vec3::Zero()});
-      const WallContact c2 = surface_contact<CylinderFace>(b, face, {false, Vec3::Zero()});
-      const Truth truth = deepest_point(b, face);
-      err.add(c1, truth, rb);
-      ++cases;
-      EXPECT_EQ(c1.status, WallStatus::CONVERGED) << sc.name;
-      EXPECT_LT(std::fabs(c1.overlap - truth.overlap), 1e-6 * rb) << sc.name << " " << t;
-      EXPECT_LT((c1.normal - truth.normal).norm(), 1e-6) << sc.name << " " << t;
-      EXPECT_LT(std::fabs(radial_local(s, c1.body_point, nullptr, nullptr)), 1e-12);
-      EXPECT_LT((c1.point + c1.overlap * c1.normal - c1.wall_point).norm(), 1e-12 * rb);
-      EXPECT_DOUBLE_EQ(c1.wall_radius, -2.0 * R);
-      // the two ascents' starts can end at different local maxima; the deeper is the truth
-      if (std::fabs(c1.overlap - c2.overlap) > 1e-9 * rb) {
-        ++differ;
-        EXPECT_GE(c1.overlap, c2.overlap - 1e-9 * rb) << sc.name << " " << t;
-      } else {
-        EXPECT_LT((c1.normal - c2.normal).norm(), 1e-8) << sc.name << " " << t;
-      }
-      // warm: 100 steps sliding along the wall and turning, each path from its own last point
-      const Vec3 spin = rng.unit(), drift = radial(rng, e);
-      WallContact w1 = c1, w2 = c1;
-      for (int step = 1; step <= 100; ++step) {
-        b.rot = Eigen::AngleAxisd(2e-3, spin).toRotationMatrix() * b.rot;
-        b.center += 1e-3 * rb * drift -
-            1e-2 * rb * (std::sin(0.05 * step) - std::sin(0.05 * (step - 1))) * w1.normal;
-        w1 = surface_contact(b, face, {true, w1.body_point});
-        w2 = surface_contact<CylinderFace>(b, face, {true, w2.body_point});
-        ++warm_steps;
-        iterations_1d += w1.iterations;
-        iterations_2d += w2.iterations;
-        ASSERT_TRUE(w1.point.allFinite() && w1.normal.allFinite());
-        EXPECT_EQ(w1.status, WallStatus::CONVERGED) << sc.name << " " << t << " " << step;
-        if (w2.status == WallStatus::CONVERGED && (w1.point - w2.point).norm() < 0.1 * rb) {
-          EXPECT_LT(std::fabs(w1.overlap - w2.overlap), 1e-9 * rb) << sc.name << " " << step;
-          EXPECT_LT((w1.normal - w2.normal).norm(), 1e-8) << sc.name << " " << step;
-        }
-      }
-      // a wall of radius 5 rb and more: one deepest point (it may have moved to another local
-      // maximum in a narrower one, which the second contact follows)
-      EXPECT_GE(w1.overlap, w2.overlap - 1e-9 * rb) << sc.name << " " << t;
-      if (R >= 5.0 * rb) {
-        const Truth late = deepest_point(b, face);
-        EXPECT_LT(std::fabs(w1.overlap - late.overlap), 1e-6 * rb) << sc.name << " " << t;
-      }
+      check_one_dimension(rng, sc, t, face, face, b, e, R, -2.0 * R, err, count);
     }
     print_errors("inside cylinder", sc.name, err);
   }
-  std::printf("[ INFO ] one dimension: %d cold cases, %d ended at another local maximum than "
-              "the ascent (the deeper); warm %.2f iterations (ascent %.2f)\n",
-              cases, differ, double(iterations_1d) / warm_steps,
-              double(iterations_2d) / warm_steps);
+  count.print("cylinder");
 
   // wide cylinders (1e3 to 1e4 bounding radii, a drum of powder): a turn of the particle moves
   // its deepest point by an arc of many of its sizes at the wall; warm steps turning by 2e-3 rad
@@ -1188,7 +1210,7 @@ TEST(SuperellipsoidWall, inside_cylinder_in_one_dimension)
 TEST(SuperellipsoidWall, inside_cone_in_one_dimension)
 {
   Random rng(59);
-  int differ = 0, cases = 0, warm_steps = 0, iterations_1d = 0, iterations_2d = 0;
+  OneDimension count;
   // the face about the wall's apex and axis, radius R at s0 from the apex, the face's axis
   // reversed (narrowing along it) when flip
   const auto face_of = [](const ConeWall &w, double s0, bool flip) {
@@ -1222,55 +1244,11 @@ TEST(SuperellipsoidWall, inside_cone_in_one_dimension)
       const double delta = log_uniform(rng, 1e-5, 0.2) * rb;
       const Vec3 W = wall.apex + s0 * wall.axis + R * e;
       Body b = {&s, W - (support_function(s, rot.transpose() * n) - delta) * n, rot};
-      ASSERT_TRUE(detail::ray_applies(b, face)) << sc.name << " " << t;
-      const WallContact c1 = surface_contact(b, face, {false, Vec3::Zero()});
-      const WallContact c2 = surface_contact<ConeFace>(b, face, {false, Vec3::Zero()});
-      const Truth truth = deepest_point(b, wall);
-      err.add(c1, truth, rb);
-      ++cases;
-      EXPECT_EQ(c1.status, WallStatus::CONVERGED) << sc.name;
-      EXPECT_LT(std::fabs(c1.overlap - truth.overlap), 1e-6 * rb) << sc.name << " " << t;
-      EXPECT_LT((c1.normal - truth.normal).norm(), 1e-6) << sc.name << " " << t;
-      EXPECT_LT(std::fabs(radial_local(s, c1.body_point, nullptr, nullptr)), 1e-12);
-      EXPECT_LT((c1.point + c1.overlap * c1.normal - c1.wall_point).norm(), 1e-12 * rb);
-      EXPECT_EQ(c1.wall_radius, face.radius);
-      if (std::fabs(c1.overlap - c2.overlap) > 1e-9 * rb) {
-        ++differ;
-        EXPECT_GE(c1.overlap, c2.overlap - 1e-9 * rb) << sc.name << " " << t;
-      } else {
-        EXPECT_LT((c1.normal - c2.normal).norm(), 1e-8) << sc.name << " " << t;
-      }
-      const Vec3 spin = rng.unit(), drift = radial(rng, e);
-      WallContact w1 = c1, w2 = c1;
-      for (int step = 1; step <= 100; ++step) {
-        b.rot = Eigen::AngleAxisd(2e-3, spin).toRotationMatrix() * b.rot;
-        b.center += 1e-3 * rb * drift -
-            1e-2 * rb * (std::sin(0.05 * step) - std::sin(0.05 * (step - 1))) * w1.normal;
-        ASSERT_TRUE(detail::ray_applies(b, face));
-        w1 = surface_contact(b, face, {true, w1.body_point});
-        w2 = surface_contact<ConeFace>(b, face, {true, w2.body_point});
-        ++warm_steps;
-        iterations_1d += w1.iterations;
-        iterations_2d += w2.iterations;
-        ASSERT_TRUE(w1.point.allFinite() && w1.normal.allFinite());
-        EXPECT_EQ(w1.status, WallStatus::CONVERGED) << sc.name << " " << t << " " << step;
-        if (w2.status == WallStatus::CONVERGED && (w1.point - w2.point).norm() < 0.1 * rb) {
-          EXPECT_LT(std::fabs(w1.overlap - w2.overlap), 1e-9 * rb) << sc.name << " " << step;
-          EXPECT_LT((w1.normal - w2.normal).norm(), 1e-8) << sc.name << " " << step;
-        }
-      }
-      EXPECT_GE(w1.overlap, w2.overlap - 1e-9 * rb) << sc.name << " " << t;
-      if (R >= 5.0 * rb) {
-        const Truth late = deepest_point(b, wall);
-        EXPECT_LT(std::fabs(w1.overlap - late.overlap), 1e-6 * rb) << sc.name << " " << t;
-      }
+      check_one_dimension(rng, sc, t, face, wall, b, e, R, face.radius, err, count);
     }
     print_errors("inside cone", sc.name, err);
   }
-  std::printf("[ INFO ] one dimension, cone: %d cold cases, %d ended at another local maximum "
-              "than the ascent (the deeper); warm %.2f iterations (ascent %.2f)\n",
-              cases, differ, double(iterations_1d) / warm_steps,
-              double(iterations_2d) / warm_steps);
+  count.print("cone");
 
   // a blocky (8,8) particle flat against the side of a 15-degree cone (radius 3 at its level),
   // pushed in by 0.2 beyond its box's touch, both lower edges touching: the second contact as
