@@ -148,8 +148,9 @@ struct WallStepSettings {
 
 struct WallStep {
   // statistics: an ascent was made (curved faces), it found the deepest point (planes: always;
-  // OFF_FACE counts as found: the ascent reached the face's end, the point is on the face),
-  // it stopped at the face's end, its Newton steps
+  // OFF_FACE counts as found: the ascent reached the face's end, the point is on the face;
+  // NO_SURFACE too: no point of the particle is nearest to the face, no contact), it stopped
+  // at the face's end, its Newton steps
   bool solved, converged, off_face;
   int iterations;
   bool was_touching;    // TOUCH as found in the cache
@@ -392,10 +393,18 @@ inline bool wall_surface_step(const PlacedBody &p, const Surface &surface, doubl
   out.solved = true;
   out.iterations = out.contact.iterations;
   out.off_face = out.contact.status == WallStatus::OFF_FACE;
-  out.converged = out.contact.status == WallStatus::CONVERGED || out.off_face;
+  // no start of the particle whose nearest point is on the face (NO_SURFACE: next to the rim
+  // of an open face, all of it beyond): no contact with the face, a result, not a failure
+  const bool none = out.contact.status == WallStatus::NO_SURFACE;
+  out.converged = out.contact.status == WallStatus::CONVERGED || out.off_face || none;
   if (set.update)
     for (int k = 0; k < 3; k++)
-      cache[C::POINT + k] = out.converged ? out.contact.body_point[k] : 0.0;
+      cache[C::POINT + k] = (out.converged && !none) ? out.contact.body_point[k] : 0.0;
+  if (none) {
+    cache[C::TOUCH] = 0.0;
+    out.touching = out.geometry = false;
+    return false;
+  }
   return detail::wall_step_geometry(p, cache, set, out);
 }
 

@@ -1095,8 +1095,12 @@ namespace detail {
     const detail::RayFrame fr = detail::ray_frame(f);
     detail::RayPoint cur;
     int iterations = 0;
+    bool warm = false;
     // warm: along the particle's normal at the guess (the support point's direction: a converged
-    // point is found again, to round-off, in no step), or the guess's direction from the axis
+    // point is found again, to round-off, in no step), or the guess's direction from the axis;
+    // where that normal is more than about 30 degrees off the wall's at its support point
+    // (residual 0.5: a particle turned by a large angle in one step) the cold starts instead,
+    // and where the ascent does not converge the cold starts as well, the deeper result
     if (guess.valid && guess.point.allFinite() && guess.point != Vec3::Zero()) {
       Vec3 g;
       shape_local(*b.shape, guess.point, &g, nullptr);
@@ -1109,27 +1113,33 @@ namespace detail {
       if (n.squaredNorm() > 0.0 && n.allFinite()) {
         const Vec3 u = n.normalized();
         detail::ray_point(b, f, u, f.axis.cross(u), std::numeric_limits<double>::quiet_NaN(), cur);
-        const WallStatus status = detail::ray_ascend(b, f, fr, set, cur, iterations);
-        if (!detail::ray_on_face(f, cur)) return surface_contact<Face>(b, f, guess, set);
-        return detail::ray_result(b, f, cur, status, iterations);
+        if (cur.residual <= 0.5) {
+          const WallStatus status = detail::ray_ascend(b, f, fr, set, cur, iterations);
+          if (!detail::ray_on_face(f, cur)) return surface_contact<Face>(b, f, guess, set);
+          if (status != WallStatus::NOT_CONVERGED)
+            return detail::ray_result(b, f, cur, status, iterations);
+          warm = true;
+        }
       }
     }
     // cold: as surface_contact(), the deepest of the ascents from the best seeds
     detail::RaySeed seed[detail::MAX_STARTS];
     const int wanted = set.seeds ? std::min(std::max(set.starts, 1), detail::MAX_STARTS) : 1;
     const int count = detail::ray_seeds(b, f, set.seeds ? wanted : 1, seed);
-    WallStatus status = WallStatus::NO_SURFACE;
+    WallStatus status = warm ? WallStatus::NOT_CONVERGED : WallStatus::NO_SURFACE;
     for (int k = 0; k < count; ++k) {
       detail::RayPoint p;
       detail::ray_start(b, f, seed[k], p);
       const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
       const double slack = 1e-14 * (p.x.norm() + f.axis_point.norm() + b.shape->avg_radius);
-      if (k == 0 || p.D > cur.D + slack || (p.D >= cur.D - slack && p.residual < cur.residual)) {
+      if ((k == 0 && !warm) || p.D > cur.D + slack ||
+          (p.D >= cur.D - slack && p.residual < cur.residual)) {
         cur = p;
         status = st;
       }
     }
-    if (count == 0 || !detail::ray_on_face(f, cur)) return surface_contact<Face>(b, f, guess, set);
+    if ((count == 0 && !warm) || !detail::ray_on_face(f, cur))
+      return surface_contact<Face>(b, f, guess, set);
     return detail::ray_result(b, f, cur, status, iterations);
   }
 

@@ -47,6 +47,7 @@ bool verbose = false;
 using namespace WallTest;
 using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace {
 
@@ -614,6 +615,38 @@ TEST(FixWallGranSuperellipsoid, no_contact_beyond_a_rim)
         }
         destroy(lmp);
     }
+}
+
+// a rounded cube falling through the orifice of the hopper example (a state of its discharge,
+// in SI units), its centre 5 mm below the orifice and 6 mm inside its rim: an open region's
+// surface reports the rim (the side's nearest point) as a curved face, and none of the
+// particle's points is nearest to the side itself (NO_SURFACE). That is no contact with the
+// side, not a failure: no warning, 0 not converged (18 in 20 steps and a warning per step
+// before); the grain falls freely
+TEST(FixWallGranSuperellipsoid, grain_beyond_an_open_face_is_no_failure)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *lmp           = make_lammps();
+    const std::string log = run_capture(
+        lmp, {"units si", "atom_style ellipsoid superellipsoid", "boundary f f f",
+              "region box block -0.17 0.17 -0.17 0.17 0 0.34 units box", "create_box 1 box",
+              "region hopper cone z 0 0 0.04 0.1554700538 0.10 0.30 side in open 1 open 2 "
+              "units box",
+              "create_atoms 1 single 0.02984444851699533 0.0146235136886411 "
+              "0.09504825647017977 units box",
+              "set type 1 mass 0.0023490", "set type 1 shape 0.010 0.010 0.010 block 8.0 8.0",
+              "set atom 1 quat 0.6633125466251529 -0.09119776947458182 -0.7353474865598619 "
+              "-0.1047067635953347",
+              "velocity all set 0.007813130447020951 -0.01132755684340281 -0.4440011028712341",
+              "fix hopper all wall/gran/region/superellipsoid hertz 1.0e6 3.0e5 tangential "
+              "linear_history 7.0e5 1.0 0.5 damping viscoelastic region hopper",
+              "fix grav all gravity 9.81 vector 0 0 -1", "fix integrate all nve/asphere",
+              "timestep 5.0e-5", "run 20 post no"});
+    EXPECT_THAT(log, ContainsRegex("curved faces: [1-9][0-9]* ascents, [0-9.]+ Newton steps "
+                                   "each, 0 not converged"));
+    EXPECT_THAT(log, Not(ContainsRegex("did not converge")));
+    EXPECT_NEAR(lmp->atom->v[0][2], -0.4440011028712341 - 20 * 5.0e-5 * 9.81, 1e-12);
+    destroy(lmp);
 }
 
 // a ball of diameter 0.9 started exactly on the axis of a tube of radius 0.833 (no gravity)

@@ -1303,6 +1303,46 @@ TEST(SuperellipsoidWall, inside_cone_in_one_dimension)
   EXPECT_FALSE(unit(Vec3(-0.05, 0.0, -0.5)).found);  // below the rim at lo (z = 0.1)
 }
 
+// a particle turned by a large angle between two steps (0.5 to 3 rad: a fast-spinning grain,
+// small against the wall's radius, helper-18's F2): its normal at the stored point is far from
+// the wall's, and the bounded steps of the one-dimensional ascent took more than its 40
+// iterations (4222 of 16041 ascents not converged in a cone). The cold starts then answer: the
+// warm solve converges, as deep as the cold one and the brute force
+TEST(SuperellipsoidWall, one_dimension_after_a_large_turn)
+{
+  Random rng(60);
+  for (const ShapeClass &sc : shape_classes()) {
+    for (int t = 0; t < 20; ++t) {
+      const Shape s = sc.make(rng);
+      const double rb = s.bound_radius, R = 20.0 * rb;
+      const double alpha = (t % 2) ? 0.3 : 0.0;
+      const ConeWall wall = {Vec3::Zero(), Vec3(0, 0, 1), alpha};
+      const double s0 = (t % 2) ? R / std::tan(alpha) : 0.0;
+      ConeFace cone = {Vec3(0, 0, s0), Vec3(0, 0, 1), R, std::cos(alpha), std::sin(alpha),
+                       -0.9 * s0, 2.0 * s0, -2.0 * R};
+      const CylinderFace cyl = {Vec3::Zero(), Vec3(0, 0, 1), Vec3::Zero(), -50 * rb, 50 * rb, R,
+                                true, false, false};
+      const CylinderWall cyl_wall = {Vec3::Zero(), Vec3(0, 0, 1), R, true};
+      const Vec3 e = radial(rng, Vec3(0, 0, 1));
+      const Vec3 n = std::cos(alpha) * e - std::sin(alpha) * Vec3(0, 0, 1);
+      Body b = {&s, Vec3::Zero(), rng.rotation()};
+      b.center = Vec3(0, 0, s0) + R * e - (support_function(s, b.rot.transpose() * n) - 0.01 * rb) * n;
+      const bool is_cone = t % 2;
+      const auto solve = [&](const WallGuess &g) {
+        return is_cone ? surface_contact(b, cone, g) : surface_contact(b, cyl, g);
+      };
+      const WallContact before = solve({false, Vec3::Zero()});
+      b.rot = Eigen::AngleAxisd(rng.uniform(0.5, 3.0), rng.unit()).toRotationMatrix() * b.rot;
+      const WallContact warm = solve({true, before.body_point});
+      const WallContact cold = solve({false, Vec3::Zero()});
+      const Truth truth = is_cone ? deepest_point(b, wall) : deepest_point(b, cyl_wall);
+      EXPECT_EQ(warm.status, WallStatus::CONVERGED) << sc.name << " " << t;
+      EXPECT_NEAR(warm.overlap, cold.overlap, 1e-9 * rb) << sc.name << " " << t;
+      EXPECT_NEAR(warm.overlap, truth.overlap, 1e-6 * rb) << sc.name << " " << t;
+    }
+  }
+}
+
 // the closed-form faces against the test's walls (independent formulas), at random points on
 // both sides: nearest point, normal into the particles' side, LAMMPS' radius; a cylinder's ends:
 // beyond a closed end outside the radius the rim point, the normal along the way to it; within
