@@ -65,8 +65,8 @@ bool have_styles()
 // wall/gran (granular syntax) or wall/gran/region, the same coefficients, spinning
 // --------------------------------------------------------------------------
 
-enum class Geometry { PLANES, CYLINDER, CONE, SPHERE_OUT, ROTATING_CYLINDER, UNION_CYLINDER,
-                      INTERSECT_CYLINDER, RIM_EDGE, RIM_FACE };
+enum class Geometry { PLANES, CYLINDER, CONE, POINTED_CONE, SPHERE_OUT, ROTATING_CYLINDER,
+                      UNION_CYLINDER, INTERSECT_CYLINDER, RIM_EDGE, RIM_FACE };
 
 // overlap of particle k with its wall at the start: -0.02 (a gap) to 0.04
 double overlap_of(int k)
@@ -98,8 +98,10 @@ std::vector<std::array<double, 3>> positions(Geometry g)
                 p.push_back({rho * cos(t), rho * sin(t), z});
             }
             break;
-        case Geometry::CONE: {
-            // radius 1.5 + z / 2 from z = 0 to 4: half angle atan(1/2)
+        case Geometry::CONE:
+        case Geometry::POINTED_CONE: {
+            // radius 1.5 + z / 2 from z = 0 (pointed: from its apex at z = -3) to 4: half angle
+            // atan(1/2)
             const double ca = 2.0 / sqrt(5.0);
             for (int k = 0; k < 16; k++) {
                 const double z = (k < 8) ? 1.5 : 2.9, t = 2.0 * M_PI * (k % 8) / 8 + 0.3 * (k >= 8);
@@ -192,6 +194,13 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
         case Geometry::CONE:
             c.emplace_back("region wall cone z 0 0 1.5 3.5 0.0 4.0 side in units box");
             break;
+        case Geometry::POINTED_CONE:
+            // LAMMPS' RegCone::surface_exterior() divides by the zero length of the pointed end's
+            // cap (its nearest point NaN, then the other cap's): the ascent with the region's
+            // queries gave no contact or forces 40 times too large (helper-18's F3); the side in
+            // closed form is right away from the apex
+            c.emplace_back("region wall cone z 0 0 0.0 3.5 -3.0 4.0 side in units box");
+            break;
         case Geometry::SPHERE_OUT:
             c.emplace_back("region wall sphere 0 0 2.0 1.5 side out units box");
             break;
@@ -233,8 +242,9 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
         default:
             c.emplace_back("variable fx atom 30.0*x/v_rho");
             c.emplace_back("variable fy atom 30.0*y/v_rho");
-            c.emplace_back(g == Geometry::CONE ? "variable fz atom 0.0"
-                                               : "variable fz atom v_updown");
+            c.emplace_back((g == Geometry::CONE || g == Geometry::POINTED_CONE)
+                               ? "variable fz atom 0.0"
+                               : "variable fz atom v_updown");
     }
     c.emplace_back("fix push all addforce v_fx v_fy v_fz");
     return c;
@@ -316,6 +326,7 @@ INSTANTIATE_TEST_SUITE_P(
         SphereCase{"cylinder_hertz", Geometry::CYLINDER, HERTZ, ""},
         SphereCase{"cone_hooke", Geometry::CONE, HOOKE, ""},
         SphereCase{"cone_hertz", Geometry::CONE, HERTZ, ""},
+        SphereCase{"pointed_cone_hertz", Geometry::POINTED_CONE, HERTZ, ""},
         SphereCase{"cone_rim_hertz", Geometry::RIM_EDGE, HERTZ, ""},
         SphereCase{"cone_face_by_the_rim_hertz", Geometry::RIM_FACE, HERTZ, ""},
         SphereCase{"sphere_outside_rolling", Geometry::SPHERE_OUT, ROLLING, ""},
