@@ -464,6 +464,25 @@ void bench_walls(const char *name, double n1, double n2, int nwalls, int nsteps)
     const double step = seconds_since(start) * 1e9 / (double(nwalls) * nsteps);
     std::printf(" %9.0f %6.1f %8.0f %6.2f %6d %8.0f", cold, double(cold_it) / nwalls, warm,
                 double(warm_it) / (double(nwalls) * nsteps), failed, step);
+    if (!inside) continue;
+    // inside (a concave face), as the region fix steps it: the contact and the search for a
+    // second contact of the face (wall_second_step(), the same motion once more; no particle
+    // here has one: the search runs at every step while the first touches)
+    std::vector<double> second(cache.size(), 0.0);
+    start = Clock::now();
+    for (int k = 0; k < nsteps; ++k)
+      for (int i = 0; i < nwalls; ++i) {
+        Body &b = bodies[i];
+        b.rot = turns[i] * b.rot;
+        b.center += drift[i];
+        const PlacedBody p = {b, 0.0, shapes[i].bound_radius};
+        WallStep c, c2;
+        if (wall_surface_step(p, walls[i], &cache[WallCache::SIZE * i], protocol, c))
+          acc += c.delta + c.contact_radius;
+        if (wall_second_step(p, walls[i], c, &second[WallCache::SIZE * i], protocol, 0.0, c2))
+          acc += c2.delta;
+      }
+    std::printf(" %8.0f", seconds_since(start) * 1e9 / (double(nwalls) * nsteps));
   }
   std::printf("\n");
   sink = sink + acc;
@@ -473,11 +492,12 @@ void bench_walls_all(int nwalls, int nsteps)
 {
   std::printf("\nwalls, %d particles, %d persistent steps (plane: ns per contact, + curvature "
               "at it, the wall fix's step;\ncylinder inside (R = 5 r) and outside (R = r): new ns, "
-              "iterations, warm ns, iterations, failed, the wall fix's warm step ns)\n",
+              "iterations, warm ns, iterations, failed, the wall fix's warm step ns; inside also "
+              "with the search for a second contact, +2nd)\n",
               nwalls, nsteps);
-  std::printf("%-16s %8s %8s %8s %9s %6s %8s %6s %6s %8s %9s %6s %8s %6s %6s %8s\n",
+  std::printf("%-16s %8s %8s %8s %9s %6s %8s %6s %6s %8s %8s %9s %6s %8s %6s %6s %8s\n",
               "shape (n1,n2)", "plane", "+curv", "step", "in new", "iter", "warm", "iter", "fail",
-              "step", "out new", "iter", "warm", "iter", "fail", "step");
+              "step", "+2nd", "out new", "iter", "warm", "iter", "fail", "step");
   bench_walls("ellipsoid (2,2)", 2, 2, nwalls, nsteps);
   bench_walls("(4,4)", 4, 4, nwalls, nsteps);
   bench_walls("(8,8)", 8, 8, nwalls, nsteps);
