@@ -445,44 +445,36 @@ void bench_walls(const char *name, double n1, double n2, int nwalls, int nsteps)
         acc += contacts[i].overlap;
       }
     const double warm = seconds_since(start) * 1e9 / (double(nwalls) * nsteps);
-    // the same motion once more through the wall fix's step (warm start from its cache)
+    // the same motion once more through the wall fix's step (warm start from its cache); inside
+    // (a concave face) once more as the region fix steps it, with the search for a second
+    // contact of the face (wall_second_step(); no particle here has one: the search runs at
+    // every step while the first touches)
+    std::vector<double> second(cache.size(), 0.0);
     std::fill(cache.begin(), cache.end(), 0.0);
     for (int i = 0; i < nwalls; ++i)
       for (int k = 0; k < 3; ++k)
         cache[WallCache::SIZE * i + WallCache::POINT + k] = contacts[i].body_point[k];
-    start = Clock::now();
-    for (int k = 0; k < nsteps; ++k)
-      for (int i = 0; i < nwalls; ++i) {
-        Body &b = bodies[i];
-        b.rot = turns[i] * b.rot;
-        b.center += drift[i];
-        const PlacedBody p = {b, 0.0, shapes[i].bound_radius};
-        WallStep c;
-        if (wall_surface_step(p, walls[i], &cache[WallCache::SIZE * i], protocol, c))
-          acc += c.delta + c.contact_radius;
-      }
-    const double step = seconds_since(start) * 1e9 / (double(nwalls) * nsteps);
+    const auto fix_steps = [&](bool with_second) {
+      start = Clock::now();
+      for (int k = 0; k < nsteps; ++k)
+        for (int i = 0; i < nwalls; ++i) {
+          Body &b = bodies[i];
+          b.rot = turns[i] * b.rot;
+          b.center += drift[i];
+          const PlacedBody p = {b, 0.0, shapes[i].bound_radius};
+          WallStep c, c2;
+          if (wall_surface_step(p, walls[i], &cache[WallCache::SIZE * i], protocol, c))
+            acc += c.delta + c.contact_radius;
+          if (with_second &&
+              wall_second_step(p, walls[i], c, &second[WallCache::SIZE * i], protocol, 0.0, c2))
+            acc += c2.delta;
+        }
+      return seconds_since(start) * 1e9 / (double(nwalls) * nsteps);
+    };
+    const double step = fix_steps(false);
     std::printf(" %9.0f %6.1f %8.0f %6.2f %6d %8.0f", cold, double(cold_it) / nwalls, warm,
                 double(warm_it) / (double(nwalls) * nsteps), failed, step);
-    if (!inside) continue;
-    // inside (a concave face), as the region fix steps it: the contact and the search for a
-    // second contact of the face (wall_second_step(), the same motion once more; no particle
-    // here has one: the search runs at every step while the first touches)
-    std::vector<double> second(cache.size(), 0.0);
-    start = Clock::now();
-    for (int k = 0; k < nsteps; ++k)
-      for (int i = 0; i < nwalls; ++i) {
-        Body &b = bodies[i];
-        b.rot = turns[i] * b.rot;
-        b.center += drift[i];
-        const PlacedBody p = {b, 0.0, shapes[i].bound_radius};
-        WallStep c, c2;
-        if (wall_surface_step(p, walls[i], &cache[WallCache::SIZE * i], protocol, c))
-          acc += c.delta + c.contact_radius;
-        if (wall_second_step(p, walls[i], c, &second[WallCache::SIZE * i], protocol, 0.0, c2))
-          acc += c2.delta;
-      }
-    std::printf(" %8.0f", seconds_since(start) * 1e9 / (double(nwalls) * nsteps));
+    if (inside) std::printf(" %8.0f", fix_steps(true));
   }
   std::printf("\n");
   sink = sink + acc;
