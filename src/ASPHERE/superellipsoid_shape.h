@@ -81,8 +81,11 @@ struct Shape {
   Exponent pow_radial;    // 1 / n1, applied to f + 1
   // support function (dual gauge) exponents q = n/(n-1) and 1/q, see support_function()
   Exponent dual_xy, dual_xy_inv, dual_z, dual_z_inv;
-  // support point (gradient of h, superellipsoid_wall.h) exponents q - 1 = 1/(n2-1), 1/(n1-1)
+  // support point (gradient of h, support_point()) exponents q - 1 = 1/(n2-1), 1/(n1-1)
   Exponent support_xy, support_z;
+  // support_point() along (1, 1, 1): the corner of a blocky shape, the walls' seeds (NaN for the
+  // shapes of make_shape(..., full = false))
+  Vec3 corner;
   // relative error bound of detail::support_lanes<N, true> (fast cube roots): their value
   // times 1 + support_slack is an upper bound of the support function
   double support_slack;
@@ -119,6 +122,11 @@ double radial_local(const Shape &s, const Vec3 &x, Vec3 *grad, Mat3 *hess);
 // support function h(d) = max of d.x over the body (x relative to the centre, local frame):
 // the dual of the nested gauge, h = || ( ||(a d_x, b d_y)||_q2, c d_z ) ||_q1, q = n/(n-1)
 double support_function(const Shape &s, const Vec3 &d);
+// point x of the body maximising d.x (body frame, relative to the centre): the gradient of
+// support_function(), where the outward normal is parallel to d; h (if not null) receives
+// support_function(s, d) from the same powers. d = 0 gives the centre. Precondition: d finite,
+// |d| max(a, b, c) < 1e300 (not checked)
+Vec3 support_point(const Shape &s, const Vec3 &d, double *h = nullptr);
 
 // curvatures of the level set through a point with gradient g and Hessian H of
 // any function of F (Goldman 2005, "Curvature formulas for implicit curves and surfaces", eqs.
@@ -452,6 +460,8 @@ inline Shape make_shape(double a, double b, double c, double n1, double n2, bool
     s.kind = ShapeKind::GENERAL;
   s.support_slack = detail::support_slack(s);
   s.roundoff = 16.0 * std::numeric_limits<double>::epsilon() * std::max(n1, n2);
+  s.corner = full ? support_point(s, Vec3::Ones())
+                  : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   return s;
 }
 
@@ -886,6 +896,91 @@ inline double support_function(const Shape &s, const Vec3 &d)
   double h[1];
   detail::support_lanes<1>(sp, &d, h);
   return h[0];
+}
+
+/* ----------------------------------------------------------------------
+   support point: with e = (a |d_x|, b |d_y|, c |d_z|), p = 1/(n-1) = q - 1 and the nested
+   norms N = ||(e_x, e_y)||_q2, h = ||(N, e_z)||_q1 of support_function(), grad h is
+     x = a sgn(d_x) (N/h)^p1 (e_x/N)^p2,  y likewise,  z = c sgn(d_z) (e_z/h)^p1
+   (on the surface: (x/a)^n2 + (y/b)^n2 = (N/h)^(q1 n2/n1), so f = (N/h)^q1 + (e_z/h)^q1 - 1
+   = 0). Each norm is taken relative to its larger argument (ratios in [0, 1], one of them 1):
+   with P = ratio^p, ratio^q = P ratio, so that no power under- or overflows where its term
+   matters and a zero ratio gives 0 (no 0 * inf on the axes): for ||(u, v)||_q = t s^(1/q),
+   t = max(u, v), s = (u/t)^q + (v/t)^q in [1, 2], (u/norm)^p = P_u s^(1/q) / s.
+------------------------------------------------------------------------- */
+
+inline Vec3 support_point(const Shape &s, const Vec3 &d, double *h)
+{
+  const Vec3 e = s.half.cwiseProduct(d).cwiseAbs();
+  // ratio^p, exactly 1 for the larger argument of a norm
+  const auto pw = [](double ratio, const Exponent &p) {
+    return (ratio == 1.0) ? 1.0 : power(ratio, p);
+  };
+  Vec3 r;    // |x_k| / a_k
+  double value = 0.0;
+  switch (s.kind) {
+    case ShapeKind::ELLIPSOID: {
+      const double t = e.maxCoeff();
+      if (!(t > 0.0)) {
+        r.setZero();
+        break;
+      }
+      const Vec3 ratio = e * (1.0 / t);
+      const double root = ratio.norm();
+      value = t * root;
+      r = ratio * (1.0 / root);
+      break;
+    }
+    case ShapeKind::EQUAL_INTEGER:
+    case ShapeKind::EQUAL: {
+      const double t = e.maxCoeff();
+      if (!(t > 0.0)) {
+        r.setZero();
+        break;
+      }
+      Vec3 P;
+      double sum = 0.0;
+      const double inv_t = 1.0 / t;
+      for (int k = 0; k < 3; ++k) {
+        const double ratio = e[k] * inv_t;
+        P[k] = pw(ratio, s.support_z);
+        sum += P[k] * ratio;
+      }
+      const double root = power(sum, s.dual_z_inv);
+      value = t * root;
+      r = P * (root / sum);
+      break;
+    }
+    default: {
+      // inner norm N of (e_x, e_y), then h of (N, e_z)
+      const double t = std::max(e[0], e[1]);
+      double Px = 0.0, Py = 0.0, inner = 0.0, N = 0.0;
+      if (t > 0.0) {
+        const double inv_t = 1.0 / t, ax = e[0] * inv_t, ay = e[1] * inv_t;
+        Px = pw(ax, s.support_xy);
+        Py = pw(ay, s.support_xy);
+        const double sum = Px * ax + Py * ay;
+        const double root = power(sum, s.dual_xy_inv);
+        N = t * root;
+        inner = root / sum;    // (e_x/N)^p2 = Px inner
+      }
+      const double T = std::max(N, e[2]);
+      if (!(T > 0.0)) {
+        r.setZero();
+        break;
+      }
+      const double inv_T = 1.0 / T, gN = N * inv_T, gz = e[2] * inv_T;
+      const double PN = pw(gN, s.support_z), Pz = pw(gz, s.support_z);
+      const double sum = PN * gN + Pz * gz;
+      const double root = power(sum, s.dual_z_inv);
+      value = T * root;
+      const double outer = root / sum;    // (N/h)^p1 = PN outer, (e_z/h)^p1 = Pz outer
+      r = Vec3(PN * outer * Px * inner, PN * outer * Py * inner, Pz * outer);
+    }
+  }
+  if (h) *h = value;
+  return Vec3(std::copysign(s.half[0] * r[0], d[0]), std::copysign(s.half[1] * r[1], d[1]),
+              std::copysign(s.half[2] * r[2], d[2]));
 }
 
 /* ----------------------------------------------------------------------

@@ -39,12 +39,8 @@
 
 namespace SuperEllipsoid {
 
-// point x of the body maximising d.x (body frame, relative to the centre): the gradient of
-// support_function(), where the outward normal is parallel to d; h (if not null) receives
-// support_function(s, d) from the same powers. d = 0 gives the centre. Precondition: d finite,
-// |d| max(a, b, c) < 1e300 (not checked)
-Vec3 support_point(const Shape &s, const Vec3 &d, double *h = nullptr);
-// the same for a placed body, d and the result in the space frame
+// support_point(const Shape &, ...) of superellipsoid_shape.h for a placed body, d and the
+// result in the space frame
 Vec3 support_point(const Body &b, const Vec3 &d, double *h = nullptr);
 
 enum class WallStatus {
@@ -312,91 +308,6 @@ namespace detail {
   WallContact wall_result(const Body &b, const WallPoint &p, WallStatus status, int iterations);
   WallContact no_second_contact(const Body &b, int iterations);
 }    // namespace detail
-
-/* ----------------------------------------------------------------------
-   support point: with e = (a |d_x|, b |d_y|, c |d_z|), p = 1/(n-1) = q - 1 and the nested
-   norms N = ||(e_x, e_y)||_q2, h = ||(N, e_z)||_q1 of support_function(), grad h is
-     x = a sgn(d_x) (N/h)^p1 (e_x/N)^p2,  y likewise,  z = c sgn(d_z) (e_z/h)^p1
-   (on the surface: (x/a)^n2 + (y/b)^n2 = (N/h)^(q1 n2/n1), so f = (N/h)^q1 + (e_z/h)^q1 - 1
-   = 0). Each norm is taken relative to its larger argument (ratios in [0, 1], one of them 1):
-   with P = ratio^p, ratio^q = P ratio, so that no power under- or overflows where its term
-   matters and a zero ratio gives 0 (no 0 * inf on the axes): for ||(u, v)||_q = t s^(1/q),
-   t = max(u, v), s = (u/t)^q + (v/t)^q in [1, 2], (u/norm)^p = P_u s^(1/q) / s.
-------------------------------------------------------------------------- */
-
-inline Vec3 support_point(const Shape &s, const Vec3 &d, double *h)
-{
-  const Vec3 e = s.half.cwiseProduct(d).cwiseAbs();
-  // ratio^p, exactly 1 for the larger argument of a norm
-  const auto pw = [](double ratio, const Exponent &p) {
-    return (ratio == 1.0) ? 1.0 : power(ratio, p);
-  };
-  Vec3 r;    // |x_k| / a_k
-  double value = 0.0;
-  switch (s.kind) {
-    case ShapeKind::ELLIPSOID: {
-      const double t = e.maxCoeff();
-      if (!(t > 0.0)) {
-        r.setZero();
-        break;
-      }
-      const Vec3 ratio = e * (1.0 / t);
-      const double root = ratio.norm();
-      value = t * root;
-      r = ratio * (1.0 / root);
-      break;
-    }
-    case ShapeKind::EQUAL_INTEGER:
-    case ShapeKind::EQUAL: {
-      const double t = e.maxCoeff();
-      if (!(t > 0.0)) {
-        r.setZero();
-        break;
-      }
-      Vec3 P;
-      double sum = 0.0;
-      const double inv_t = 1.0 / t;
-      for (int k = 0; k < 3; ++k) {
-        const double ratio = e[k] * inv_t;
-        P[k] = pw(ratio, s.support_z);
-        sum += P[k] * ratio;
-      }
-      const double root = power(sum, s.dual_z_inv);
-      value = t * root;
-      r = P * (root / sum);
-      break;
-    }
-    default: {
-      // inner norm N of (e_x, e_y), then h of (N, e_z)
-      const double t = std::max(e[0], e[1]);
-      double Px = 0.0, Py = 0.0, inner = 0.0, N = 0.0;
-      if (t > 0.0) {
-        const double inv_t = 1.0 / t, ax = e[0] * inv_t, ay = e[1] * inv_t;
-        Px = pw(ax, s.support_xy);
-        Py = pw(ay, s.support_xy);
-        const double sum = Px * ax + Py * ay;
-        const double root = power(sum, s.dual_xy_inv);
-        N = t * root;
-        inner = root / sum;    // (e_x/N)^p2 = Px inner
-      }
-      const double T = std::max(N, e[2]);
-      if (!(T > 0.0)) {
-        r.setZero();
-        break;
-      }
-      const double inv_T = 1.0 / T, gN = N * inv_T, gz = e[2] * inv_T;
-      const double PN = pw(gN, s.support_z), Pz = pw(gz, s.support_z);
-      const double sum = PN * gN + Pz * gz;
-      const double root = power(sum, s.dual_z_inv);
-      value = T * root;
-      const double outer = root / sum;    // (N/h)^p1 = PN outer, (e_z/h)^p1 = Pz outer
-      r = Vec3(PN * outer * Px * inner, PN * outer * Py * inner, Pz * outer);
-    }
-  }
-  if (h) *h = value;
-  return Vec3(std::copysign(s.half[0] * r[0], d[0]), std::copysign(s.half[1] * r[1], d[1]),
-              std::copysign(s.half[2] * r[2], d[2]));
-}
 
 inline Vec3 support_point(const Body &b, const Vec3 &d, double *h)
 {
@@ -723,7 +634,7 @@ inline int detail::cold_starts(const Body &b, const Surface &surface, const Wall
         consider(d, mirrored(tip, d));
       }
     }
-    const Vec3 corner = support_point(s, Vec3::Ones());
+    const Vec3 &corner = s.corner;
     for (int c = 0; c < 8; ++c) {
       const Vec3 d((c & 1) ? 1.0 : -1.0, (c & 2) ? 1.0 : -1.0, (c & 4) ? 1.0 : -1.0);
       consider(d, mirrored(corner, d));
@@ -1053,7 +964,7 @@ namespace detail {
     // the tips along the body axes; the corners mirrored from the one along (1, 1, 1)
     for (int k = 0; k < 3; ++k)
       for (double sign : {-1.0, 1.0}) consider(b.center + (sign * s.half[k]) * b.rot.col(k));
-    const Vec3 corner = support_point(s, Vec3::Ones());
+    const Vec3 &corner = s.corner;
     for (int m = 0; m < 8; ++m) {
       const Vec3 local((m & 1) ? corner[0] : -corner[0], (m & 2) ? corner[1] : -corner[1],
                        (m & 4) ? corner[2] : -corner[2]);
