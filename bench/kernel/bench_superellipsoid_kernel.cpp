@@ -426,6 +426,13 @@ void bench_walls(const char *name, double n1, double n2, int nwalls, int nsteps)
       }
       drift[i] = 1e-3 * s.avg_radius * Vec3(-e[1], e[0], uniform(-1.0, 1.0)).normalized();
     }
+    // one persistent step of particle i: its turn and drift
+    const auto advance = [&](int i) -> Body & {
+      Body &b = bodies[i];
+      b.rot = turns[i] * b.rot;
+      b.center += drift[i];
+      return b;
+    };
     int cold_it = 0, warm_it = 0, failed = 0;
     start = Clock::now();
     for (int i = 0; i < nwalls; ++i) {
@@ -436,9 +443,7 @@ void bench_walls(const char *name, double n1, double n2, int nwalls, int nsteps)
     start = Clock::now();
     for (int k = 0; k < nsteps; ++k)
       for (int i = 0; i < nwalls; ++i) {
-        Body &b = bodies[i];
-        b.rot = turns[i] * b.rot;
-        b.center += drift[i];
+        const Body &b = advance(i);
         contacts[i] = surface_contact(b, walls[i], {true, contacts[i].body_point});
         warm_it += contacts[i].iterations;
         failed += contacts[i].status != WallStatus::CONVERGED;
@@ -458,10 +463,7 @@ void bench_walls(const char *name, double n1, double n2, int nwalls, int nsteps)
       start = Clock::now();
       for (int k = 0; k < nsteps; ++k)
         for (int i = 0; i < nwalls; ++i) {
-          Body &b = bodies[i];
-          b.rot = turns[i] * b.rot;
-          b.center += drift[i];
-          const PlacedBody p = {b, 0.0, shapes[i].bound_radius};
+          const PlacedBody p = {advance(i), 0.0, shapes[i].bound_radius};
           WallStep c, c2;
           if (wall_surface_step(p, walls[i], &cache[WallCache::SIZE * i], protocol, c))
             acc += c.delta + c.contact_radius;
