@@ -816,7 +816,8 @@ template <int N, bool BOUND>
 [[gnu::always_inline]] inline void detail::support_lanes(const Shape *const s[], const Vec3 d[],
                                                          double h[])
 {
-  const auto pw = [](double x, const Exponent &e) {
+  const auto pw = [](double x, const Exponent &e) __attribute__((always_inline))
+  {
     return BOUND ? power_bound(x, e) : power(x, e);
   };
   Vec3 e[N];
@@ -913,7 +914,8 @@ inline Vec3 support_point(const Shape &s, const Vec3 &d, double *h)
 {
   const Vec3 e = s.half.cwiseProduct(d).cwiseAbs();
   // ratio^p, exactly 1 for the larger argument of a norm
-  const auto pw = [](double ratio, const Exponent &p) {
+  const auto pw = [](double ratio, const Exponent &p) __attribute__((always_inline))
+  {
     return (ratio == 1.0) ? 1.0 : power(ratio, p);
   };
   Vec3 r;    // |x_k| / a_k

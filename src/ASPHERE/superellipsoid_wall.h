@@ -945,7 +945,8 @@ namespace detail {
   {
     const Shape &s = *b.shape;
     int count = 0;
-    const auto consider = [&](const Vec3 &x) {
+    const auto consider = [&](const Vec3 &x) __attribute__((always_inline))
+    {
       const Vec3 d = x - f.axis_point;
       RaySeed p;
       p.x = x;
