@@ -128,8 +128,11 @@ struct WallCache {
   enum : int {
     POINT = 0,    // body-frame contact point of the last ascent that found it (3), all zero =
                   // none: the warm start of a curved face (planes need none)
-    // the second contact of a concave face out of contact (wall_second_step()): the clearance
+    // the second contact of a concave face out of contact (wall_second_step()): the clearance,
+    // margin and depth of second_contact_bounds()
     CLEARANCE = POINT,
+    MARGIN = POINT + 1,
+    DEPTH = POINT + 2,
     TOUCH = 3,    // 1 if in contact at the last step (beyond contact too)
     SIZE = 4
   };
@@ -410,11 +413,13 @@ inline bool wall_surface_step(const PlacedBody &p, const Surface &surface, doubl
 
 // the second contact of a concave face (second_surface_contact()) with its own cache: warm
 // from its last point while it stays in contact and apart from the first contact (a quarter of
-// the particle's average radius), else searched anew from the seeds, unless the clearance that
-// the last search left exceeds the distance `approach` that any point of the particle can have
-// moved towards the wall since (the depth of a point changes by at most its displacement; a
-// negative approach: search at every step). Out of contact the cache holds that clearance in
-// CLEARANCE and a zero POINT + 1, POINT + 2
+// the particle's average radius), else searched anew from the seeds, unless what the last
+// search left still holds, the distance `approach` that any point of the particle can have
+// moved since subtracted at every step (a negative approach: unknown, search at every step):
+// a clearance (the search's or second_contact_bounds()'), or where second_contact_bounds()
+// apply their margin with a converged first contact deeper than -(depth - approach). Out of
+// contact the cache holds these in CLEARANCE, MARGIN and DEPTH
+constexpr double BOUNDS_BACKOFF = 8.0;
 template <class Surface>
 inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const WallStep &first,
                              double *cache, const WallStepSettings &set, double approach,
@@ -422,8 +427,14 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
 {
   using C = WallCache;
   out.was_touching = cache[C::TOUCH] != 0.0;
-  if (!out.was_touching && approach >= 0.0 && cache[C::CLEARANCE] > approach) {
-    if (set.update) cache[C::CLEARANCE] -= approach;
+  const bool clear = cache[C::CLEARANCE] > approach;
+  const bool single = cache[C::MARGIN] > approach &&
+      first.contact.status == WallStatus::CONVERGED &&
+      first.contact.overlap > approach - cache[C::DEPTH] && bounds_apply(p.body, surface);
+  if (!out.was_touching && approach >= 0.0 && (clear || single)) {
+    if (set.update)
+      for (int k : {C::CLEARANCE, C::MARGIN, C::DEPTH})
+        cache[k] = std::max(cache[k] - approach, 0.0);
     out.solved = out.off_face = out.touching = out.geometry = false;
     out.converged = true;
     out.iterations = 0;
@@ -431,6 +442,7 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
   }
   const double apart = 0.25 * p.body.shape->avg_radius;
   const Vec3 &at = first.contact.point;
+  const double countdown = out.was_touching ? 0.0 : std::min(cache[C::DEPTH], 0.0);
   bool kept = false;
   int iterations = 0;
   WallGuess guess;
@@ -454,7 +466,21 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
   if (set.update) {
     const bool keep = out.converged && out.contact.touching;
     for (int k = 0; k < 3; k++) cache[C::POINT + k] = keep ? out.contact.body_point[k] : 0.0;
-    if (!keep) cache[C::CLEARANCE] = clearance;
+    if (!keep) {
+      cache[C::CLEARANCE] = clearance;
+      // where the search has just found no second contact in touch; where they prove
+      // nothing, not again for the next BOUNDS_BACKOFF searches (a negative DEPTH counts them)
+      if (countdown < 0.0) {
+        cache[C::DEPTH] = countdown + 1.0;
+      } else if (!kept && !out.contact.touching && first.contact.status == WallStatus::CONVERGED) {
+        const SecondBounds bounds = second_contact_bounds(p.body, surface, first.contact.point);
+        cache[C::CLEARANCE] = std::max(clearance, bounds.clearance);
+        cache[C::MARGIN] = bounds.margin;
+        cache[C::DEPTH] = bounds.depth;
+        if (bounds.margin == 0.0 && bounds.clearance == 0.0 && bounds_apply(p.body, surface))
+          cache[C::DEPTH] = -BOUNDS_BACKOFF;
+      }
+    }
   }
   return detail::wall_step_geometry(p, cache, set, out);
 }

@@ -264,6 +264,34 @@ WallContact second_surface_contact(const Body &b, const ConeFace &face, const Ve
                                    double apart, const WallSettings &set,
                                    double *clearance = nullptr);
 
+// What lets the search for a second contact be skipped at later steps, inside a cylinder or a
+// cone (the one-dimensional ascent, its particle's bounding sphere between the face's ends:
+// bounds_apply()), found from upper bounds of the support function and of the particle's
+// radius of curvature over the directions near the first contact (detail::ray_bounds()); all
+// zero where they prove nothing, and for the other faces. While every point of the particle
+// has moved by less than a distance s since:
+// - clearance > s: no point of the particle touches the face;
+// - margin > s, and the face's first contact (converged) deeper than -(depth - s): the ascent's
+//   depth D(theta) has a single local maximum where it exceeds -(depth - s), and is below that
+//   elsewhere, so that every converged ascent of second_surface_contact() that ends in contact
+//   ends at the first contact (the search finds no second contact).
+struct SecondBounds {
+  double clearance = 0.0, margin = 0.0, depth = 0.0;
+};
+template <class Surface>
+SecondBounds second_contact_bounds(const Body &, const Surface &, const Vec3 &)
+{
+  return SecondBounds();
+}
+template <class Surface> bool bounds_apply(const Body &, const Surface &)
+{
+  return false;
+}
+SecondBounds second_contact_bounds(const Body &b, const CylinderFace &face, const Vec3 &first);
+SecondBounds second_contact_bounds(const Body &b, const ConeFace &face, const Vec3 &first);
+bool bounds_apply(const Body &b, const CylinderFace &face);
+bool bounds_apply(const Body &b, const ConeFace &face);
+
 // curvature of the particle's surface at a surface point (space frame), the pair kernel's:
 // |K_M| (MEAN) or sqrt(K_G) (GAUSSIAN), the inverse of its radius R_p; 0 on a flat face
 double surface_inverse_radius(const Body &b, const Vec3 &point, CurvatureMode mode);
@@ -1112,6 +1140,225 @@ inline WallContact second_surface_contact(const Body &b, const ConeFace &f, cons
                                           double apart, const WallSettings &set, double *clearance)
 {
   return detail::ray_second_contact(b, f, first, apart, set, clearance);
+}
+
+/* ----------------------------------------------------------------------
+   second_contact_bounds() inside a cylinder or cone, for the ascent's D(theta) = g(theta) - E:
+   g(theta) = max_X w(theta).(X - A), E = R cos(alpha), u1 the direction of the first contact
+   X1 from the axis, t1 = axis x u1, tau = theta - theta_1, the arc I: |tau| <= Delta.
+   1. D on I strictly concave: D'' = cos(alpha)^2 Q - cos(alpha) u.(X - A) < 0, Q = t^T
+      hess(h)(d) t the support function's second derivative along t (d, t the body frame's
+      w(theta), u_t(theta)). For the nested norm h = ||(N, c |d_z|)||_q1, N = ||(a |d_x|,
+      b |d_y|)||_q2 (q = n / (n - 1) <= 2), with the Hessian of a q-norm (q - 1) / phi
+      [diag((|y_k| / phi)^(q - 2)) - grad grad^T] and its negative part dropped:
+        Q <= (q2 - 1) N^(q1 - 2) h^(1 - q1) sum_{x,y} (|e_k| / N)^(q2 - 2) (a_k t_k)^2
+             + (q1 - 1) / h [(N / h)^(q1 - 2) (a |t_x| + b |t_y|)^2 + (|e_z| / h)^(q1 - 2) (c t_z)^2]
+      (e = half * d; the first term carries dh/dN = (N / h)^(q1 - 1)), each power at its worst
+      over the ranges of |d_k| and |t_k| on I widened by psi, the largest rotation of the
+      margin's motion (|omega| dt <= approach / r_b), and u.(X - A) >= (min_I w.(X1 - A) +
+      sin(alpha) axis.(X - A)) / cos(alpha) less what that motion can take. The margin: that
+      motion, at most 2% of the average radius (0 for no concavity).
+   2. Outside I: D < -depth. Between two sampled directions u_a, u_b (an arc of width W), u =
+      l_a u_a + l_b u_b, l_a, l_b >= 0, l_a + l_b <= kappa = 1 / cos(W/2), so that g(u) <=
+      kappa max(g_a, g_b) + (kappa - 1) |sin(alpha)| (|axis.(c - A)| + r_b) (w(u) = l_a w_a +
+      l_b w_b + (l_a + l_b - 1) sin(alpha) axis); samples at Delta, 2 Delta, 4 Delta, ... on
+      each side up to where the bounding sphere's bound cos(alpha) |c_perp| cos(theta -
+      theta_c) - sin(alpha) axis.(c - A) + r_b takes over for the rest of the circle.
+      With the samples at tau = 0 and +-Delta the same bound on I gives the clearance.
+   Delta puts D at about -(D1 + 2%) of the average radius at its ends for Q << E (D1 the first
+   contact's depth). Upper bounds of g from support_lanes<N, true>; all less 1e-12 of the scale.
+------------------------------------------------------------------------- */
+
+namespace detail {
+  inline double ray_cos(const CylinderFace &)
+  {
+    return 1.0;
+  }
+  inline double ray_cos(const ConeFace &f)
+  {
+    return f.cos_a;
+  }
+  inline double ray_sin(const CylinderFace &)
+  {
+    return 0.0;
+  }
+  inline double ray_sin(const ConeFace &f)
+  {
+    return f.sin_a;
+  }
+
+  // the range [lo, hi] of p cos(tau) + q sin(tau) over |tau| <= delta < pi/2 (cd, sd its cosine
+  // and sine): the ends, or +-|(p, q)| where the phase atan2(q, p) lies within delta of 0 or pi
+  inline void sinusoid_range(double p, double q, double cd, double sd, double &lo, double &hi)
+  {
+    const double a = cd * p, b = sd * q;
+    lo = std::min(a - b, a + b);
+    hi = std::max(a - b, a + b);
+    if (std::fabs(q) * cd <= std::fabs(p) * sd) {
+      const double amplitude = std::sqrt(p * p + q * q);
+      if (p >= 0.0)
+        hi = amplitude;
+      else
+        lo = -amplitude;
+    }
+  }
+
+  // an upper bound of t^T hess(h)(d) t for unit d, t with |d_k| in [dlo_k, dhi_k] and |t_k| <=
+  // thi_k (the comment above); infinite where a power of negative exponent may meet a zero
+  inline double support_curvature_bound(const Shape &s, const Vec3 &dlo, const Vec3 &dhi,
+                                        const Vec3 &thi)
+  {
+    const double q2 = s.n2 / (s.n2 - 1.0), q1 = s.n1 / (s.n1 - 1.0);
+    const Vec3 elo = s.half.cwiseProduct(dlo), ehi = s.half.cwiseProduct(dhi);
+    const Vec3 at = s.half.cwiseProduct(thi);
+    const auto norm = [](double x, double y, double q) {
+      const double t = std::max(x, y);
+      if (!(t > 0.0)) return 0.0;
+      return t * std::pow(std::pow(x / t, q) + std::pow(y / t, q), 1.0 / q);
+    };
+    // factor x^e (e <= 0) at a lower bound x of the base: 0^0 = 1, no term for a zero factor
+    const auto worst = [](double x, double e, double factor) {
+      if (factor == 0.0) return 0.0;
+      if (e == 0.0) return factor;
+      return (x > 0.0) ? factor * std::pow(x, e) : std::numeric_limits<double>::infinity();
+    };
+    // a zero base under a negative exponent with a factor: infinite, before any power
+    const bool flat_xy =
+        q2 < 2.0 && ((!(elo[0] > 0.0) && at[0] > 0.0) || (!(elo[1] > 0.0) && at[1] > 0.0));
+    const bool flat_z = q1 < 2.0 && !(elo[2] > 0.0) && at[2] > 0.0;
+    if (flat_xy || flat_z) return std::numeric_limits<double>::infinity();
+    const double Nlo = std::max(elo[0], elo[1]), Nhi = norm(ehi[0], ehi[1], q2);
+    const double hlo = std::max(Nlo, elo[2]), hhi = norm(Nhi, ehi[2], q1);
+    if (!(hlo > 0.0) || !(hhi > 0.0)) return std::numeric_limits<double>::infinity();
+    double inner = 0.0;
+    if (at[0] > 0.0 || at[1] > 0.0) {
+      if (!(Nhi > 0.0)) return std::numeric_limits<double>::infinity();
+      inner = (worst(elo[0] / Nhi, q2 - 2.0, at[0] * at[0]) +
+               worst(elo[1] / Nhi, q2 - 2.0, at[1] * at[1])) *
+          (q2 - 1.0) * worst(Nlo, q1 - 2.0, 1.0) * std::pow(hlo, 1.0 - q1);
+    }
+    const double outer = (q1 - 1.0) / hlo *
+        (worst(Nlo / hhi, q1 - 2.0, (at[0] + at[1]) * (at[0] + at[1])) +
+         worst(elo[2] / hhi, q1 - 2.0, at[2] * at[2]));
+    return inner + outer;
+  }
+
+  template <class Face>
+  inline SecondBounds ray_bounds(const Body &b, const Face &f, const Vec3 &first)
+  {
+    SecondBounds out;
+    const Shape &s = *b.shape;
+    const double rb = s.bound_radius, cos_a = ray_cos(f), sin_a = ray_sin(f);
+    const double E = f.R * cos_a;
+    const Vec3 dc = b.center - f.axis_point;
+    const double sc = f.axis.dot(dc);
+    const Vec3 cperp = dc - sc * f.axis;
+    const double rho_c = cperp.norm();
+    const Vec3 d1 = first - f.axis_point;
+    const Vec3 p1 = d1 - f.axis.dot(d1) * f.axis;
+    if (!(rho_c > 0.0) || !(p1.squaredNorm() > 0.0) || !(cos_a > 0.0)) return out;
+    const Vec3 u1 = p1.normalized(), t1 = f.axis.cross(u1);
+    const double scale = f.R + rb + rho_c + std::fabs(sc);
+    const double slack = 1e-12 * scale;
+    const double D1 = ray_direction(f, u1).dot(d1) - E;
+    const double target = 0.02 * s.avg_radius;
+    const double delta = std::sqrt(3.5 * (std::max(D1, 0.0) + target) / E);
+    if (!(delta < 0.25 * M_PI)) return out;
+
+    // 1. concavity on I
+    const double psi = target / rb, cd = std::cos(delta), sd = std::sin(delta);
+    const Vec3 U = b.rot.transpose() * u1, T = b.rot.transpose() * t1,
+               Ax = b.rot.transpose() * f.axis;
+    Vec3 dlo, dhi, thi;
+    for (int k = 0; k < 3; ++k) {
+      double lo, hi;
+      sinusoid_range(cos_a * U[k], cos_a * T[k], cd, sd, lo, hi);    // d_k + sin(alpha) A_k
+      lo -= sin_a * Ax[k] + psi;
+      hi -= sin_a * Ax[k] - psi;
+      dlo[k] = (lo > 0.0) ? lo : ((hi < 0.0) ? -hi : 0.0);
+      dhi[k] = std::min(std::max(std::fabs(lo), std::fabs(hi)), 1.0);
+      sinusoid_range(T[k], -U[k], cd, sd, lo, hi);    // t_k
+      thi[k] = std::min(std::max(std::fabs(lo), std::fabs(hi)) + psi, 1.0);
+    }
+    const double Q = support_curvature_bound(s, dlo, dhi, thi);
+    double wlo, whi;
+    sinusoid_range(cos_a * u1.dot(d1), cos_a * t1.dot(d1), cd, sd, wlo, whi);
+    const double s_lo = (sin_a >= 0.0) ? sin_a * (sc - rb) : sin_a * (sc + rb);
+    const double radial = (wlo - sin_a * f.axis.dot(d1) + s_lo) / cos_a;    // u.(X - A)
+    const double room = radial - (1.0 + std::fabs(sin_a)) * target / cos_a - cos_a * Q;
+    const bool single = room > 1e-3 * radial;
+    // touching without a single maximum: no bound (the clearance needs no contact)
+    if (!single && D1 > -target) return out;
+
+    // 2. outside I, then on I
+    const Shape *const shapes[1] = {&s};
+    const auto bound = [&](double tau) {    // of g along w(tau)
+      const Vec3 w = ray_direction(f, Vec3(std::cos(tau) * u1 + std::sin(tau) * t1));
+      const Vec3 local = b.rot.transpose() * w;
+      double h;
+      support_lanes<1, true>(shapes, &local, &h);
+      return h + w.dot(dc) + slack;
+    };
+    const double tilt = std::fabs(sin_a) * (std::fabs(sc) + rb);
+    const auto piece = [&](double width, double ga, double gb) {    // g between two samples
+      const double kappa = 1.0 / std::cos(0.5 * width), top = std::max(ga, gb);
+      return ((top >= 0.0) ? kappa * top : top) + (kappa - 1.0) * tilt;
+    };
+    const double theta_c = std::atan2(t1.dot(cperp), u1.dot(cperp));    // from u1
+    const double cos_phi = (E - target + sin_a * sc - rb) / (cos_a * rho_c);
+    if (!(cos_phi > -1.0)) return out;
+    const double phi = (cos_phi >= 1.0) ? 0.0 : std::acos(cos_phi);
+    double outside = -std::numeric_limits<double>::infinity();
+    double reach[2], edge[2];
+    constexpr int MAX_SAMPLES = 8;
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side ? -1.0 : 1.0;
+      const double needed = std::max(sign * theta_c + phi, delta);
+      if (!(needed < 0.5 * M_PI)) return out;
+      double offset = delta, g = bound(sign * delta);
+      edge[side] = g;
+      for (int n = 1; n < MAX_SAMPLES && offset < needed; ++n) {
+        const double next = (n == MAX_SAMPLES - 1) ? needed : std::min(2.0 * offset, needed);
+        const double g_next = bound(sign * next);
+        outside = std::max(outside, piece(next - offset, g, g_next));
+        offset = next;
+        g = g_next;
+      }
+      outside = std::max(outside, g);
+      reach[side] = offset;
+    }
+    const double gap = std::min(reach[0] - theta_c, reach[1] + theta_c);
+    if (reach[0] + reach[1] < 2.0 * M_PI)
+      outside = std::max(outside, cos_a * rho_c * std::cos(std::min(gap, M_PI)) - sin_a * sc + rb);
+    const double depth = E - outside - slack;
+    if (single && depth > 0.0) {
+      out.margin = std::max(target - slack, 0.0);
+      out.depth = depth;
+    }
+    const double g0 = bound(0.0);
+    const double inside = std::max(piece(delta, edge[1], g0), piece(delta, g0, edge[0]));
+    out.clearance = std::max(E - std::max(outside, inside) - slack, 0.0);
+    return out;
+  }
+}    // namespace detail
+
+inline bool bounds_apply(const Body &b, const CylinderFace &f)
+{
+  const double s = f.axis.dot(b.center - f.origin), r = b.shape->bound_radius;
+  return f.inside && f.R > 0.0 && s - r > f.lo && s + r < f.hi;
+}
+inline bool bounds_apply(const Body &b, const ConeFace &f)
+{
+  return detail::ray_applies(b, f);
+}
+inline SecondBounds second_contact_bounds(const Body &b, const CylinderFace &face,
+                                          const Vec3 &first)
+{
+  return bounds_apply(b, face) ? detail::ray_bounds(b, face, first) : SecondBounds();
+}
+inline SecondBounds second_contact_bounds(const Body &b, const ConeFace &face, const Vec3 &first)
+{
+  return bounds_apply(b, face) ? detail::ray_bounds(b, face, first) : SecondBounds();
 }
 
 /* ---------------------------------------------------------------------- */

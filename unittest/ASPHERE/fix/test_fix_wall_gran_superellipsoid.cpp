@@ -1004,7 +1004,9 @@ TEST(FixWallGranSuperellipsoid, static_region_screening_changes_nothing)
 // seeds not ascended missed the second contact of a grain at step 843
 // --------------------------------------------------------------------------
 
-PerAtom grains_in_silo(bool dynamic, double &side_load)
+PerAtom grains_in_silo(bool dynamic, double &side_load,
+                       const std::string &silo = "cylinder z 0 0 0.03 0.0 0.09",
+                       const std::string &inlet = "cylinder z 0 0 0.027 0.005 0.08")
 {
     const std::string motion = dynamic ? " move v_zero NULL NULL" : "";
     const std::string model =
@@ -1018,7 +1020,7 @@ PerAtom grains_in_silo(bool dynamic, double &side_load)
               "region box block -0.05 0.05 -0.05 0.05 -0.01 0.1 units box",
               "create_box 2 box",
               "lattice sc 0.013 origin 0.5 0.5 0.5",
-              "region inlet cylinder z 0 0 0.027 0.005 0.08 units box",
+              "region inlet " + inlet + " units box",
               "create_atoms 1 region inlet",
               "set group all type/fraction 2 0.5 4321",
               "set group all mass 0.0014661",
@@ -1029,7 +1031,7 @@ PerAtom grains_in_silo(bool dynamic, double &side_load)
               "variable zero equal 0.0",
               "pair_style granular/superellipsoid",
               "pair_coeff * * " + model,
-              "region silo cylinder z 0 0 0.03 0.0 0.09 side in open 1 units box" + motion,
+              "region silo " + silo + " side in open 1 units box" + motion,
               "region ball sphere 0 0 0.012 0.009 side out units box" + motion,
               "fix side all wall/gran/region/superellipsoid " + model + " region silo",
               "fix obst all wall/gran/region/superellipsoid " + model + " region ball",
@@ -1052,6 +1054,22 @@ TEST(FixWallGranSuperellipsoid, concave_second_contacts_static_equals_dynamic)
     const PerAtom skipped = grains_in_silo(false, load_static);
     const PerAtom every   = grains_in_silo(true, load_dynamic);
     ASSERT_EQ(skipped.size(), 144u);
+    EXPECT_EQ(max_diff(skipped, every), 0.0);
+    EXPECT_EQ(load_static, load_dynamic);
+    EXPECT_NE(load_static, 0.0);
+}
+
+// the same in a hopper (cone side in, open at the bottom, on the floor): the search also
+// skipped where second_contact_bounds() prove a single deepest point near the first contact
+// (a margin) or no contact (a clearance), bit for bit
+TEST(FixWallGranSuperellipsoid, cone_second_contacts_static_equals_dynamic)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const std::string cone = "cone z 0 0 0.01 0.04 0.0 0.09", inlet = "cylinder z 0 0 0.018 0.045 0.085";
+    double load_static = 0.0, load_dynamic = 0.0;
+    const PerAtom skipped = grains_in_silo(false, load_static, cone, inlet);
+    const PerAtom every   = grains_in_silo(true, load_dynamic, cone, inlet);
+    ASSERT_EQ(skipped.size(), 32u);
     EXPECT_EQ(max_diff(skipped, every), 0.0);
     EXPECT_EQ(load_static, load_dynamic);
     EXPECT_NE(load_static, 0.0);

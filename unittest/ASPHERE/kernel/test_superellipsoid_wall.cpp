@@ -1387,3 +1387,204 @@ TEST(SuperellipsoidWall, closed_form_faces)
     EXPECT_FALSE(closed(Vec3(0.0, 0.0, 1.0)).found);     // on the axis
   }
 }
+
+// --------------------------------------------------------------------------
+// second_contact_bounds() inside cylinders and cones against a dense sampling of the ascent's
+// depth D(theta) = g(theta) - R cos(alpha) (the support function along the side's normal at
+// each direction about the axis: D's maximum is the particle's deepest point): particles of
+// every class touching the side (overlaps 1e-5 to 0.05 bounding radii) or short of it,
+// turned and moved at random by less than the bounds (a point's displacement at most the
+// translation plus the turn times the bounding radius). Where the clearance holds: D below
+// -(clearance - moved) everywhere. Where the margin holds and the moved particle's first
+// contact (warm from the unmoved one) is deeper than -(depth - moved): D has a single local
+// maximum where it exceeds -(depth - moved) (samples rise, then fall), and
+// second_surface_contact() finds no second contact in touch. Both bounds must hold somewhere;
+// plates flat on a wide wall and particles with two maxima near the wall are the hard cases
+// (the test fails with the concavity test dropped or the depth five times too large).
+// --------------------------------------------------------------------------
+
+namespace {
+// D at n directions tau in [lo, hi] from u1 about the axis: g along w(tau) less E
+template <class Face>
+std::vector<double> sampled_depth(const Body &b, const Face &f, const Vec3 &u1, double lo,
+                                  double hi, int n)
+{
+  const Vec3 t1 = f.axis.cross(u1);
+  std::vector<double> D(n);
+  for (int k = 0; k < n; ++k) {
+    const double tau = lo + (hi - lo) * k / (n - 1);
+    const Vec3 w = detail::ray_direction(f, Vec3(std::cos(tau) * u1 + std::sin(tau) * t1));
+    D[k] = support_function(*b.shape, b.rot.transpose() * w) + w.dot(b.center - f.axis_point) -
+        f.R * detail::ray_cos(f);
+  }
+  return D;
+}
+
+// the samples above `level`: one run, rising then falling (to a round-off slack)
+bool single_maximum_above(const std::vector<double> &D, double level, double slack)
+{
+  int runs = 0, turns = 0;
+  bool in = false, falling = false;
+  for (size_t k = 0; k < D.size(); ++k) {
+    if (!(D[k] > level)) {
+      in = false;
+      continue;
+    }
+    if (!in) {
+      ++runs;
+      in = true;
+      falling = false;
+      continue;
+    }
+    if (D[k] < D[k - 1] - slack) falling = true;
+    if (falling && D[k] > D[k - 1] + slack) ++turns;
+  }
+  return runs <= 1 && turns == 0;
+}
+}    // namespace
+
+template <class Face>
+void check_second_bounds(Random &rng, const char *name, int t, const Face &face, const Body &b,
+                         int &margins, int &clearances)
+{
+  const Shape &s = *b.shape;
+  const double rb = s.bound_radius, apart = 0.25 * s.avg_radius;
+  const WallContact first = surface_contact(b, face, {false, Vec3::Zero()});
+  if (first.status != WallStatus::CONVERGED || !bounds_apply(b, face)) return;
+  const SecondBounds bounds = second_contact_bounds(b, face, first.point);
+  EXPECT_GE(bounds.clearance, 0.0);
+  EXPECT_GE(bounds.margin, 0.0);
+  if (bounds.clearance > 0.0) ++clearances;
+  if (bounds.margin > 0.0) ++margins;
+  if (!(bounds.margin > 0.0) && !(bounds.clearance > 0.0)) return;
+  for (int m = 0; m < 4; ++m) {
+    // a motion by `moved` (m = 0: none), split between a translation and a turn
+    const double reach = std::max(bounds.margin, bounds.clearance);
+    const double moved = (m == 0) ? 0.0 : rng.uniform(0.0, 0.999) * reach;
+    const double share = rng.uniform(0.0, 1.0);
+    Body c = b;
+    c.center += share * moved * rng.unit();
+    c.rot = Eigen::AngleAxisd((1.0 - share) * moved / rb, rng.unit()).toRotationMatrix() * b.rot;
+    if (!bounds_apply(c, face)) continue;
+    Vec3 d1 = first.point - face.axis_point;
+    d1 -= face.axis.dot(d1) * face.axis;
+    const Vec3 u1 = d1.normalized();
+    const double slack = 1e-12 * (face.R + rb + (c.center - face.axis_point).norm());
+    const std::vector<double> all = sampled_depth(c, face, u1, -M_PI, M_PI, 20000);
+    const std::vector<double> near = sampled_depth(c, face, u1, -0.6, 0.6, 12000);
+    if (bounds.clearance > moved) {
+      const double top = std::max(*std::max_element(all.begin(), all.end()),
+                                  *std::max_element(near.begin(), near.end()));
+      EXPECT_LT(top, -(bounds.clearance - moved)) << name << " " << t << " " << m;
+    }
+    if (bounds.margin > moved) {
+      const WallContact now = surface_contact(c, face, {true, first.body_point});
+      if (now.status != WallStatus::CONVERGED || !(now.overlap > moved - bounds.depth)) continue;
+      const double level = -(bounds.depth - moved);
+      EXPECT_TRUE(single_maximum_above(all, level, slack)) << name << " " << t << " " << m;
+      EXPECT_TRUE(single_maximum_above(near, level, slack)) << name << " " << t << " " << m;
+      const WallContact second = second_surface_contact(c, face, now.point, apart, WallSettings());
+      EXPECT_FALSE(second.touching && second.status == WallStatus::CONVERGED)
+          << name << " " << t << " " << m;
+    }
+  }
+}
+
+TEST(SuperellipsoidWall, second_contact_bounds_hold)
+{
+  Random rng(61);
+  int margins = 0, clearances = 0, cases = 0;
+  for (const ShapeClass &sc : shape_classes()) {
+    for (int t = 0; t < 40; ++t) {
+      const Shape s = sc.make(rng);
+      const double rb = s.bound_radius;
+      const double R = log_uniform(rng, 2.0, 20.0) * rb;
+      const Mat3 rot = rng.rotation();
+      // overlaps 1e-5 to 0.05 bounding radii, or a gap up to 0.3 (a quarter of the cases)
+      const double delta = (t % 4 == 3) ? -rng.uniform(0.0, 0.3) * rb
+                                        : log_uniform(rng, 1e-5, 0.05) * rb;
+      if (t % 2 == 0) {
+        const Vec3 axis = rng.unit(), base(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+        const CylinderFace face = {base, axis, base, -50.0 * rb, 50.0 * rb, R, true, false, false};
+        const Vec3 e = radial(rng, axis);
+        const double d = R - support_function(s, rot.transpose() * e) + delta;
+        const Body b = {&s, base + rng.uniform(-3, 3) * axis + d * e, rot};
+        check_second_bounds(rng, sc.name, t, face, b, margins, clearances);
+      } else {
+        const double alpha = rng.uniform(5.0, 40.0) * M_PI / 180.0 * ((t % 4 == 1) ? 1 : -1);
+        const Vec3 axis = rng.unit(), point(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+        ConeFace face;
+        face.axis_point = point;
+        face.axis = axis;
+        face.R = R;
+        face.cos_a = std::cos(alpha);
+        face.sin_a = std::sin(alpha);
+        face.lo = -0.5 * R / std::fabs(std::tan(alpha));
+        face.hi = 0.5 * R / std::fabs(std::tan(alpha));
+        face.radius = -2.0 * R;
+        const Vec3 e = radial(rng, axis), n = face.cos_a * e - face.sin_a * axis;
+        const Body b = {&s, point + R * e - (support_function(s, rot.transpose() * n) - delta) * n,
+                        rot};
+        check_second_bounds(rng, sc.name, t, face, b, margins, clearances);
+      }
+      ++cases;
+    }
+  }
+  std::printf("[ INFO ] second-contact bounds: %d cases, margin in %d, clearance in %d\n", cases,
+              margins, clearances);
+  EXPECT_GT(margins, cases / 10);
+  EXPECT_GT(clearances, 0);
+
+  // plates with a flat face nearly flat against a wide cylinder (10 to 50 bounding radii),
+  // turned about the axis by 1e-4 to 0.5 rad: one edge touching, the other as near as the turn
+  // makes it, often within the directions the margin's single maximum is claimed for
+  int plate_margins = 0, plates = 0;
+  for (const double n : {8.0, 4.0}) {
+    for (int t = 0; t < 150; ++t) {
+      const double a = rng.uniform(0.5, 1.5);
+      const Shape s = make_shape(a, 0.3 * a, rng.uniform(0.5, 1.5) * a, n, n - 1.0);
+      const double rb = s.bound_radius, R = log_uniform(rng, 10.0, 50.0) * rb;
+      const CylinderFace face = {Vec3::Zero(), Vec3(0, 0, 1), Vec3::Zero(), -50.0 * rb, 50.0 * rb,
+                                 R, true, false, false};
+      // the face's normal (body y) along the radius +y, turned about z
+      const Mat3 rot = Eigen::AngleAxisd(log_uniform(rng, 1e-4, 0.5), Vec3(0, 0, 1)).toRotationMatrix();
+      Body b = {&s, Vec3::Zero(), rot};
+      const double delta = log_uniform(rng, 1e-5, 0.01) * rb;
+      b.center = Vec3(0.0, R - 0.3 * a - 0.5 * a * a / R, 0.0);
+      for (int k = 0; k < 3; ++k)    // the deepest point at delta
+        b.center[1] += delta - surface_contact(b, face, {false, Vec3::Zero()}).overlap;
+      check_second_bounds(rng, "plate", t, face, b, plate_margins, clearances);
+      ++plates;
+    }
+  }
+  std::printf("[ INFO ] second-contact bounds, plates flat on the wall: %d cases, margin in %d\n",
+              plates, plate_margins);
+
+  // blocky particles with two local maxima of D within 0.5 bounding radii of each other (two
+  // corners or edges near the wall, the other at a gap), found among random orientations (the
+  // margin rarely holds for them: the other maximum lies near the first's directions)
+  int pair_margins = 0, pairs = 0;
+  for (int t = 0; t < 3000 && pairs < 150; ++t) {
+    const Vec3 h = rng.half_axes(2.0);
+    const Shape s = (t % 2) ? make_shape(h[0], h[1], h[2], 8.0, 8.0)
+                            : make_shape(h[0], h[1], h[2], 4.0, 3.0);
+    const double rb = s.bound_radius, R = log_uniform(rng, 3.0, 30.0) * rb;
+    const CylinderFace face = {Vec3::Zero(), Vec3(0, 0, 1), Vec3::Zero(), -50.0 * rb, 50.0 * rb,
+                               R, true, false, false};
+    const Mat3 rot = rng.rotation();
+    const Vec3 e(0.0, 1.0, 0.0);
+    const double delta = log_uniform(rng, 1e-5, 0.01) * rb;
+    const Body b = {&s, (R - support_function(s, rot.transpose() * e) + delta) * e, rot};
+    const std::vector<double> D = sampled_depth(b, face, e, -1.0, 1.0, 4000);
+    const double top = *std::max_element(D.begin(), D.end());
+    int maxima = 0;
+    for (size_t k = 1; k + 1 < D.size(); ++k)
+      if (D[k] > D[k - 1] && D[k] >= D[k + 1] && D[k] > top - 0.5 * rb) ++maxima;
+    if (maxima < 2) continue;
+    check_second_bounds(rng, "two maxima", t, face, b, pair_margins, clearances);
+    ++pairs;
+  }
+  std::printf("[ INFO ] second-contact bounds, two maxima near the wall: %d cases, margin in %d\n",
+              pairs, pair_margins);
+  EXPECT_GT(pairs, 50);
+}
