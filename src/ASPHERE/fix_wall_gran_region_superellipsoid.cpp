@@ -345,9 +345,18 @@ void FixWallGranRegionSuperellipsoid::init()
                      idregion);
     region->reset_vel();
   }
-  // the screening and the cylinders' and cones' axes start afresh (the region may have changed)
+  // the screening, the cylinders' and cones' axes and what the searches for second contacts
+  // proved out of contact (clearance, margin, depth) start afresh: the region may have changed,
+  // and particles may have been moved or turned without velocities between the runs
   axes.clear();
-  for (int i = 0; i < atom->nlocal; i++) screen[i][MARGIN] = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    screen[i][MARGIN] = 0.0;
+    for (int k = 0; k < ncontact[i]; k++) {
+      double *cache = &history[i][k * slot_size];
+      if (walls[i][k] >= SECOND_KEY && cache[WallCache::TOUCH] == 0.0)
+        for (int d = 0; d < 3; d++) cache[WallCache::POINT + d] = 0.0;
+    }
+  }
   if (motion_resetflag) {
     if (comm->me == 0)
       error->warning(FLERR,

@@ -1304,6 +1304,32 @@ namespace detail {
       const double kappa = 1.0 / std::cos(0.5 * width), top = std::max(ga, gb);
       return ((top >= 0.0) ? kappa * top : top) + (kappa - 1.0) * tilt;
     };
+    // the bound over [a, b] (g at the ends ga, gb), bisected where it exceeds `level` (the
+    // margin's target below the wall, or half the first contact's gap), at most `budget` more
+    // samples in all
+    const double level = E - std::max(target, -0.5 * D1);
+    int budget = 24;
+    const auto arc = [&](double a, double b, double ga, double gb) {
+      double top = -std::numeric_limits<double>::infinity();
+      struct Piece {
+        double a, b, ga, gb;
+      } stack[32];
+      int n = 0;
+      stack[n++] = {a, b, ga, gb};
+      while (n > 0) {
+        const Piece p = stack[--n];
+        const double bound_here = piece(p.b - p.a, p.ga, p.gb);
+        if (bound_here <= level || budget <= 0 || n + 2 > 32 || p.b - p.a < 1e-3) {
+          top = std::max(top, bound_here);
+          continue;
+        }
+        --budget;
+        const double mid = 0.5 * (p.a + p.b), gm = bound(mid);
+        stack[n++] = {p.a, mid, p.ga, gm};
+        stack[n++] = {mid, p.b, gm, p.gb};
+      }
+      return top;
+    };
     const double theta_c = std::atan2(t1.dot(cperp), u1.dot(cperp));    // from u1
     const double cos_phi = (E - target + sin_a * sc - rb) / (cos_a * rho_c);
     if (!(cos_phi > -1.0)) return out;
@@ -1320,7 +1346,8 @@ namespace detail {
       for (int n = 1; n < MAX_SAMPLES && offset < needed; ++n) {
         const double next = (n == MAX_SAMPLES - 1) ? needed : std::min(2.0 * offset, needed);
         const double g_next = bound(sign * next);
-        outside = std::max(outside, piece(next - offset, g, g_next));
+        outside =
+            std::max(outside, side ? arc(-next, -offset, g_next, g) : arc(offset, next, g, g_next));
         offset = next;
         g = g_next;
       }
@@ -1336,7 +1363,7 @@ namespace detail {
       out.depth = depth;
     }
     const double g0 = bound(0.0);
-    const double inside = std::max(piece(delta, edge[1], g0), piece(delta, g0, edge[0]));
+    const double inside = std::max(arc(-delta, 0.0, edge[1], g0), arc(0.0, delta, g0, edge[0]));
     out.clearance = std::max(E - std::max(outside, inside) - slack, 0.0);
     return out;
   }

@@ -1402,3 +1402,58 @@ int main(int argc, char **argv)
     MPI_Finalize();
     return rv;
 }
+
+// --------------------------------------------------------------------------
+// what the search for a second contact proved out of contact starts afresh with each run: a
+// plate (8,8) lies with its face across the inside of a cylinder, its rounded edges 0.05 short
+// of the wall (the search's bounds prove that clearance), and is moved between the runs
+// without velocity (set x) into the wall by 0.11, both edges in it (the kernel test's case):
+// at run 0 the static region finds the second contact as the region made dynamic by a zero
+// motion (searched at every step) does. With the clearance kept from the last run the search
+// was skipped: one contact, a force across the axis and a torque
+// --------------------------------------------------------------------------
+
+std::vector<double> plate_moved_between_runs(bool dynamic)
+{
+    const std::string motion = dynamic ? " move v_zero NULL NULL" : "";
+    // the box 0.2 beyond the touch of its edges at x = +-1.2: the edges 0.1094 in the wall
+    const double y_in = std::sqrt(9.0 - 1.44) - 0.5 + 0.2, y_out = y_in - 0.1094 - 0.05;
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units lj",
+              "atom_style ellipsoid superellipsoid",
+              "atom_modify map array",
+              "boundary f f f",
+              "region box block -4 4 -4 4 -4 4",
+              "create_box 1 box",
+              fmt::format("create_atoms 1 single 0 {:.17g} 0", y_out),
+              "set type 1 mass 1.0",
+              "set type 1 shape 2.4 1.0 2.4 block 8.0 8.0",
+              "variable zero equal 0.0",
+              "region tube cylinder z 0 0 3.0 -3.5 3.5 side in units box" + motion,
+              // a tangential model without history: mirror-image contacts, no tangential force
+              "fix wall all wall/gran/region/superellipsoid hooke 1000.0 0.0 tangential "
+              "linear_nohistory 0.5 0.5 region tube",
+              "fix integrate all nve/asphere",
+              "timestep 1.0e-4",
+              "run 20 post no",
+              fmt::format("set atom 1 x 0 y {:.17g} z 0", y_in),
+              "run 0 post no"});
+    std::vector<double> out;
+    for (int d = 0; d < 3; d++) out.push_back(lmp->atom->f[0][d]);
+    for (int d = 0; d < 3; d++) out.push_back(lmp->atom->torque[0][d]);
+    destroy(lmp);
+    return out;
+}
+
+TEST(FixWallGranSuperellipsoid, second_contact_bounds_start_afresh)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const std::vector<double> skipping = plate_moved_between_runs(false);
+    const std::vector<double> every    = plate_moved_between_runs(true);
+    for (int d = 0; d < 6; d++)
+        EXPECT_EQ(skipping[d], every[d]) << d;
+    // both rounded edges in the wall: mirror images, the force along -y
+    EXPECT_LT(every[1], 0.0);
+    EXPECT_NEAR(every[0], 0.0, 1e-9 * std::fabs(every[1]));
+    EXPECT_NEAR(every[5], 0.0, 1e-9 * std::fabs(every[1]));
+}

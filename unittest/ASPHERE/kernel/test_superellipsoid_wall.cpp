@@ -1536,8 +1536,9 @@ TEST(SuperellipsoidWall, second_contact_bounds_hold)
   EXPECT_GT(clearances, 0);
 
   // plates with a flat face nearly flat against a wide cylinder (10 to 50 bounding radii),
-  // turned about the axis by 1e-4 to 0.5 rad: one edge touching, the other as near as the turn
-  // makes it, often within the directions the margin's single maximum is claimed for
+  // turned about the axis by 1e-4 to 0.5 rad: one edge touching (or short of the wall), the
+  // other as near as the turn makes it, often within the directions the margin's single
+  // maximum is claimed for
   int plate_margins = 0, plates = 0;
   for (const double n : {8.0, 4.0}) {
     for (int t = 0; t < 150; ++t) {
@@ -1549,7 +1550,9 @@ TEST(SuperellipsoidWall, second_contact_bounds_hold)
       // the face's normal (body y) along the radius +y, turned about z
       const Mat3 rot = Eigen::AngleAxisd(log_uniform(rng, 1e-4, 0.5), Vec3(0, 0, 1)).toRotationMatrix();
       Body b = {&s, Vec3::Zero(), rot};
-      const double delta = log_uniform(rng, 1e-5, 0.01) * rb;
+      // in the wall by 1e-5 to 0.01 bounding radii, or short of it by up to 0.2 (a quarter)
+      const double delta = (t % 4 == 3) ? -rng.uniform(0.01, 0.2) * rb
+                                        : log_uniform(rng, 1e-5, 0.01) * rb;
       b.center = Vec3(0.0, R - 0.3 * a - 0.5 * a * a / R, 0.0);
       for (int k = 0; k < 3; ++k)    // the deepest point at delta
         b.center[1] += delta - surface_contact(b, face, {false, Vec3::Zero()}).overlap;
@@ -1557,8 +1560,9 @@ TEST(SuperellipsoidWall, second_contact_bounds_hold)
       ++plates;
     }
   }
-  std::printf("[ INFO ] second-contact bounds, plates flat on the wall: %d cases, margin in %d\n",
-              plates, plate_margins);
+  std::printf("[ INFO ] second-contact bounds, plates flat on the wall: %d cases, margin in %d, "
+              "clearance in %d in all\n",
+              plates, plate_margins, clearances);
 
   // blocky particles with two local maxima of D within 0.5 bounding radii of each other (two
   // corners or edges near the wall, the other at a gap), found among random orientations (the
