@@ -428,7 +428,7 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
   using C = WallCache;
   out.was_touching = cache[C::TOUCH] != 0.0;
   const bool clear = cache[C::CLEARANCE] > approach;
-  const bool single = cache[C::MARGIN] > approach &&
+  const bool single = cache[C::MARGIN] > approach && cache[C::DEPTH] > approach &&
       first.contact.status == WallStatus::CONVERGED &&
       first.contact.overlap > approach - cache[C::DEPTH] && bounds_apply(p.body, surface);
   if (!out.was_touching && approach >= 0.0 && (clear || single)) {
@@ -466,7 +466,10 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
   if (set.update) {
     const bool keep = out.converged && out.contact.touching;
     for (int k = 0; k < 3; k++) cache[C::POINT + k] = keep ? out.contact.body_point[k] : 0.0;
-    if (!keep) {
+    // a contact separated but in reach of a model acting beyond contact may stay in contact
+    // (the caller's model sets TOUCH): its cache then holds no point, and nothing else
+    const bool may_stay = set.beyond_contact && out.was_touching;
+    if (!keep && !may_stay) {
       cache[C::CLEARANCE] = clearance;
       // where the search has just found no second contact in touch; where they prove
       // nothing, not again for the next BOUNDS_BACKOFF searches (a negative DEPTH counts them)
@@ -482,7 +485,12 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
       }
     }
   }
-  return detail::wall_step_geometry(p, cache, set, out);
+  const bool geometry = detail::wall_step_geometry(p, cache, set, out);
+  // out of contact after a step that left the cache's point (the setup of a run, after the
+  // particle was turned or moved between runs): the point must not be read as a clearance
+  if (!set.update && out.was_touching && cache[C::TOUCH] == 0.0)
+    for (int k = 0; k < 3; k++) cache[C::POINT + k] = 0.0;
+  return geometry;
 }
 
 }    // namespace SuperEllipsoid

@@ -271,10 +271,11 @@ WallContact second_surface_contact(const Body &b, const ConeFace &face, const Ve
 // zero where they prove nothing, and for the other faces. While every point of the particle
 // has moved by less than a distance s since:
 // - clearance > s: no point of the particle touches the face;
-// - margin > s, and the face's first contact (converged) deeper than -(depth - s): the ascent's
-//   depth D(theta) has a single local maximum where it exceeds -(depth - s), and is below that
-//   elsewhere, so that every converged ascent of second_surface_contact() that ends in contact
-//   ends at the first contact (the search finds no second contact).
+// - margin > s (margin <= depth), and the face's first contact (converged) deeper than
+//   -(depth - s): the ascent's depth D(theta) has a single local maximum where it exceeds
+//   -(depth - s) < 0, and is below that elsewhere, so that every converged ascent of
+//   second_surface_contact() that ends in contact ends at the first contact (the search finds
+//   no second contact).
 struct SecondBounds {
   double clearance = 0.0, margin = 0.0, depth = 0.0;
 };
@@ -1157,7 +1158,8 @@ inline WallContact second_surface_contact(const Body &b, const ConeFace &f, cons
       over the ranges of |d_k| and |t_k| on I widened by psi, the largest rotation of the
       margin's motion (|omega| dt <= approach / r_b), and u.(X - A) >= (min_I w.(X1 - A) +
       sin(alpha) axis.(X - A)) / cos(alpha) less what that motion can take. The margin: that
-      motion, at most 2% of the average radius (0 for no concavity).
+      motion, at most 2% of the average radius and less than the depth below (0 for no
+      concavity): outside I, D stays below -(depth - moved) < 0, no point there in contact.
    2. Outside I: D < -depth. Between two sampled directions u_a, u_b (an arc of width W), u =
       l_a u_a + l_b u_b, l_a, l_b >= 0, l_a + l_b <= kappa = 1 / cos(W/2), so that g(u) <=
       kappa max(g_a, g_b) + (kappa - 1) |sin(alpha)| (|axis.(c - A)| + r_b) (w(u) = l_a w_a +
@@ -1358,8 +1360,9 @@ namespace detail {
     if (reach[0] + reach[1] < 2.0 * M_PI)
       outside = std::max(outside, cos_a * rho_c * std::cos(std::min(gap, M_PI)) - sin_a * sc + rb);
     const double depth = E - outside - slack;
+    // the motion may not close the depth either: outside I, D < -(depth - moved) < 0
     if (single && depth > 0.0) {
-      out.margin = std::max(target - slack, 0.0);
+      out.margin = std::max(std::min(target, depth) - slack, 0.0);
       out.depth = depth;
     }
     const double g0 = bound(0.0);

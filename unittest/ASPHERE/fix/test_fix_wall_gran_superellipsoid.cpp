@@ -1457,3 +1457,103 @@ TEST(FixWallGranSuperellipsoid, second_contact_bounds_start_afresh)
     EXPECT_NEAR(every[0], 0.0, 1e-9 * std::fabs(every[1]));
     EXPECT_NEAR(every[5], 0.0, 1e-9 * std::fabs(every[1]));
 }
+
+// --------------------------------------------------------------------------
+// a rounded cube (8,8) tilted on an edge inside a static cylinder rocks onto its other edge
+// under gravity across the axis: the margin of the second contact's bounds was used beyond
+// the depth it holds for (the other edge, outside the first's directions, came into contact
+// while the search was skipped: one contact for 5 steps; hostile test). Static = dynamic
+// (searched at every step), bit for bit, over 60 steps
+// --------------------------------------------------------------------------
+
+PerAtom rocking_cube(bool dynamic)
+{
+    const std::string motion = dynamic ? " move v_zero NULL NULL" : "";
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units lj",
+              "atom_style ellipsoid superellipsoid",
+              "atom_modify map array",
+              "boundary f f f",
+              "comm_modify vel yes",
+              "region box block -6 6 -6 6 -6 6 units box",
+              "create_box 1 box",
+              "variable zero equal 0.0",
+              "region wall cylinder z 0 0 2.0 -4 4 side in units box" + motion,
+              "create_atoms 1 single -1.54619052973193 0.3153400973552279 -2.042762956309786 "
+              "units box",
+              "set type 1 mass 1.0",
+              "set type 1 shape 0.8 0.8 0.8 block 8 8",
+              "set atom 1 quat 0.989366598086563 -0.09084131737696977 0.11358516473483005 "
+              "272.88119704891227",
+              "velocity all set 0.00440204859019607 0.1265436354318628 -0.1399784524244737",
+              "set atom 1 angmom 0.01277160633409988 -0.03163086660086146 0.01493919052762086",
+              "fix side all wall/gran/region/superellipsoid hooke 1e4 50 tangential "
+              "linear_history 5e3 1.0 0.5 region wall",
+              "fix grav all gravity 10.0 vector -1 0 0",
+              "fix visc all viscous 0.5",
+              "fix nve all nve/asphere",
+              "timestep 5e-4",
+              "run 60 post no"});
+    return final_state(lmp);
+}
+
+TEST(FixWallGranSuperellipsoid, rocking_cube_static_equals_dynamic)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const PerAtom skipped = rocking_cube(false);
+    const PerAtom every   = rocking_cube(true);
+    ASSERT_EQ(skipped.size(), 2u);
+    EXPECT_EQ(max_diff(skipped, every), 0.0);
+}
+
+// --------------------------------------------------------------------------
+// 24 plates (8,8) poured into a static cylinder; between the runs one of them is turned deep
+// into the wall (set quat): the run's setup, which leaves the caches' points as they were,
+// found its second contact out of contact, and the point left in its cache was read as a
+// clearance at the next step (a search skipped, the second contact missed; hostile test).
+// Static = dynamic (searched at every step), bit for bit
+// --------------------------------------------------------------------------
+
+PerAtom plates_turned_between_runs(bool dynamic)
+{
+    const std::string motion = dynamic ? " move v_zero NULL NULL" : "";
+    const std::string model  = "hooke 1e4 50 tangential linear_history 5e3 1.0 0.5";
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units lj",
+              "atom_style ellipsoid superellipsoid",
+              "atom_modify map array",
+              "boundary f f f",
+              "comm_modify vel yes",
+              "region box block -6.0 6.0 -6.0 6.0 -6.0 6.0 units box",
+              "create_box 1 box",
+              "variable zero equal 0.0",
+              "region wall cylinder z 0 0 2.0 -4 4 side in units box" + motion,
+              "lattice sc 1.38 origin 0.5 0.5 0.5",
+              "region src cylinder z 0 0 1.2 -3 3 units box",
+              "create_atoms 1 region src",
+              "set type 1 mass 1.0",
+              "set type 1 shape 1.2 0.5 1.2 block 8 8",
+              "set group all quat/random 14",
+              "pair_style granular/superellipsoid",
+              "pair_coeff * * " + model,
+              "neighbor 0.1 bin",
+              "neigh_modify delay 0 every 1 check yes",
+              "fix side all wall/gran/region/superellipsoid " + model + " region wall",
+              "fix grav all gravity 10.0 vector -1 0 0",
+              "fix visc all viscous 0.5",
+              "fix nve all nve/asphere",
+              "timestep 0.0005",
+              "run 1500 post no",
+              "set atom 15 quat 0.3 0.4 0.5 37",
+              "run 100 post no"});
+    return final_state(lmp);
+}
+
+TEST(FixWallGranSuperellipsoid, plates_turned_between_runs_static_equals_dynamic)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const PerAtom skipped = plates_turned_between_runs(false);
+    const PerAtom every   = plates_turned_between_runs(true);
+    ASSERT_EQ(skipped.size(), 48u);
+    EXPECT_EQ(max_diff(skipped, every), 0.0);
+}

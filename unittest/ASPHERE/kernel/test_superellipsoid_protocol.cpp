@@ -330,3 +330,39 @@ TEST(SuperellipsoidProtocol, wall_flat_face_caps)
     EXPECT_EQ(c.contact_radius, s.bound_radius);
   }
 }
+
+// the second contact of a concave face, separated but in reach of a model acting beyond contact
+// (which may keep it in contact, setting TOUCH): its cache holds no point then, and nothing
+// else either (neither a clearance nor the bounds of second_contact_bounds(), which a warm start
+// would take for a point). A plate (8,8) inside a cylinder, one lower edge in the wall, the
+// other turned just clear of it; the second contact's cache as the caller's model left it (in
+// contact) with the first contact's point, so that the warm start ends at the first and the
+// search finds the other edge, apart and separated (hostile test of the wall fixes, jkr)
+TEST(SuperellipsoidProtocol, wall_second_contact_in_reach_holds_nothing)
+{
+  const Shape plate = make_shape(1.2, 0.5, 1.2, 8.0, 8.0);
+  const double R = 3.0;
+  const CylinderFace face = {Vec3::Zero(), Vec3(0, 0, 1), Vec3::Zero(), -10.0, 10.0, R, true,
+                             false, false};
+  const Mat3 tilt = Eigen::AngleAxisd(0.05, Vec3(0, 0, 1)).toRotationMatrix();
+  const PlacedBody p = placed(plate, Vec3(0.0, std::sqrt(R * R - 1.2 * 1.2) - 0.5 + 0.12, 0.0),
+                              tilt);
+  for (const bool beyond : {false, true}) {
+    WallStepSettings set;
+    set.beyond_contact = beyond;
+    std::vector<double> first_cache(WallCache::SIZE, 0.0), second(WallCache::SIZE, 0.0);
+    WallStep first, out;
+    ASSERT_TRUE(wall_surface_step(p, face, first_cache.data(), set, first));
+    ASSERT_EQ(first.contact.status, WallStatus::CONVERGED);
+    for (int k = 0; k < 3; ++k) second[WallCache::POINT + k] = first.contact.body_point[k];
+    second[WallCache::TOUCH] = 1.0;
+    wall_second_step(p, face, first, second.data(), set, 0.0, out);
+    ASSERT_TRUE(out.solved);
+    EXPECT_FALSE(out.touching);    // the other edge, just clear of the wall
+    EXPECT_GT((out.contact.point - first.contact.point).norm(), 1.0);
+    if (beyond) {
+      EXPECT_TRUE(out.geometry);    // in reach: its gap
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(second[WallCache::POINT + k], 0.0) << k;
+    }
+  }
+}

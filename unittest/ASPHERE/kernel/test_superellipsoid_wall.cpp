@@ -1454,6 +1454,7 @@ void check_second_bounds(Random &rng, const char *name, int t, const Face &face,
   const SecondBounds bounds = second_contact_bounds(b, face, first.point);
   EXPECT_GE(bounds.clearance, 0.0);
   EXPECT_GE(bounds.margin, 0.0);
+  if (bounds.margin > 0.0) EXPECT_LE(bounds.margin, bounds.depth) << name << " " << t;
   if (bounds.clearance > 0.0) ++clearances;
   if (bounds.margin > 0.0) ++margins;
   if (!(bounds.margin > 0.0) && !(bounds.clearance > 0.0)) return;
