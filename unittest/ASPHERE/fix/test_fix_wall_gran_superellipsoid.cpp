@@ -1466,20 +1466,29 @@ TEST(FixWallGranSuperellipsoid, second_contact_bounds_start_afresh)
 // (searched at every step), bit for bit, over 60 steps
 // --------------------------------------------------------------------------
 
+// the box of the hostile tests below: a cylinder of radius 2 along z (region wall), static or
+// made dynamic by a zero motion, in a box of 12
+std::vector<std::string> tube_of_radius_2(bool dynamic, std::vector<std::string> more)
+{
+    std::vector<std::string> lines = {
+        "units lj",
+        "atom_style ellipsoid superellipsoid",
+        "atom_modify map array",
+        "boundary f f f",
+        "comm_modify vel yes",
+        "region box block -6 6 -6 6 -6 6 units box",
+        "create_box 1 box",
+        "variable zero equal 0.0",
+        std::string("region wall cylinder z 0 0 2.0 -4 4 side in units box") +
+            (dynamic ? " move v_zero NULL NULL" : "")};
+    lines.insert(lines.end(), more.begin(), more.end());
+    return lines;
+}
+
 PerAtom rocking_cube(bool dynamic)
 {
-    const std::string motion = dynamic ? " move v_zero NULL NULL" : "";
     LAMMPS *lmp = make_lammps();
-    run(lmp, {"units lj",
-              "atom_style ellipsoid superellipsoid",
-              "atom_modify map array",
-              "boundary f f f",
-              "comm_modify vel yes",
-              "region box block -6 6 -6 6 -6 6 units box",
-              "create_box 1 box",
-              "variable zero equal 0.0",
-              "region wall cylinder z 0 0 2.0 -4 4 side in units box" + motion,
-              "create_atoms 1 single -1.54619052973193 0.3153400973552279 -2.042762956309786 "
+    run(lmp, tube_of_radius_2(dynamic, {"create_atoms 1 single -1.54619052973193 0.3153400973552279 -2.042762956309786 "
               "units box",
               "set type 1 mass 1.0",
               "set type 1 shape 0.8 0.8 0.8 block 8 8",
@@ -1493,7 +1502,7 @@ PerAtom rocking_cube(bool dynamic)
               "fix visc all viscous 0.5",
               "fix nve all nve/asphere",
               "timestep 5e-4",
-              "run 60 post no"});
+              "run 60 post no"}));
     return final_state(lmp);
 }
 
@@ -1516,19 +1525,9 @@ TEST(FixWallGranSuperellipsoid, rocking_cube_static_equals_dynamic)
 
 PerAtom plates_turned_between_runs(bool dynamic)
 {
-    const std::string motion = dynamic ? " move v_zero NULL NULL" : "";
-    const std::string model  = "hooke 1e4 50 tangential linear_history 5e3 1.0 0.5";
+    const std::string model = "hooke 1e4 50 tangential linear_history 5e3 1.0 0.5";
     LAMMPS *lmp = make_lammps();
-    run(lmp, {"units lj",
-              "atom_style ellipsoid superellipsoid",
-              "atom_modify map array",
-              "boundary f f f",
-              "comm_modify vel yes",
-              "region box block -6.0 6.0 -6.0 6.0 -6.0 6.0 units box",
-              "create_box 1 box",
-              "variable zero equal 0.0",
-              "region wall cylinder z 0 0 2.0 -4 4 side in units box" + motion,
-              "lattice sc 1.38 origin 0.5 0.5 0.5",
+    run(lmp, tube_of_radius_2(dynamic, {"lattice sc 1.38 origin 0.5 0.5 0.5",
               "region src cylinder z 0 0 1.2 -3 3 units box",
               "create_atoms 1 region src",
               "set type 1 mass 1.0",
@@ -1545,7 +1544,7 @@ PerAtom plates_turned_between_runs(bool dynamic)
               "timestep 0.0005",
               "run 1500 post no",
               "set atom 15 quat 0.3 0.4 0.5 37",
-              "run 100 post no"});
+              "run 100 post no"}));
     return final_state(lmp);
 }
 
