@@ -166,19 +166,22 @@ struct CylinderFace {
 };
 
 // The side of a cone region with the particles inside, near a particle whose every point is
-// nearest to the side itself, not to a rim (detail::ray_applies()): about the axis through
-// axis_point along the unit axis, radius R at axis_point and R + s tan(alpha) at the axial
-// coordinate s = axis.(X - axis_point), from s = lo to s = hi (alpha > 0: widening along
-// axis). X off the axis with its generator coordinate (the distance along the side from the
+// nearest to the side itself or lies beyond an open rim (detail::ray_applies()): about the
+// axis through axis_point along the unit axis, radius R at axis_point and R + s tan(alpha) at
+// the axial coordinate s = axis.(X - axis_point), from s = lo to s = hi (alpha > 0: widening
+// along axis). X off the axis with its generator coordinate (the distance along the side from the
 // rim at lo, in the meridian plane of X) in [0, length]: the outward normal n = cos(alpha) u -
 // sin(alpha) axis (u the direction from the axis to X), S = X - depth n with depth = n.(X -
 // axis_point) - R cos(alpha), m = -n; none elsewhere. radius: the centre's contact's (LAMMPS'
-// -2 R(S_c)), reported only, as for the faces the region answers
+// -2 R(S_c)), reported only, as for the faces the region answers. open_lo, open_hi: the rims
+// at lo and hi are those of open faces (beyond them the side has no points either way; only
+// where a rim is open may a particle reach past it and still be solved in closed form)
 struct ConeFace {
   Vec3 axis_point, axis;
   double R, cos_a, sin_a;
   double lo, hi;
   double radius;
+  bool open_lo = false, open_hi = false;
   // of a point at radius r from the axis and axial coordinate s: (r - R_lo) sin + (s - lo) cos
   double generator(double r, double s) const
   {
@@ -251,7 +254,8 @@ WallContact second_surface_contact(const Body &b, const Surface &surface, const 
 // one dimension (below, detail::ray_ascend()) when the particle's bounding sphere lies between
 // the face's ends, where every surface point is on the face; otherwise (and outside a
 // cylinder) by the templates above; inside a cone (ConeFace) the same where its bounding
-// sphere lies between the side's rims. The same contacts as the templates find, to the
+// sphere lies between the side's rims, or reaches past open ones only (a result beyond them is
+// off the face: the templates answer). The same contacts as the templates find, to the
 // tolerances.
 WallContact surface_contact(const Body &b, const CylinderFace &face, const WallGuess &guess,
                             const WallSettings &settings = WallSettings());
@@ -938,13 +942,21 @@ namespace detail {
   }
   // inside a cone: every point of the bounding sphere nearest to the side itself, its
   // generator coordinate strictly between the rims (that coordinate changes by at most the
-  // displacement), the cone's radius positive there
-  inline bool ray_applies(const Body &b, const ConeFace &f)
+  // displacement), or beyond an open rim, where the side has no points (as beyond an open end
+  // of a cylinder: a result there is off the face, ray_on_face()); the cone's radius positive
+  // over those generator coordinates, R_lo + t sin(alpha) > r_b |sin(alpha)| at the centre's t
+  // (the feet of the normals of all points on the cone itself, not beyond its apex). strict:
+  // between the rims, open or not (bounds_apply())
+  inline bool ray_applies(const Body &b, const ConeFace &f, bool strict = false)
   {
     const Vec3 d = b.center - f.axis_point;
     const double s = f.axis.dot(d), r = (d - s * f.axis).norm(), rb = b.shape->bound_radius;
     const double t = f.generator(r, s);
-    return f.cos_a > 0.0 && f.R > 0.0 && t - rb > 0.0 && t + rb < f.length();
+    if (!(f.cos_a > 0.0 && f.R > 0.0)) return false;
+    const bool lo = t - rb > 0.0, hi = t + rb < f.length();
+    if (lo && hi) return true;
+    if (strict || !(lo || f.open_lo) || !(hi || f.open_hi)) return false;
+    return f.R + f.lo * f.sin_a / f.cos_a + t * f.sin_a > rb * std::fabs(f.sin_a);
   }
   inline bool ray_on_face(const ConeFace &f, const RayPoint &p)
   {
@@ -1379,7 +1391,7 @@ inline bool bounds_apply(const Body &b, const CylinderFace &f)
 }
 inline bool bounds_apply(const Body &b, const ConeFace &f)
 {
-  return detail::ray_applies(b, f);
+  return detail::ray_applies(b, f, true);
 }
 inline SecondBounds second_contact_bounds(const Body &b, const CylinderFace &face,
                                           const Vec3 &first)

@@ -660,6 +660,54 @@ TEST(FixWallGranSuperellipsoid, grain_beyond_an_open_face_is_no_failure)
     destroy(lmp);
 }
 
+// three grains passing the orifice of the hopper example (states of its discharge, SI units):
+// two cylinders 10 x 14 mm (8, 2) and a rounded cube (8, 8), their centres 0.5 to 2.7 mm below
+// the orifice's plane and inside its rim, each clear of the side by 7e-6 to 3e-4 m. Their
+// centres are outside the region's closed shape, so that its query reports the side's rim as
+// an exterior contact (face 0); every ascent left to the region's queries did not converge
+// (cold, at run 0: a warning each; in the example 3 in 1.9 million), the side in closed form
+// (the axis point at the rim's level) finds no point of the face in contact, the ascents
+// stopping at the rim
+TEST(FixWallGranSuperellipsoid, grains_passing_an_orifice_converge)
+{
+    if (!have_styles()) GTEST_SKIP();
+    struct Grain {
+        const char *shape, *block, *quat;
+        double x, y, z;
+    };
+    for (const Grain &g :
+         {Grain{"0.01 0.01 0.014", "8 2",
+                "-0.29825535095546973 -0.16175660977331763 0.94067983119713605 102.36287995867239",
+                -0.005859583549458142, -0.034384591859427882, 0.09758582459278517},
+          Grain{"0.01 0.01 0.014", "8 2",
+                "-0.90700799831555223 -0.23037901693269963 -0.35250815529394236 52.430681167208306",
+                -0.032576916811119162, 0.0086989124205478878, 0.097291034507013055},
+          Grain{"0.01 0.01 0.01", "8 8",
+                "-0.51843952156419371 -0.85274500716273116 -0.063611439531923039 104.18904912442102",
+                -0.027258570556744702, 0.021077214384990134, 0.099521829145532717}}) {
+        LAMMPS *lmp           = make_lammps();
+        const std::string log = run_capture(
+            lmp, {"units si", "atom_style ellipsoid superellipsoid", "boundary f f f",
+                  "region box block -0.17 0.17 -0.17 0.17 0 0.34 units box", "create_box 1 box",
+                  "region hopper cone z 0 0 0.04 0.1554700538 0.10 0.30 side in open 1 open 2 "
+                  "units box",
+                  fmt::format("create_atoms 1 single {:.17g} {:.17g} {:.17g} units box", g.x, g.y,
+                              g.z),
+                  "set type 1 mass 0.0023490",
+                  fmt::format("set type 1 shape {} block {}", g.shape, g.block),
+                  fmt::format("set atom 1 quat {}", g.quat), "comm_modify vel yes",
+                  "fix hopper all wall/gran/region/superellipsoid hertz 1.0e6 3.0e5 tangential "
+                  "linear_history 7.0e5 1.0 0.5 damping viscoelastic region hopper",
+                  "fix integrate all nve/asphere", "timestep 5.0e-5", "run 0 post no"});
+        EXPECT_THAT(log, ContainsRegex("0 contact-steps; curved faces: [1-9][0-9]* ascents, "
+                                       "[0-9.]+ Newton steps each, 0 not converged"))
+            << g.shape;
+        EXPECT_THAT(log, Not(ContainsRegex("did not converge"))) << g.shape;
+        for (int d = 0; d < 3; d++) EXPECT_EQ(lmp->atom->f[0][d], 0.0) << g.shape;
+        destroy(lmp);
+    }
+}
+
 // a ball of diameter 0.9 started exactly on the axis of a tube of radius 0.833 (no gravity)
 // at speed 1 towards its side: LAMMPS' cylinder reports no point on its axis, so the static
 // region's screening must not take that for a margin of the bounding radius (helper-15: the
@@ -1100,9 +1148,24 @@ const std::vector<std::string> grains_against_side_setup = {
 };
 const std::string grains_against_side_model =
     "hertz 1.0e5 20.0 tangential linear_history 5.0e4 1.0 0.5 damping viscoelastic";
+// the commands of the side wall `region` and of the floor `gate` if any (a plane wall's
+// arguments after the model)
+std::vector<std::string> side_and_gate(const std::string &region, const std::string &gate)
+{
+    std::vector<std::string> c = {"region drum " + region + " side in units box",
+                                  "fix w all wall/gran/region/superellipsoid " +
+                                      grains_against_side_model + " region drum"};
+    if (!gate.empty())
+        c.push_back("fix gate all wall/gran/superellipsoid " + grains_against_side_model + " " +
+                    gate);
+    return c;
+}
 
-// the grains settled against the side of `wall` (side in) in a data file (once per file)
-std::string grains_against_side_data(const std::string &wall, const std::string &file)
+// the grains settled against the side of `wall` (side in) in a data file (once per file), pulled
+// by gravity along `gravity`, on the floor of `gate` (a fix's arguments after the model) if any
+std::string grains_against_side_data(const std::string &wall, const std::string &file,
+                                     const std::string &gravity = "1 0 0",
+                                     const std::string &gate = "")
 {
     static std::map<std::string, bool> written;
     if (written[file]) return file;
@@ -1114,12 +1177,10 @@ std::string grains_against_side_data(const std::string &wall, const std::string 
               "set group all mass 1.0",
               "set type 1 shape 1.0 0.7 0.5 block 4.0 3.0",
               "set type 2 shape 0.9 0.9 0.6 block 8.0 8.0",
-              "set group all quat/random 3371",
-              "region drum " + wall + " side in units box",
-              "fix w all wall/gran/region/superellipsoid " + grains_against_side_model +
-                  " region drum",
-              "fix 1 all nve/asphere",
-              "fix g all gravity 1.0 vector 1 0 0",
+              "set group all quat/random 3371"});
+    run(lmp, side_and_gate(wall, gate));
+    run(lmp, {"fix 1 all nve/asphere",
+              "fix g all gravity 1.0 vector " + gravity,
               "fix damp all viscous 2.0",
               "timestep 0.0005",
               "run 20000 post no",
@@ -1130,19 +1191,18 @@ std::string grains_against_side_data(const std::string &wall, const std::string 
 }
 
 PerAtom grains_against_side(const std::string &data, const std::string &shape,
-                            const std::string &motion, int steps, double &load, std::string &log)
+                            const std::string &motion, int steps, double &load, std::string &log,
+                            const std::string &gravity = "1 0 0", const std::string &gate = "")
 {
     LAMMPS *lmp = make_lammps();
     run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
               "boundary f f f", "comm_modify vel yes", "read_data " + data});
-    log           = run_capture(lmp, {"variable theta equal 0.5*elapsed*dt",
-                                      "variable r equal 3.0", "variable rlo equal 2.4",
-                                      "variable rhi equal 3.6",
-                                      "region drum " + shape + " side in units box" + motion,
-                                      "fix w all wall/gran/region/superellipsoid " +
-                                          grains_against_side_model + " region drum",
-                                      "fix 1 all nve/asphere", "fix g all gravity 1.0 vector 1 0 0",
-                                      "timestep 0.0005", fmt::format("run {} post no", steps)});
+    run(lmp, {"variable theta equal 0.5*elapsed*dt", "variable r equal 3.0",
+              "variable rlo equal 2.4", "variable rhi equal 3.6"});
+    run(lmp, side_and_gate(shape + motion, gate));
+    log           = run_capture(lmp, {"fix 1 all nve/asphere",
+                                      "fix g all gravity 1.0 vector " + gravity, "timestep 0.0005",
+                                      fmt::format("run {} post no", steps)});
     load          = fix_vector(lmp, "w", 0);
     PerAtom state = gather(lmp, "x");
     for (auto &[id, v] : gather(lmp, "f"))
@@ -1162,17 +1222,21 @@ double newton_steps(const std::string &log)
 }
 
 void closed_form_equals_region_queries(const std::string &data, const std::string &closed,
-                                       const std::string &queried)
+                                       const std::string &queried,
+                                       const std::string &gravity = "1 0 0",
+                                       const std::string &gate = "", double steps_ratio = 0.8)
 {
     for (const std::string motion : {"", " rotate v_theta 0 0 0 0 0 1"}) {
         double load0 = 0.0, load0_queried = 0.0, load = 0.0, load_queried = 0.0;
         std::string log, log_queried;
-        const PerAtom a0 = grains_against_side(data, closed, motion, 0, load0, log);
-        const PerAtom b0 = grains_against_side(data, queried, motion, 0, load0_queried, log_queried);
+        const PerAtom a0 = grains_against_side(data, closed, motion, 0, load0, log, gravity, gate);
+        const PerAtom b0 = grains_against_side(data, queried, motion, 0, load0_queried, log_queried,
+                                               gravity, gate);
         EXPECT_GT(load0, 0.1) << closed << motion;    // grains in contact with the wall
         EXPECT_LT(max_diff(a0, b0), 1e-9) << closed << motion;
-        const PerAtom a = grains_against_side(data, closed, motion, 200, load, log);
-        const PerAtom b = grains_against_side(data, queried, motion, 200, load_queried, log_queried);
+        const PerAtom a = grains_against_side(data, closed, motion, 200, load, log, gravity, gate);
+        const PerAtom b = grains_against_side(data, queried, motion, 200, load_queried, log_queried,
+                                              gravity, gate);
         ASSERT_EQ(a.size(), 48u);
         EXPECT_LT(max_diff(a, b), 1e-8) << closed << motion;
         EXPECT_NEAR(load, load_queried, 1e-8) << closed << motion;
@@ -1180,7 +1244,7 @@ void closed_form_equals_region_queries(const std::string &data, const std::strin
         // flat face of an (8,8) grain on the concave wall: its deepest point found is within
         // the tolerance above all the same)
         EXPECT_THAT(log, ContainsRegex(" 0 not converged, 0 stopped at a face's end"));
-        EXPECT_LT(newton_steps(log), 0.8 * newton_steps(log_queried)) << closed << motion;
+        EXPECT_LT(newton_steps(log), steps_ratio * newton_steps(log_queried)) << closed << motion;
         if (verbose)
             std::cout << closed << " against " << queried << motion << ": run 0 "
                       << max_diff(a0, b0) << ", 200 steps " << max_diff(a, b) << ", wall load "
@@ -1205,6 +1269,32 @@ TEST(FixWallGranSuperellipsoid, cone_in_closed_form_equals_region_queries)
         grains_against_side_data("cone z 0 0 2.4 3.6 -3.5 3.5", "wall-gse-against-cone.data");
     closed_form_equals_region_queries(data, "cone z 0 0 2.4 3.6 -3.5 3.5",
                                       "cone z 0 0 v_rlo v_rhi -3.5 3.5");
+}
+
+// A hopper: the grains settled on a plane gate (z = -3) at the open narrow end of a cone and
+// against its side, most of them across the rim (their bounding spheres reach past it; a rim
+// of an open face does not keep a particle from the closed form, only a result beyond it goes
+// to the queries). Measured: run 0 5.2e-11, after 200 steps 1.5e-9 static and 5.9e-10
+// rotating; Newton steps per ascent 3.3 against 7.1 (5.1 with the rim grains left to the
+// region's queries)
+TEST(FixWallGranSuperellipsoid, cone_open_rim_in_closed_form_equals_region_queries)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const std::string gate = "zplane -3.0 NULL", gravity = "1 0 -1";
+    const std::string data = grains_against_side_data("cone z 0 0 2.4 3.6 -3.0 3.0 open 1",
+                                                      "wall-gse-against-cone-rim.data", gravity,
+                                                      gate);
+    // the grains resting on the gate, centres within 0.5 of the rim's plane (their bounding
+    // radii 0.66 and 0.70): 6 of the 16
+    double load = 0.0;
+    std::string log;
+    int across = 0;
+    for (const auto &[id, x] : grains_against_side(data, "cone z 0 0 2.4 3.6 -3.0 3.0 open 1", "",
+                                                   0, load, log, gravity, gate))
+        if (id < 1000 && x[2] < -3.0 + 0.5) across++;
+    EXPECT_GE(across, 5);
+    closed_form_equals_region_queries(data, "cone z 0 0 2.4 3.6 -3.0 3.0 open 1",
+                                      "cone z 0 0 v_rlo v_rhi -3.0 3.0 open 1", gravity, gate, 0.6);
 }
 
 // --------------------------------------------------------------------------

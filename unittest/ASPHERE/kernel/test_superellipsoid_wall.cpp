@@ -1303,6 +1303,90 @@ TEST(SuperellipsoidWall, inside_cone_in_one_dimension)
   EXPECT_FALSE(unit(Vec3(-0.05, 0.0, -0.5)).found);  // below the rim at lo (z = 0.1)
 }
 
+// a particle inside a cone across the open rim of its narrow or wide end (a hopper's orifice, a
+// funnel's mouth): the bounding sphere reaches past the rim, every point of the particle has its
+// nearest point on the cone itself (the radius positive there), the side has no points beyond
+// the rim. The one-dimensional solution applies with the rim open (not with it closed) and finds
+// the deepest point of the face: against the brute force over the points nearest to the face
+// (overlap and normal to 1e-6 of the bounding radius), and against the two-dimensional ascent
+// with the same face (the same local maximum to 1e-9, or the deeper); where its deepest point
+// lies beyond the rim the result comes from that ascent, off the face
+TEST(SuperellipsoidWall, inside_cone_across_an_open_rim)
+{
+  Random rng(61);
+  int cases = 0, off_face = 0;
+  for (const ShapeClass &sc : shape_classes()) {
+    Errors err;
+    for (int t = 0; t < 30; ++t) {
+      const Shape s = sc.make(rng);
+      const double rb = s.bound_radius;
+      const double R = log_uniform(rng, 1.5, 20.0) * rb;
+      const double alpha = rng.uniform(5.0, 40.0) * M_PI / 180.0;
+      const double ca = std::cos(alpha), sa = std::sin(alpha);
+      const ConeWall wall = {Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)),
+                             rng.unit(), alpha};
+      const double s0 = R / std::tan(alpha);
+      // the face along the wall's axis, or reversed (narrowing along it); the rim near the
+      // particle at the generator distance t0 from its contact, towards the apex (narrow) or
+      // away from it (wide), open; the other rim far
+      const bool flip = t % 2 == 1, narrow = (t / 2) % 2 == 0;
+      const double t0 = rng.uniform(0.05, 0.8) * rb;
+      ConeFace face;
+      face.axis_point = wall.apex + s0 * wall.axis;
+      face.axis = flip ? Vec3(-wall.axis) : wall.axis;
+      face.R = R;
+      face.cos_a = ca;
+      face.sin_a = flip ? -sa : sa;
+      face.radius = -2.0 * R;
+      // along the face's axis the apex lies below (not flipped) or above (flipped)
+      const bool near_lo = narrow != flip;
+      face.lo = near_lo ? -t0 * ca : (flip ? -3.0 * s0 : -0.95 * s0);
+      face.hi = near_lo ? (flip ? 0.95 * s0 : 3.0 * s0) : t0 * ca;
+      face.open_lo = near_lo;
+      face.open_hi = !near_lo;
+      ConeFace closed = face;
+      closed.open_lo = closed.open_hi = false;
+      const Vec3 e = radial(rng, wall.axis);
+      const Vec3 n = ca * e - sa * wall.axis;
+      const Mat3 rot = rng.rotation();
+      const double delta = log_uniform(rng, 1e-5, 0.1) * rb;
+      const Vec3 W = wall.apex + s0 * wall.axis + R * e;
+      const Body b = {&s, W - (support_function(s, rot.transpose() * n) - delta) * n, rot};
+      if (!detail::ray_applies(b, face)) continue;    // the radius too small for the particle
+      ++cases;
+      EXPECT_FALSE(detail::ray_applies(b, closed)) << sc.name << " " << t;
+      EXPECT_FALSE(bounds_apply(b, face)) << sc.name << " " << t;
+      // the depth of the points nearest to the face, none elsewhere
+      const auto on_face = [&](const Vec3 &X) {
+        SurfacePoint q = wall(X);
+        if (!face(X).found) q.point = X - 1e3 * rb * q.normal;
+        return q;
+      };
+      const WallContact c1 = surface_contact(b, face, {false, Vec3::Zero()});
+      const WallContact c2 = surface_contact<ConeFace>(b, face, {false, Vec3::Zero()});
+      if (c1.status == WallStatus::OFF_FACE) {
+        ++off_face;
+        EXPECT_EQ(c2.status, WallStatus::OFF_FACE) << sc.name << " " << t;
+        EXPECT_EQ(c1.overlap, c2.overlap) << sc.name << " " << t;
+        continue;
+      }
+      EXPECT_EQ(c1.status, WallStatus::CONVERGED) << sc.name << " " << t;
+      EXPECT_TRUE(face(c1.point).found) << sc.name << " " << t;
+      const Truth truth = deepest_point(b, on_face);
+      err.add(c1, truth, rb);
+      EXPECT_LT(std::fabs(c1.overlap - truth.overlap), 1e-6 * rb) << sc.name << " " << t;
+      EXPECT_LT((c1.normal - truth.normal).norm(), 1e-6) << sc.name << " " << t;
+      if (c2.status == WallStatus::CONVERGED && (c1.point - c2.point).norm() < 0.1 * rb)
+        EXPECT_LT(std::fabs(c1.overlap - c2.overlap), 1e-9 * rb) << sc.name << " " << t;
+      else
+        EXPECT_GE(c1.overlap, c2.overlap - 1e-9 * rb) << sc.name << " " << t;
+    }
+    print_errors("across an open rim", sc.name, err);
+  }
+  std::printf("[ INFO ] across an open rim: %d cases, %d off the face\n", cases, off_face);
+  EXPECT_GT(cases, 100);
+}
+
 // a particle turned by a large angle between two steps (0.5 to 3 rad: a fast-spinning grain,
 // small against the wall's radius, helper-18's F2): its normal at the stored point is far from
 // the wall's, and the bounded steps of the one-dimensional ascent took more than its 40
