@@ -25,8 +25,9 @@
      exact on a face (wall_plane_step());
    - curved faces: the deepest point by the kernel's ascent
      (wall_surface_step()) with RegionFace as the oracle, or for spheres, the
-     sides of cylinders and, where the particle is clear of their closed
-     rims, the insides of cones with the kernel's closed-form faces (round_face(),
+     sides of cylinders and, where the particle is clear of their rims (or
+     reaches past open ones clear of their edges), the insides of cones with
+     the kernel's closed-form faces (round_face(),
      inside a cylinder or cone the one-dimensional solution); where S_c lies on
      the rim of an open face (an edge) and the face gives no contact inside
      it, the contact with the rim point S_c (wall_edge_step()).
@@ -293,7 +294,6 @@ struct FixWallGranRegionSuperellipsoid::RegionAxis {
   bool found;
   int axis;
   double lo, hi, slope;
-  double point[3];    // a point of the axis (the region's frame)
 };
 
 /* ---------------------------------------------------------------------- */
@@ -540,7 +540,7 @@ void FixWallGranRegionSuperellipsoid::find_axis(Region *r, RegionAxis &c)
     }
     ends[side] = good;
   }
-  c = {r, true, axis, ends[0], ends[1], slope, {q[0], q[1], q[2]}};
+  c = {r, true, axis, ends[0], ends[1], slope};
 }
 
 /* ----------------------------------------------------------------------
@@ -550,16 +550,15 @@ void FixWallGranRegionSuperellipsoid::find_axis(Region *r, RegionAxis &c)
    the contact's radius: 1 (sphere, SphereFace), 2 (the side of a cylinder
    with the particles inside, CylinderFace), 3 (the side of a cone with the
    particles inside, ConeFace, where the particle's bounding sphere is clear
-   of its rims or reaches past open ones only, and the cone's radii, ends and
-   centre are not variables), 0 where the region oracle answers (other
-   regions, cylinders and cones with the particles outside, a face seen from
-   its other side (flip), a cylinder or cone whose axis find_axis() could not
-   find, S_c not on a cone's side but on a closed rim, or on an open one with
-   the centre outside the cone). The centre of a sphere is S_c -+ R m_c, m_c =
-   del/|del|; a point of a cylinder's axis S_c + R m_c, of a cone's axis S_c +
-   R(S_c) times the unit part of m_c normal to the axis (m_c = sin(alpha) axis
-   - cos(alpha) u), or (S_c on a rim) the point of the axis at S_c's level;
-   their axis, a point of it, ends and slope found once per run, their motion
+   of its rims, or reaches past an open one but not its circle, and the
+   cone's radii, ends and centre are not variables), 0
+   where the region oracle answers (other regions, cylinders and cones with
+   the particles outside, a face seen from its other side (flip), a cylinder
+   or cone whose axis find_axis() could not find, S_c not on a cone's side
+   but on a rim). The centre of a sphere is S_c -+ R m_c, m_c = del/|del|; a
+   point of a cylinder's axis S_c + R m_c, of a cone's axis S_c + R(S_c)
+   times the unit part of m_c normal to the axis (m_c = sin(alpha) axis -
+   cos(alpha) u); their axis, ends and slope found once per run, their motion
    now (forward_transform())
 ------------------------------------------------------------------------- */
 
@@ -581,18 +580,15 @@ int FixWallGranRegionSuperellipsoid::round_face(Region *r, int wall, bool flip,
     sphere.centre = S + (inside ? sphere.R : -sphere.R) * m;
     return 1;
   }
-  // the side (face 2); of a cone with open faces also an exterior contact with a radius (face
-  // 0, the side's rim for a centre beyond an open face's plane, the query's only curved face)
   const bool is_cone = strcmp(r->style, "cone") == 0;
-  const bool side = wall == 2 || (is_cone && wall == 0 && r->openflag);
-  if (!inside || !side || (!is_cone && strcmp(r->style, "cylinder") != 0)) return 0;
+  if (!inside || wall != 2 || (!is_cone && strcmp(r->style, "cylinder") != 0)) return 0;
   if (is_cone && r->varshape) return 0;
 
   RegionAxis *known = nullptr;
   for (RegionAxis &c : axes)
     if (c.region == r) known = &c;
   if (!known) {
-    axes.push_back({r, false, 0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0}});
+    axes.push_back({r, false, 0, 0.0, 0.0, 0.0});
     known = &axes.back();
     find_axis(r, *known);
   }
@@ -627,26 +623,9 @@ int FixWallGranRegionSuperellipsoid::round_face(Region *r, int wall, bool flip,
                sin_a = known->slope * cos_a;
   const Vec3 normal = m - m.dot(axis) * axis;
   const double n = normal.norm();
-  if (!(n > 0.0)) return 0;
-  if (std::fabs(m.dot(axis) - sin_a) <= 1e-9) {
-    cone.axis_point = S + (R / n) * normal;
-  } else {
-    // S_c on a rim: of an open face, at the rim's distance R from the axis (the axis point
-    // found once), the axis point at its level; the centre inside the cone (beyond the open
-    // face's plane, as a grain passing an orifice)
-    double a[3] = {known->point[0], known->point[1], known->point[2]};
-    if (r->dynamic) r->forward_transform(a[0], a[1], a[2]);
-    const Vec3 A(a[0], a[1], a[2]);
-    const double s = axis.dot(S - origin), tol = 1e-9 * (known->hi - known->lo);
-    const bool at_lo = std::fabs(s - known->lo) <= tol, at_hi = std::fabs(s - known->hi) <= tol;
-    if (!(at_lo && r->open_faces[0]) && !(at_hi && r->open_faces[1])) return 0;
-    cone.axis_point = A + axis.dot(S - A) * axis;
-    if (!(std::fabs((S - cone.axis_point).norm() - R) <= 1e-9 * R)) return 0;
-    const Vec3 dc = body.center - cone.axis_point;
-    const double sc = axis.dot(dc);
-    if (!(cos_a * (dc - sc * axis).norm() - sin_a * sc - R * cos_a < 0.0)) return 0;
-  }
+  if (!(n > 0.0) || std::fabs(m.dot(axis) - sin_a) > 1e-9) return 0;
   cone.axis = axis;
+  cone.axis_point = S + (R / n) * normal;
   cone.R = R;
   cone.cos_a = cos_a;
   cone.sin_a = sin_a;
@@ -656,7 +635,18 @@ int FixWallGranRegionSuperellipsoid::round_face(Region *r, int wall, bool flip,
   cone.radius = radius;
   cone.open_lo = r->open_faces[0] != 0;
   cone.open_hi = r->open_faces[1] != 0;
-  return SuperEllipsoid::detail::ray_applies(body, cone) ? 3 : 0;
+  if (!SuperEllipsoid::detail::ray_applies(body, cone)) return 0;
+  // past an open rim: beyond it the region's side (its queries) continues as the rim's edge,
+  // depths measured from the rim, where the closed form has no points. The two agree where
+  // no point of the rim's circle lies in the bounding sphere (none inside the particle); else
+  // the queries answer (an orifice's edge cutting into a grain: helper-20)
+  const Vec3 dc = body.center - cone.axis_point;
+  const double sc = axis.dot(dc), rc = (dc - sc * axis).norm(), rb = body.shape->bound_radius;
+  for (const double end : {cone.lo, cone.hi}) {
+    const double r_end = R + end * sin_a / cos_a;
+    if ((sc - end) * (sc - end) + (rc - r_end) * (rc - r_end) <= rb * rb) return 0;
+  }
+  return 3;
 }
 
 /* ---------------------------------------------------------------------- */

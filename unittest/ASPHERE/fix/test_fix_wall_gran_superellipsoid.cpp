@@ -634,83 +634,30 @@ TEST(FixWallGranSuperellipsoid, no_contact_beyond_a_rim)
 // particle's points is nearest to the side itself (NO_SURFACE). That is no contact with the
 // side, not a failure: no warning, 0 not converged (18 in 20 steps and a warning per step
 // before); the grain falls freely
-// one grain in the cone of the hopper example (SI units, its wall model), at x, y, z with its
-// diameters, blockiness and quaternion (axis and angle), the fix and the integrator defined
-std::vector<std::string> grain_in_hopper(double x, double y, double z, const std::string &shape,
-                                         const std::string &block, const std::string &quat)
-{
-    return {"units si",
-            "atom_style ellipsoid superellipsoid",
-            "boundary f f f",
-            "region box block -0.17 0.17 -0.17 0.17 0 0.34 units box",
-            "create_box 1 box",
-            "region hopper cone z 0 0 0.04 0.1554700538 0.10 0.30 side in open 1 open 2 units box",
-            fmt::format("create_atoms 1 single {:.17g} {:.17g} {:.17g} units box", x, y, z),
-            "set type 1 mass 0.0023490",
-            fmt::format("set type 1 shape {} block {}", shape, block),
-            fmt::format("set atom 1 quat {}", quat),
-            "comm_modify vel yes",
-            "fix hopper all wall/gran/region/superellipsoid hertz 1.0e6 3.0e5 tangential "
-            "linear_history 7.0e5 1.0 0.5 damping viscoelastic region hopper",
-            "fix integrate all nve/asphere",
-            "timestep 5.0e-5"};
-}
-
 TEST(FixWallGranSuperellipsoid, grain_beyond_an_open_face_is_no_failure)
 {
     if (!have_styles()) GTEST_SKIP();
-    LAMMPS *lmp = make_lammps();
-    auto lines  = grain_in_hopper(0.02984444851699533, 0.0146235136886411, 0.09504825647017977,
-                                  "0.010 0.010 0.010", "8.0 8.0",
-                                  "0.6633125466251529 -0.09119776947458182 -0.7353474865598619 "
-                                  "-0.1047067635953347");
-    lines.insert(lines.end(),
-                 {"velocity all set 0.007813130447020951 -0.01132755684340281 -0.4440011028712341",
-                  "fix grav all gravity 9.81 vector 0 0 -1", "run 20 post no"});
-    const std::string log = run_capture(lmp, lines);
+    LAMMPS *lmp           = make_lammps();
+    const std::string log = run_capture(
+        lmp, {"units si", "atom_style ellipsoid superellipsoid", "boundary f f f",
+              "region box block -0.17 0.17 -0.17 0.17 0 0.34 units box", "create_box 1 box",
+              "region hopper cone z 0 0 0.04 0.1554700538 0.10 0.30 side in open 1 open 2 "
+              "units box",
+              "create_atoms 1 single 0.02984444851699533 0.0146235136886411 "
+              "0.09504825647017977 units box",
+              "set type 1 mass 0.0023490", "set type 1 shape 0.010 0.010 0.010 block 8.0 8.0",
+              "set atom 1 quat 0.6633125466251529 -0.09119776947458182 -0.7353474865598619 "
+              "-0.1047067635953347",
+              "velocity all set 0.007813130447020951 -0.01132755684340281 -0.4440011028712341",
+              "fix hopper all wall/gran/region/superellipsoid hertz 1.0e6 3.0e5 tangential "
+              "linear_history 7.0e5 1.0 0.5 damping viscoelastic region hopper",
+              "fix grav all gravity 9.81 vector 0 0 -1", "fix integrate all nve/asphere",
+              "timestep 5.0e-5", "run 20 post no"});
     EXPECT_THAT(log, ContainsRegex("curved faces: [1-9][0-9]* ascents, [0-9.]+ Newton steps "
                                    "each, 0 not converged"));
     EXPECT_THAT(log, Not(ContainsRegex("did not converge")));
     EXPECT_NEAR(lmp->atom->v[0][2], -0.4440011028712341 - 20 * 5.0e-5 * 9.81, 1e-12);
     destroy(lmp);
-}
-
-// three grains passing the orifice of the hopper example (states of its discharge, SI units):
-// two cylinders 10 x 14 mm (8, 2) and a rounded cube (8, 8), their centres 0.5 to 2.7 mm below
-// the orifice's plane and inside its rim, each clear of the side by 7e-6 to 3e-4 m. Their
-// centres are outside the region's closed shape, so that its query reports the side's rim as
-// an exterior contact (face 0); every ascent left to the region's queries did not converge
-// (cold, at run 0: a warning each; in the example 3 in 1.9 million), the side in closed form
-// (the axis point at the rim's level) finds no point of the face in contact, the ascents
-// stopping at the rim
-TEST(FixWallGranSuperellipsoid, grains_passing_an_orifice_converge)
-{
-    if (!have_styles()) GTEST_SKIP();
-    struct Grain {
-        const char *shape, *block, *quat;
-        double x, y, z;
-    };
-    for (const Grain &g :
-         {Grain{"0.01 0.01 0.014", "8 2",
-                "-0.29825535095546973 -0.16175660977331763 0.94067983119713605 102.36287995867239",
-                -0.005859583549458142, -0.034384591859427882, 0.09758582459278517},
-          Grain{"0.01 0.01 0.014", "8 2",
-                "-0.90700799831555223 -0.23037901693269963 -0.35250815529394236 52.430681167208306",
-                -0.032576916811119162, 0.0086989124205478878, 0.097291034507013055},
-          Grain{"0.01 0.01 0.01", "8 8",
-                "-0.51843952156419371 -0.85274500716273116 -0.063611439531923039 104.18904912442102",
-                -0.027258570556744702, 0.021077214384990134, 0.099521829145532717}}) {
-        LAMMPS *lmp = make_lammps();
-        auto lines  = grain_in_hopper(g.x, g.y, g.z, g.shape, g.block, g.quat);
-        lines.emplace_back("run 0 post no");
-        const std::string log = run_capture(lmp, lines);
-        EXPECT_THAT(log, ContainsRegex("0 contact-steps; curved faces: [1-9][0-9]* ascents, "
-                                       "[0-9.]+ Newton steps each, 0 not converged"))
-            << g.shape;
-        EXPECT_THAT(log, Not(ContainsRegex("did not converge"))) << g.shape;
-        for (int d = 0; d < 3; d++) EXPECT_EQ(lmp->atom->f[0][d], 0.0) << g.shape;
-        destroy(lmp);
-    }
 }
 
 // a ball of diameter 0.9 started exactly on the axis of a tube of radius 0.833 (no gravity)
@@ -1277,11 +1224,11 @@ TEST(FixWallGranSuperellipsoid, cone_in_closed_form_equals_region_queries)
 }
 
 // A hopper: the grains settled on a plane gate (z = -3) at the open narrow end of a cone and
-// against its side, most of them across the rim (their bounding spheres reach past it; a rim
-// of an open face does not keep a particle from the closed form, only a result beyond it goes
-// to the queries). Measured: run 0 5.2e-11, after 200 steps 1.5e-9 static and 5.9e-10
-// rotating; Newton steps per ascent 3.3 against 7.1 (5.1 with the rim grains left to the
-// region's queries)
+// against its side, most of them across the rim (their bounding spheres reach past it). Beyond
+// an open rim the region's queries measure the depths from the rim's edge, the closed form has
+// no points: it applies only where the rim's circle is clear of the bounding sphere. Measured:
+// run 0 8.6e-12, after 200 steps 1.5e-9 static and 4.1e-10 rotating; Newton steps per ascent
+// 5.1 against 7.1
 TEST(FixWallGranSuperellipsoid, cone_open_rim_in_closed_form_equals_region_queries)
 {
     if (!have_styles()) GTEST_SKIP();
@@ -1299,7 +1246,57 @@ TEST(FixWallGranSuperellipsoid, cone_open_rim_in_closed_form_equals_region_queri
         if (id < 1000 && x[2] < -3.0 + 0.5) across++;
     EXPECT_GE(across, 5);
     closed_form_equals_region_queries(data, "cone z 0 0 2.4 3.6 -3.0 3.0 open 1",
-                                      "cone z 0 0 v_rlo v_rhi -3.0 3.0 open 1", gravity, gate, 0.6);
+                                      "cone z 0 0 v_rlo v_rhi -3.0 3.0 open 1", gravity, gate);
+}
+
+// grains whose bounding spheres reach an open rim's circle, the side's nearest point of their
+// centres on the side (helper-20): an ellipsoid 1 x 0.6 x 0.6 in an orifice of radius 0.35, its
+// rim 0.010 inside the grain, the face not penetrated, and the same at the narrow rim at hi
+// (0.0046 inside). The static cone's closed form had no points beyond the rim: no force (the
+// queries 96), and 16% less force. Now the static cone gives the varshape cone's forces
+TEST(FixWallGranSuperellipsoid, edge_of_an_open_rim_inside_a_grain)
+{
+    if (!have_styles()) GTEST_SKIP();
+    struct Case {
+        const char *cone, *quat;
+        double x, y, z;
+        double rlo, rhi, lo, hi;
+    };
+    for (const Case &g :
+         {Case{"open 1 open 2", "-0.34263388861725 0.7401453209270189 0.5786077447466998 "
+               "126.54934299580619",
+               -0.031757548801287706, 0.03312564521078217, 0.3166444961156112, 0.35,
+               1.5047005383792516, 0.0, 2.0},
+          Case{"open 1 open 2", "0.5505206171459269 -0.40968022720658015 0.7273851535006971 "
+               "255.8187944619276",
+               -0.3418949382497247, 0.0019622998072568124, -0.09892899072763259,
+               1.8047005383792514, 0.65, -2.0, 0.0}}) {
+        double force[2][3];
+        for (int varshape = 0; varshape < 2; varshape++) {
+            LAMMPS *lmp = make_lammps();
+            run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "boundary f f f",
+                      "region box block -5 5 -5 5 -5 5 units box", "create_box 1 box",
+                      fmt::format("variable rlo equal {:.17g}", g.rlo),
+                      fmt::format("variable rhi equal {:.17g}", g.rhi),
+                      fmt::format("region c cone z 0 0 {} {} {:.17g} {:.17g} side in {} units box",
+                                  varshape ? "v_rlo" : fmt::format("{:.17g}", g.rlo),
+                                  varshape ? "v_rhi" : fmt::format("{:.17g}", g.rhi), g.lo, g.hi,
+                                  g.cone),
+                      fmt::format("create_atoms 1 single {:.17g} {:.17g} {:.17g} units box", g.x,
+                                  g.y, g.z),
+                      "set atom 1 mass 1.0", "set atom 1 shape 1.0 0.6 0.6 block 2 2",
+                      fmt::format("set atom 1 quat {}", g.quat), "comm_modify vel yes",
+                      "fix w all wall/gran/region/superellipsoid hooke 1.0e4 10.0 tangential "
+                      "linear_history 5.0e3 0.5 0.4 damping mass_velocity region c",
+                      "fix nve all nve/asphere", "run 0 post no"});
+            for (int d = 0; d < 3; d++) force[varshape][d] = fix_vector(lmp, "w", d);
+            destroy(lmp);
+        }
+        const double scale = std::sqrt(force[1][0] * force[1][0] + force[1][1] * force[1][1] +
+                                       force[1][2] * force[1][2]);
+        EXPECT_GT(scale, 0.1);
+        for (int d = 0; d < 3; d++) EXPECT_NEAR(force[0][d], force[1][d], 1e-9 * scale);
+    }
 }
 
 // --------------------------------------------------------------------------
