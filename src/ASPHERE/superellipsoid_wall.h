@@ -568,7 +568,11 @@ inline void detail::wall_step(const Body &b, const WallPoint &p, const Mat3 *D, 
    did not reduce the residual tenfold. A step that moves the point by less than a thousandth
    of what it asked is taken again with the other mapping (the normal of a flat direction
    cannot carry a move along it). Converged at angle_tol, or at the round-off floor: below
-   floor_tol, a step that does not halve the residual or finds no ascent.
+   floor_tol, a step that does not halve the residual or finds no ascent. An ascent that ends
+   its iterations pressing against the face's end (the last PRESSED steps each cut back from
+   trials the oracle did not find) has its maximum there, at the face's end: OFF_FACE, as a
+   step that finds no ascent beyond it (it creeps towards that end, each step a fraction of
+   the rest: a grain at an orifice's rim, the region's own nearest points)
 ------------------------------------------------------------------------- */
 
 template <class Surface>
@@ -577,7 +581,10 @@ inline WallStatus detail::ascend(const Body &b, const Surface &surface, const Wa
 {
   const Shape &s = *b.shape;
   const double L = s.avg_radius;
+  constexpr int PRESSED = 5;
   bool flip = false, refresh = true;
+  int pressed = 0;         // consecutive steps cut back from trials off the face
+  bool retried = false;    // the step from cur found no ascent once
   Mat3 D;
   for (int it = 0; it < set.max_iterations; ++it, ++iterations) {
     if (cur.residual <= set.angle_tol) return WallStatus::CONVERGED;
@@ -611,8 +618,17 @@ inline WallStatus detail::ascend(const Body &b, const Surface &surface, const Wa
     }
     if (!accepted) {
       if (cur.residual <= set.floor_tol) return WallStatus::CONVERGED;
-      return off_face ? WallStatus::OFF_FACE : WallStatus::NOT_CONVERGED;
+      if (off_face) return WallStatus::OFF_FACE;
+      // no ascent along the step (the differenced D of a wall point near an edge, where the
+      // region's normals turn): once more with D differenced anew and the other mapping
+      if (retried || flat) return WallStatus::NOT_CONVERGED;
+      retried = true;
+      refresh = true;
+      flip = !flip;
+      continue;
     }
+    retried = false;
+    pressed = off_face ? pressed + 1 : 0;
     const double asked = std::max(dx.norm(), du.norm() * L);
     flip = !flip && (trial.x - cur.x).norm() < 1e-3 * asked;
     const double before = cur.residual;
@@ -623,7 +639,8 @@ inline WallStatus detail::ascend(const Body &b, const Surface &surface, const Wa
       return WallStatus::CONVERGED;
     }
   }
-  return (cur.residual <= set.angle_tol) ? WallStatus::CONVERGED : WallStatus::NOT_CONVERGED;
+  if (cur.residual <= set.angle_tol) return WallStatus::CONVERGED;
+  return (pressed >= PRESSED) ? WallStatus::OFF_FACE : WallStatus::NOT_CONVERGED;
 }
 
 // starts without guess, deepest first (at most MAX_STARTS, found by the oracle): the support

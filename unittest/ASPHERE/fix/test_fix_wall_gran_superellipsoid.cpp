@@ -634,30 +634,83 @@ TEST(FixWallGranSuperellipsoid, no_contact_beyond_a_rim)
 // particle's points is nearest to the side itself (NO_SURFACE). That is no contact with the
 // side, not a failure: no warning, 0 not converged (18 in 20 steps and a warning per step
 // before); the grain falls freely
+// one grain in the cone of the hopper example (SI units, its wall model), at x, y, z with its
+// diameters, blockiness and quaternion (axis and angle), the fix and the integrator defined
+std::vector<std::string> grain_in_hopper(double x, double y, double z, const std::string &shape,
+                                         const std::string &block, const std::string &quat)
+{
+    return {"units si",
+            "atom_style ellipsoid superellipsoid",
+            "boundary f f f",
+            "region box block -0.17 0.17 -0.17 0.17 0 0.34 units box",
+            "create_box 1 box",
+            "region hopper cone z 0 0 0.04 0.1554700538 0.10 0.30 side in open 1 open 2 units box",
+            fmt::format("create_atoms 1 single {:.17g} {:.17g} {:.17g} units box", x, y, z),
+            "set type 1 mass 0.0023490",
+            fmt::format("set type 1 shape {} block {}", shape, block),
+            fmt::format("set atom 1 quat {}", quat),
+            "comm_modify vel yes",
+            "fix hopper all wall/gran/region/superellipsoid hertz 1.0e6 3.0e5 tangential "
+            "linear_history 7.0e5 1.0 0.5 damping viscoelastic region hopper",
+            "fix integrate all nve/asphere",
+            "timestep 5.0e-5"};
+}
+
 TEST(FixWallGranSuperellipsoid, grain_beyond_an_open_face_is_no_failure)
 {
     if (!have_styles()) GTEST_SKIP();
-    LAMMPS *lmp           = make_lammps();
-    const std::string log = run_capture(
-        lmp, {"units si", "atom_style ellipsoid superellipsoid", "boundary f f f",
-              "region box block -0.17 0.17 -0.17 0.17 0 0.34 units box", "create_box 1 box",
-              "region hopper cone z 0 0 0.04 0.1554700538 0.10 0.30 side in open 1 open 2 "
-              "units box",
-              "create_atoms 1 single 0.02984444851699533 0.0146235136886411 "
-              "0.09504825647017977 units box",
-              "set type 1 mass 0.0023490", "set type 1 shape 0.010 0.010 0.010 block 8.0 8.0",
-              "set atom 1 quat 0.6633125466251529 -0.09119776947458182 -0.7353474865598619 "
-              "-0.1047067635953347",
-              "velocity all set 0.007813130447020951 -0.01132755684340281 -0.4440011028712341",
-              "fix hopper all wall/gran/region/superellipsoid hertz 1.0e6 3.0e5 tangential "
-              "linear_history 7.0e5 1.0 0.5 damping viscoelastic region hopper",
-              "fix grav all gravity 9.81 vector 0 0 -1", "fix integrate all nve/asphere",
-              "timestep 5.0e-5", "run 20 post no"});
+    LAMMPS *lmp = make_lammps();
+    auto lines  = grain_in_hopper(0.02984444851699533, 0.0146235136886411, 0.09504825647017977,
+                                  "0.010 0.010 0.010", "8.0 8.0",
+                                  "0.6633125466251529 -0.09119776947458182 -0.7353474865598619 "
+                                  "-0.1047067635953347");
+    lines.insert(lines.end(),
+                 {"velocity all set 0.007813130447020951 -0.01132755684340281 -0.4440011028712341",
+                  "fix grav all gravity 9.81 vector 0 0 -1", "run 20 post no"});
+    const std::string log = run_capture(lmp, lines);
     EXPECT_THAT(log, ContainsRegex("curved faces: [1-9][0-9]* ascents, [0-9.]+ Newton steps "
                                    "each, 0 not converged"));
     EXPECT_THAT(log, Not(ContainsRegex("did not converge")));
     EXPECT_NEAR(lmp->atom->v[0][2], -0.4440011028712341 - 20 * 5.0e-5 * 9.81, 1e-12);
     destroy(lmp);
+}
+
+// three grains passing the orifice of the hopper example (states of its discharge, SI units):
+// two cylinders 10 x 14 mm (8, 2) and a rounded cube (8, 8), their centres 0.5 to 2.7 mm below
+// the orifice's plane and inside its rim, the cylinders clear of the side by 1e-5 and 3e-4 m,
+// the rim's edge 1.9e-5 m inside the cube. The ascents with the region's queries (the rim's
+// circle in the bounding spheres) did not converge, cold at run 0 (a warning
+// each): two crept towards the rim, each step a fraction of the rest, for all their
+// iterations, one found no ascent along a step from a point by the rim. Now those stop at the
+// face's end, and the other is taken once more with the other mapping
+TEST(FixWallGranSuperellipsoid, grains_passing_an_orifice_converge)
+{
+    if (!have_styles()) GTEST_SKIP();
+    struct Grain {
+        const char *shape, *block, *quat;
+        double x, y, z;
+    };
+    for (const Grain &g :
+         {Grain{"0.01 0.01 0.014", "8 2",
+                "-0.29825535095546973 -0.16175660977331763 0.94067983119713605 102.36287995867239",
+                -0.005859583549458142, -0.034384591859427882, 0.09758582459278517},
+          Grain{"0.01 0.01 0.014", "8 2",
+                "-0.90700799831555223 -0.23037901693269963 -0.35250815529394236 52.430681167208306",
+                -0.032576916811119162, 0.0086989124205478878, 0.097291034507013055},
+          Grain{"0.01 0.01 0.01", "8 8",
+                "-0.51843952156419371 -0.85274500716273116 -0.063611439531923039 104.18904912442102",
+                -0.027258570556744702, 0.021077214384990134, 0.099521829145532717}}) {
+        LAMMPS *lmp = make_lammps();
+        auto lines  = grain_in_hopper(g.x, g.y, g.z, g.shape, g.block, g.quat);
+        lines.emplace_back("run 0 post no");
+        const std::string log = run_capture(lmp, lines);
+        EXPECT_THAT(log, ContainsRegex("curved faces: [1-9][0-9]* ascents, [0-9.]+ Newton steps "
+                                       "each, 0 not converged"))
+            << g.shape;
+        EXPECT_THAT(log, Not(ContainsRegex("did not converge"))) << g.shape;
+        for (int d = 0; d < 3; d++) EXPECT_TRUE(std::isfinite(lmp->atom->f[0][d])) << g.shape;
+        destroy(lmp);
+    }
 }
 
 // a ball of diameter 0.9 started exactly on the axis of a tube of radius 0.833 (no gravity)
