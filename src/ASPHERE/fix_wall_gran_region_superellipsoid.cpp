@@ -334,6 +334,14 @@ void FixWallGranRegionSuperellipsoid::init()
                "sub-region correctly (they turn its points twice and can write beyond their "
                "contact list); rotate a region of its own, one fix per region",
                command, idregion, sub->id);
+  // the rims of a side-out region's open faces (a tube's open top seen from outside): a
+  // particle on them can sink into the solid or be thrown off (the fix's page, What is not
+  // handled)
+  if (now && now->openflag && !now->interior && comm->me == 0)
+    error->warning(FLERR,
+                   "{}: region {} is side out with open faces: contacts at the rims of its open "
+                   "faces are not handled",
+                   command, idregion);
   if (now != region) {
     if (2 * now->tmax != tmax)
       error->all(FLERR,

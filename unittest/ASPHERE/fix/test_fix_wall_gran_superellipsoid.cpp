@@ -1481,6 +1481,23 @@ TEST(FixWallGranSuperellipsoid, history_survives_sorting)
     destroy(unsorted);
 }
 
+// a side-out region with open faces (a tube's open top seen from outside): contacts at the
+// rims of its open faces are not handled (helper-21: a plate on such a rim sinks into the
+// solid, or is thrown off with 3000 times its kinetic energy); the run warns
+TEST(FixWallGranSuperellipsoid, warns_about_open_faces_seen_from_outside)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *lmp = make_lammps();
+    auto lines  = grain_in_region("1.0 1.0 1.0", "2.0 2.0", "1 0 0 0", 0.0, 0.0, 3.0,
+                                  "cylinder z 0 0 1.0 0.0 2.0 side out open 2");
+    run(lmp, lines);
+    const std::string out = run_capture(lmp, {"run 0 post no"});
+    EXPECT_THAT(out, HasSubstr("WARNING: fix wall/gran/region/superellipsoid: region r is side "
+                               "out with open faces: contacts at the rims of its open faces are "
+                               "not handled"));
+    destroy(lmp);
+}
+
 // particles whose centre starts beyond a wall do not touch it, and are counted (at the setup
 // of a run as well)
 TEST(FixWallGranSuperellipsoid, warns_about_particles_beyond)
