@@ -416,9 +416,10 @@ inline bool wall_surface_step(const PlacedBody &p, const Surface &surface, doubl
 // the particle's average radius), else searched anew from the seeds, unless what the last
 // search left still holds, the distance `approach` that any point of the particle can have
 // moved since subtracted at every step (a negative approach: unknown, search at every step):
-// a clearance (the search's or second_contact_bounds()'), or where second_contact_bounds()
-// apply their margin with a converged first contact deeper than -(depth - approach). Out of
-// contact the cache holds these in CLEARANCE, MARGIN and DEPTH
+// the clearance of second_contact_bounds(), or where they apply their margin with a converged
+// first contact deeper than -(depth - approach) (a search's own evidence skips nothing: a
+// second contact near an open rim touched while it still claimed a clearance, helper-21). Out
+// of contact the cache holds these in CLEARANCE, MARGIN and DEPTH
 constexpr double BOUNDS_BACKOFF = 8.0;
 template <class Surface>
 inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const WallStep &first,
@@ -453,9 +454,8 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
     iterations = out.contact.iterations;
     kept = out.contact.status != WallStatus::NO_SURFACE && (out.contact.point - at).norm() > apart;
   }
-  double clearance = 0.0;
   if (!kept) {
-    out.contact = second_surface_contact(p.body, surface, at, apart, set.surface, &clearance);
+    out.contact = second_surface_contact(p.body, surface, at, apart, set.surface);
     out.contact.iterations += iterations;
   }
   out.solved = guess.valid || out.contact.status != WallStatus::NO_SURFACE;    // an ascent made
@@ -470,14 +470,14 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
     // (the caller's model sets TOUCH): its cache then holds no point, and nothing else
     const bool may_stay = set.beyond_contact && out.was_touching;
     if (!keep && !may_stay) {
-      cache[C::CLEARANCE] = clearance;
+      cache[C::CLEARANCE] = 0.0;    // nothing proven: the next step searches
       // where the search has just found no second contact in touch; where they prove
       // nothing, not again for the next BOUNDS_BACKOFF searches (a negative DEPTH counts them)
       if (countdown < 0.0) {
         cache[C::DEPTH] = countdown + 1.0;
       } else if (!kept && !out.contact.touching && first.contact.status == WallStatus::CONVERGED) {
         const SecondBounds bounds = second_contact_bounds(p.body, surface, first.contact.point);
-        cache[C::CLEARANCE] = std::max(clearance, bounds.clearance);
+        cache[C::CLEARANCE] = bounds.clearance;
         cache[C::MARGIN] = bounds.margin;
         cache[C::DEPTH] = bounds.depth;
         if (bounds.margin == 0.0 && bounds.clearance == 0.0 && bounds_apply(p.body, surface))

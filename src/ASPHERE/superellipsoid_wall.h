@@ -242,13 +242,9 @@ WallContact surface_contact(const Body &b, const Surface &surface, const WallGue
 // ascents from the seeds (the starts of a cold surface_contact()) that end farther than apart
 // from first (the point of the contact followed, space frame), of the seeds within a quarter
 // of the bounding radius of the wall; status NO_SURFACE if none does
-// clearance (if not null): how far the particle can approach the wall before a second contact
-// is possible, by the search's evidence (every seed at most a quarter bounding radius below
-// the local maxima near it, the ends of the ascents apart from first); 0 if it touches
 template <class Surface>
 WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 &first,
-                                   double apart, const WallSettings &set,
-                                   double *clearance = nullptr);
+                                   double apart, const WallSettings &set);
 
 // Inside a cylinder (CylinderFace with the particles inside) the deepest point is found in
 // one dimension (below, detail::ray_ascend()) when the particle's bounding sphere lies between
@@ -260,13 +256,11 @@ WallContact second_surface_contact(const Body &b, const Surface &surface, const 
 WallContact surface_contact(const Body &b, const CylinderFace &face, const WallGuess &guess,
                             const WallSettings &settings = WallSettings());
 WallContact second_surface_contact(const Body &b, const CylinderFace &face, const Vec3 &first,
-                                   double apart, const WallSettings &set,
-                                   double *clearance = nullptr);
+                                   double apart, const WallSettings &set);
 WallContact surface_contact(const Body &b, const ConeFace &face, const WallGuess &guess,
                             const WallSettings &settings = WallSettings());
 WallContact second_surface_contact(const Body &b, const ConeFace &face, const Vec3 &first,
-                                   double apart, const WallSettings &set,
-                                   double *clearance = nullptr);
+                                   double apart, const WallSettings &set);
 
 // What lets the search for a second contact be skipped at later steps, inside a cylinder or a
 // cone (the one-dimensional ascent, its particle's bounding sphere between the face's ends:
@@ -731,7 +725,7 @@ inline WallContact surface_contact(const Body &b, const Surface &surface, const 
 
 template <class Surface>
 inline WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 &first,
-                                          double apart, const WallSettings &set, double *clearance)
+                                          double apart, const WallSettings &set)
 {
   WallSettings all = set;
   all.seeds = true;
@@ -740,27 +734,21 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
   const int count = detail::cold_starts(b, surface, all, start);
   WallStatus status = WallStatus::NO_SURFACE;
   int iterations = 0;
-  // an ascent gains less than a quarter of the bounding radius over its seed (the seeds are
-  // 14 directions apart at most 55 degrees, and the deepest of them): a local maximum apart
-  // from first lies at most that above the deepest seed, whether or not the seed's own ascent
-  // ends at first (another maximum may lie beside it), so that the clearance is the deepest
-  // seed's distance from the wall less the gain, 0 as long as a seed is near the wall
+  // seeds more than a quarter of the bounding radius from the wall are not ascended (the
+  // seeds are 14 directions apart at most 55 degrees: an ascent from one gains less than that,
+  // by the evidence of the tests; no proof, so that no search is skipped by it)
   const double gain = 0.25 * b.shape->bound_radius;
-  double highest = -b.shape->bound_radius;    // the deepest a second contact can be
-  if (count > 0) highest = start[0].depth + gain;
   for (int k = 0; k < count; ++k) {
     detail::WallPoint &p = start[k];
     if (p.depth < -gain) break;    // deepest first: none of the rest touches after its ascent
     if ((p.x - first).norm() <= apart) continue;    // its ascent would end at the first
     const WallStatus st = detail::ascend(b, surface, all, p, iterations);
     if ((p.x - first).norm() <= apart) continue;
-    highest = std::max(highest, p.depth);
     if (status == WallStatus::NO_SURFACE || p.depth > best.depth) {
       best = p;
       status = st;
     }
   }
-  if (clearance) *clearance = std::max(-highest, 0.0);
   if (status == WallStatus::NO_SURFACE) return detail::no_second_contact(b, iterations);
   return detail::wall_result(b, best, status, iterations);
 }
@@ -1115,10 +1103,9 @@ namespace detail {
 
   template <class Face>
   inline WallContact ray_second_contact(const Body &b, const Face &f, const Vec3 &first,
-                                        double apart, const WallSettings &set, double *clearance)
+                                        double apart, const WallSettings &set)
   {
-    if (!detail::ray_applies(b, f))
-      return second_surface_contact<Face>(b, f, first, apart, set, clearance);
+    if (!detail::ray_applies(b, f)) return second_surface_contact<Face>(b, f, first, apart, set);
     const detail::RayFrame fr = detail::ray_frame(f);
     // as second_surface_contact(), with the same seeds, their depths and the same gain
     detail::RaySeed seed[detail::MAX_STARTS];
@@ -1126,8 +1113,6 @@ namespace detail {
     WallStatus status = WallStatus::NO_SURFACE;
     int iterations = 0;
     const double gain = 0.25 * b.shape->bound_radius;
-    double highest = -b.shape->bound_radius;
-    if (count > 0) highest = seed[0].depth + gain;
     detail::RayPoint best;
     for (int k = 0; k < count; ++k) {
       if (seed[k].depth < -gain) break;
@@ -1136,16 +1121,13 @@ namespace detail {
       detail::ray_start(b, f, seed[k], p);
       if ((p.x - first).norm() <= apart) continue;    // its first step is at the first contact
       const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
-      if (!detail::ray_on_face(f, p))
-        return second_surface_contact<Face>(b, f, first, apart, set, clearance);
+      if (!detail::ray_on_face(f, p)) return second_surface_contact<Face>(b, f, first, apart, set);
       if ((p.x - first).norm() <= apart) continue;
-      highest = std::max(highest, p.D);
       if (status == WallStatus::NO_SURFACE || p.D > best.D) {
         best = p;
         status = st;
       }
     }
-    if (clearance) *clearance = std::max(-highest, 0.0);
     if (status == WallStatus::NO_SURFACE) return detail::no_second_contact(b, iterations);
     return detail::ray_result(b, f, best, status, iterations);
   }
@@ -1162,14 +1144,14 @@ inline WallContact surface_contact(const Body &b, const ConeFace &f, const WallG
   return detail::ray_contact(b, f, guess, set);
 }
 inline WallContact second_surface_contact(const Body &b, const CylinderFace &f, const Vec3 &first,
-                                          double apart, const WallSettings &set, double *clearance)
+                                          double apart, const WallSettings &set)
 {
-  return detail::ray_second_contact(b, f, first, apart, set, clearance);
+  return detail::ray_second_contact(b, f, first, apart, set);
 }
 inline WallContact second_surface_contact(const Body &b, const ConeFace &f, const Vec3 &first,
-                                          double apart, const WallSettings &set, double *clearance)
+                                          double apart, const WallSettings &set)
 {
-  return detail::ray_second_contact(b, f, first, apart, set, clearance);
+  return detail::ray_second_contact(b, f, first, apart, set);
 }
 
 /* ----------------------------------------------------------------------

@@ -713,6 +713,50 @@ TEST(FixWallGranSuperellipsoid, grains_passing_an_orifice_converge)
     }
 }
 
+// a (4,3) grain falling through a static open hopper cone (helper-21): the search for the
+// second contact of the concave side was skipped by its own clearance (a seed a quarter
+// bounding radius from the wall, no ascent gaining more than that: the search's evidence, no
+// proof), and near the open rim a second contact came into touch while the clearance still
+// claimed 0.006: no force at steps 3886-3891 where the varshape cone (searched at every step)
+// has 2.2 to 11.9, then a jump. Now only second_contact_bounds()' clearance skips a search:
+// the static cone gives the varshape cone's run
+TEST(FixWallGranSuperellipsoid, second_contact_near_an_open_rim_in_time)
+{
+    if (!have_styles()) GTEST_SKIP();
+    PerAtom state[2];
+    double load[2][3];
+    for (int varshape = 0; varshape < 2; varshape++) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                  "boundary f f f", "comm_modify vel yes",
+                  "region box block -20 20 -20 20 -20 20 units box", "create_box 1 box",
+                  "variable rlo equal 0.45", "variable rhi equal 2.2",
+                  std::string("region c cone z 0 0 ") + (varshape ? "v_rlo v_rhi" : "0.45 2.2") +
+                      " 0.0 3.0 side in open 1 open 2 units box",
+                  "create_atoms 1 single -0.028285484037260389 0.025792801140721799 "
+                  "0.623476017421698 units box",
+                  "set atom 1 mass 1.0", "set atom 1 shape 0.8 0.6 0.4 block 4 3",
+                  "set atom 1 quat 0.97424331793829388 0.14607850774905387 "
+                  "-0.17178773828883781 45.70998851367932",
+                  "velocity all set -0.03014711765166242 0.030594815970329207 "
+                  "-1.3002790278918397 units box",
+                  "set atom 1 angmom -0.027606330001575675 -0.052542412244132142 "
+                  "-0.033967716760839782",
+                  "fix w all wall/gran/region/superellipsoid hooke 1.0e4 10.0 tangential "
+                  "linear_history 5.0e3 0.5 0.4 damping mass_velocity region c",
+                  "fix grav all gravity 1.0 vector 0.0 0.0 -1.0", "fix nve all nve/asphere",
+                  "timestep 0.00025", "run 3888 post no"});
+        for (int d = 0; d < 3; d++) load[varshape][d] = fix_vector(lmp, "w", d);
+        state[varshape] = gather(lmp, "x");
+        destroy(lmp);
+    }
+    const double f = std::sqrt(load[1][0] * load[1][0] + load[1][1] * load[1][1] +
+                               load[1][2] * load[1][2]);
+    EXPECT_GT(f, 1.0);    // in contact at step 3888
+    for (int d = 0; d < 3; d++) EXPECT_NEAR(load[0][d], load[1][d], 1e-9 * f);
+    EXPECT_LT(max_diff(state[0], state[1]), 1e-12);
+}
+
 // a ball of diameter 0.9 started exactly on the axis of a tube of radius 0.833 (no gravity)
 // at speed 1 towards its side: LAMMPS' cylinder reports no point on its axis, so the static
 // region's screening must not take that for a margin of the bounding radius (helper-15: the

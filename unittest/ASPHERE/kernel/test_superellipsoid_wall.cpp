@@ -1139,20 +1139,16 @@ TEST(SuperellipsoidWall, inside_cylinder_in_one_dimension)
   const WallContact ref_first = surface_contact<CylinderFace>(b, face, {false, Vec3::Zero()});
   ASSERT_TRUE(first.touching);
   EXPECT_NEAR(first.overlap, ref_first.overlap, 1e-9);
-  double clearance1 = -1.0, clearance2 = -1.0;
   const double apart = 0.25 * cube.avg_radius;
-  const WallContact second =
-      second_surface_contact(b, face, first.point, apart, WallSettings(), &clearance1);
-  const WallContact ref_second = second_surface_contact<CylinderFace>(
-      b, face, first.point, apart, WallSettings(), &clearance2);
+  const WallContact second = second_surface_contact(b, face, first.point, apart, WallSettings());
+  const WallContact ref_second =
+      second_surface_contact<CylinderFace>(b, face, first.point, apart, WallSettings());
   ASSERT_TRUE(second.touching);
   ASSERT_TRUE(ref_second.touching);
   EXPECT_NEAR(second.overlap, ref_second.overlap, 1e-9);
   EXPECT_NEAR(second.overlap, first.overlap, 1e-9);    // mirror images
   EXPECT_NEAR(second.point[0], -first.point[0], 1e-6);
   EXPECT_GT((second.point - first.point).norm(), 2.0);
-  EXPECT_EQ(clearance1, 0.0);
-  EXPECT_EQ(clearance2, 0.0);
   EXPECT_EQ(first.status, WallStatus::CONVERGED);
   EXPECT_EQ(second.status, WallStatus::CONVERGED);
 
