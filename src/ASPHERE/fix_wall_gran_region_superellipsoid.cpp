@@ -651,7 +651,7 @@ int FixWallGranRegionSuperellipsoid::round_face(Region *r, int wall, bool flip,
   const Vec3 dc = body.center - cone.axis_point;
   const double sc = axis.dot(dc), rc = (dc - sc * axis).norm(), rb = body.shape->bound_radius;
   for (const double end : {cone.lo, cone.hi}) {
-    const double r_end = R + end * sin_a / cos_a;
+    const double r_end = cone.radius_at(end);
     if ((sc - end) * (sc - end) + (rc - r_end) * (rc - r_end) <= rb * rb) return 0;
   }
   return 3;

@@ -182,10 +182,12 @@ struct ConeFace {
   double lo, hi;
   double radius;
   bool open_lo = false, open_hi = false;
+  // the cone's radius at the axial coordinate s
+  double radius_at(double s) const { return R + s * sin_a / cos_a; }
   // of a point at radius r from the axis and axial coordinate s: (r - R_lo) sin + (s - lo) cos
   double generator(double r, double s) const
   {
-    return (r - (R + lo * sin_a / cos_a)) * sin_a + (s - lo) * cos_a;
+    return (r - radius_at(lo)) * sin_a + (s - lo) * cos_a;
   }
   double length() const { return (hi - lo) / cos_a; }
   SurfacePoint operator()(const Vec3 &X) const
@@ -961,7 +963,7 @@ namespace detail {
     const bool lo = t - rb > 0.0, hi = t + rb < f.length();
     if (lo && hi) return true;
     if (strict || !(lo || f.open_lo) || !(hi || f.open_hi)) return false;
-    return f.R + f.lo * f.sin_a / f.cos_a + t * f.sin_a > rb * std::fabs(f.sin_a);
+    return f.radius_at(f.lo) + t * f.sin_a > rb * std::fabs(f.sin_a);
   }
   inline bool ray_on_face(const ConeFace &f, const RayPoint &p)
   {
