@@ -286,14 +286,15 @@ struct FixWallGranRegionSuperellipsoid::Face {
   WallStep step;
 };
 
-// a cylinder or cone region's axis (0, 1, 2: x, y, z of its own frame), ends and the slope
-// dR/ds of its side along the axis (0 for a cylinder), found = false while no contact has shown
-// them (round_face())
+// a cylinder or cone region's axis (0, 1, 2: x, y, z of its own frame) through point (its own
+// frame), its ends, the slope dR/ds of its side along the axis (0 for a cylinder) and the
+// side's radii at the ends; found = false where they could not be found (round_face())
 struct FixWallGranRegionSuperellipsoid::RegionAxis {
   Region *region;
   bool found;
   int axis;
   double lo, hi, slope;
+  double point[3], r_lo, r_hi;
 };
 
 /* ---------------------------------------------------------------------- */
@@ -474,13 +475,14 @@ void FixWallGranRegionSuperellipsoid::find_axis(Region *r, RegionAxis &c)
   const double off[3] = {0.11 * span, 0.07 * span, 0.05 * span};
   const bool cone = strcmp(r->style, "cone") == 0;
   int axis = -1;
-  double slope = 0.0;
+  double slope = 0.0, radius = 0.0, s_radius = 0.0;    // the side's radius at s_radius
   if (!cone) {
     double p[3] = {q[0] + off[0], q[1] + off[1], q[2] + off[2]};
     const int n = r->surface_interior(p, BIG);
     for (int k = 0; k < n; k++) {
       const Region::Contact &rc = r->contact[k];
       if (rc.radius == 0.0) continue;
+      radius = -0.5 * rc.radius;
       const double del[3] = {rc.delx, rc.dely, rc.delz};
       int zeros = 0;
       for (int d = 0; d < 3; d++)
@@ -524,8 +526,10 @@ void FixWallGranRegionSuperellipsoid::find_axis(Region *r, RegionAxis &c)
     }
     if (axis < 0 || S[1][axis] == S[0][axis]) return;
     slope = (R[1] - R[0]) / (S[1][axis] - S[0][axis]);
+    radius = R[0];
+    s_radius = S[0][axis];
   }
-  if (axis < 0) return;
+  if (axis < 0 || !(radius > 0.0)) return;
   double a[3] = {q[0], q[1], q[2]};
   const auto in = [&](double s) {
     a[axis] = s;
@@ -548,7 +552,75 @@ void FixWallGranRegionSuperellipsoid::find_axis(Region *r, RegionAxis &c)
     }
     ends[side] = good;
   }
-  c = {r, true, axis, ends[0], ends[1], slope};
+  c = {r,
+       true,
+       axis,
+       ends[0],
+       ends[1],
+       slope,
+       {q[0], q[1], q[2]},
+       radius + slope * (ends[0] - s_radius),
+       radius + slope * (ends[1] - s_radius)};
+}
+
+// the axis of cylinder or cone region r, found at its first use (a cone of variable shape: at
+// every call, for its radii now); nullptr for other regions and where it cannot be found
+FixWallGranRegionSuperellipsoid::RegionAxis *FixWallGranRegionSuperellipsoid::known_axis(Region *r)
+{
+  if (strcmp(r->style, "cone") != 0 && strcmp(r->style, "cylinder") != 0) return nullptr;
+  RegionAxis *known = nullptr;
+  for (RegionAxis &c : axes)
+    if (c.region == r) known = &c;
+  if (!known) {
+    axes.push_back({r, false, 0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0}, 0.0, 0.0});
+    known = &axes.back();
+    find_axis(r, *known);
+  } else if (r->varshape) {
+    find_axis(r, *known);
+  }
+  return known->found ? known : nullptr;
+}
+
+// the contact of a particle with the rim of an open face of cylinder or cone region r (the
+// rim whose circle is nearest to the region's point S = centre - del, space frame): the
+// circle's deepest point inside the particle (circle_contact()). False for other regions and
+// where r's axis cannot be found (the caller takes the rim point S itself)
+bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoid::Body &body,
+                                                  const double *del,
+                                                  SuperEllipsoid::WallContact &contact)
+{
+  RegionAxis *known = known_axis(r);
+  if (!known) return false;
+  double o[3] = {0.0, 0.0, 0.0}, t[3] = {0.0, 0.0, 0.0};
+  t[known->axis] = 1.0;
+  Vec3 axis = Vec3::Unit(known->axis);
+  if (r->dynamic) {
+    r->forward_transform(o[0], o[1], o[2]);
+    if (r->rotateflag) {
+      r->forward_transform(t[0], t[1], t[2]);
+      axis = Vec3(t[0] - o[0], t[1] - o[1], t[2] - o[2]).normalized();
+    }
+  }
+  const Vec3 S = body.center - Vec3(del[0], del[1], del[2]);
+  int end = -1;
+  Vec3 centre[2];
+  double off[2];
+  for (int e = 0; e < 2; e++) {
+    double c[3] = {known->point[0], known->point[1], known->point[2]};
+    c[known->axis] = e ? known->hi : known->lo;
+    if (r->dynamic) r->forward_transform(c[0], c[1], c[2]);
+    centre[e] = Vec3(c[0], c[1], c[2]);
+    const Vec3 d = S - centre[e];
+    const double along = d.dot(axis);
+    const double radial = (d - along * axis).norm() - (e ? known->r_hi : known->r_lo);
+    off[e] = along * along + radial * radial;
+    if (r->open_faces[e] && (end < 0 || off[e] < off[end])) end = e;
+  }
+  if (end < 0) return false;
+  const double rho = end ? known->r_hi : known->r_lo;
+  if (!(rho > 0.0)) return false;
+  contact = SuperEllipsoid::circle_contact(body, centre[end], axis, rho);
+  return true;
 }
 
 /* ----------------------------------------------------------------------
@@ -589,18 +661,9 @@ int FixWallGranRegionSuperellipsoid::round_face(Region *r, int wall, bool flip,
     return 1;
   }
   const bool is_cone = strcmp(r->style, "cone") == 0;
-  if (!inside || wall != 2 || (!is_cone && strcmp(r->style, "cylinder") != 0)) return 0;
-  if (is_cone && r->varshape) return 0;
-
-  RegionAxis *known = nullptr;
-  for (RegionAxis &c : axes)
-    if (c.region == r) known = &c;
-  if (!known) {
-    axes.push_back({r, false, 0, 0.0, 0.0, 0.0});
-    known = &axes.back();
-    find_axis(r, *known);
-  }
-  if (!known->found) return 0;
+  if (!inside || wall != 2 || (is_cone && r->varshape)) return 0;
+  RegionAxis *known = known_axis(r);
+  if (!known) return 0;
 
   // the axis and the frame's origin in space (the region's motion now)
   double o[3] = {0.0, 0.0, 0.0}, t[3] = {0.0, 0.0, 0.0};
@@ -738,23 +801,41 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         continue;
       }
       const Vec3 m = del / r;
+      Region *face_region;
+      int face_wall;
+      bool flip;
+      face_of(region, rc.iwall, face_region, face_wall, flip);
+      const RegionFace face = {face_region,
+                               face_wall,
+                               centre - del,
+                               m,
+                               centre,
+                               rc.radius,
+                               1e-12 * p.placed.body.shape->avg_radius,
+                               1e-6 * p.placed.body.shape->avg_radius,
+                               4.0 * p.placed.body.shape->bound_radius,
+                               flip};
       if (rc.radius == 0.0) {
-        SuperEllipsoid::wall_plane_step(p.placed, centre - del, m, cache, *settings, c);
+        // a region with open faces reports the rim of an open face as a flat contact where the
+        // centre lies beyond the open face (its exterior query: the rim point nearest the
+        // centre, no curvature): that is the rim's contact (rim_contact(), else the rim
+        // point's, edge_contact(); for a sphere both are the plane's), not the plane through
+        // the point normal to the centre's direction, which cuts into a particle that the rim
+        // does not touch (an elongated grain leaving an open tube was thrown off by it)
+        if (face_region->openflag && face.on_rim(centre - del, m)) {
+          const double rdel[3] = {rc.delx, rc.dely, rc.delz};
+          SuperEllipsoid::WallContact rim;
+          if (rim_contact(face_region, p.placed.body, rdel, rim)) {
+            SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
+            c.solved = true;    // the ascent along the rim's circle, in the statistics
+            c.iterations = rim.iterations;
+          } else {
+            SuperEllipsoid::wall_edge_step(p.placed, centre - del, 0.0, cache, *settings, c);
+          }
+        } else {
+          SuperEllipsoid::wall_plane_step(p.placed, centre - del, m, cache, *settings, c);
+        }
       } else {
-        Region *face_region;
-        int face_wall;
-        bool flip;
-        face_of(region, rc.iwall, face_region, face_wall, flip);
-        const RegionFace face = {face_region,
-                                 face_wall,
-                                 centre - del,
-                                 m,
-                                 centre,
-                                 rc.radius,
-                                 1e-12 * p.placed.body.shape->avg_radius,
-                                 1e-6 * p.placed.body.shape->avg_radius,
-                                 4.0 * p.placed.body.shape->bound_radius,
-                                 flip};
         const double touched = cache[WallCache::TOUCH];
         // the face's contact and that of its second contact, if any, with the oracle
         const auto solve = [&](const auto &oracle) {
@@ -781,14 +862,26 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             solve(face);
         }
         // the centre's nearest point on the rim of an open face, and no contact inside the face
-        // (none, or one that stopped at its end): the rim's own contact where the rim point lies
-        // inside the particle, seen from its centre (edge_contact(); a sphere's contact with
-        // the rim, with the face's radius as fix wall/gran/region)
+        // (none, or one that stopped at its end): the rim's contact where it cuts into the
+        // particle (rim_contact(), else the rim point's, edge_contact(); for a sphere both are
+        // its contact with the rim, with the face's radius as fix wall/gran/region)
         const bool inside_face = c.geometry && c.touching && c.converged && !c.off_face;
-        if (!inside_face && face_region->openflag && face.on_rim(centre - del, m) &&
-            SuperEllipsoid::edge_contact(p.placed.body, centre - del).touching) {
+        SuperEllipsoid::WallContact rim;
+        if (!inside_face && face_region->openflag && face.on_rim(centre - del, m)) {
+          if (!rim_contact(face_region, p.placed.body, rdel, rim))
+            rim = SuperEllipsoid::edge_contact(p.placed.body, centre - del);
+          rim.wall_radius = rc.radius;
+        } else {
+          rim.touching = false;
+        }
+        if (rim.touching) {
           cache[WallCache::TOUCH] = touched;
-          SuperEllipsoid::wall_edge_step(p.placed, centre - del, rc.radius, cache, *settings, c);
+          // the statistics of the face's ascent and of the one along the rim's circle
+          const WallStep face_step = c;
+          SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
+          c.solved = face_step.solved || rim.iterations > 0;
+          c.iterations = face_step.iterations + rim.iterations;
+          c.off_face = face_step.off_face;
           // the face's second contact, if any, lies at its end beside the rim as well
           for (int j = nc; j < n; j++)
             if (first[j] == k) {

@@ -51,6 +51,9 @@ class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
   bool screened(int, double) const;
   int faces_in_reach(int, double, bool);
   void find_axis(class Region *, RegionAxis &);
+  RegionAxis *known_axis(class Region *);
+  bool rim_contact(class Region *, const SuperEllipsoid::Body &, const double *,
+                   SuperEllipsoid::WallContact &);
   int round_face(class Region *, int, bool, const SuperEllipsoid::Body &, const double *, double,
                  SuperEllipsoid::SphereFace &, SuperEllipsoid::CylinderFace &,
                  SuperEllipsoid::ConeFace &);

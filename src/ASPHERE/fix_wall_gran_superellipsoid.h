@@ -35,6 +35,7 @@ struct SphereFace;
 struct CylinderFace;
 struct ConeFace;
 struct Body;
+struct WallContact;
 }    // namespace SuperEllipsoid
 
 namespace LAMMPS_NS {

@@ -175,6 +175,9 @@ struct WallStep {
 // written as settings.update says). Returns out.geometry.
 bool wall_plane_step(const PlacedBody &p, const Vec3 &point, const Vec3 &normal, double *cache,
                      const WallStepSettings &settings, WallStep &out);
+// the same for a contact the caller found (circle_contact() of a rim)
+bool wall_contact_step(const PlacedBody &p, const WallContact &contact, double *cache,
+                       const WallStepSettings &set, WallStep &out);
 // the same for a point of an edge (edge_contact()), with the wall radius wall_radius in the
 // curvature sum (the rim of an open curved face takes the face's, as LAMMPS does for spheres)
 bool wall_edge_step(const PlacedBody &p, const Vec3 &point, double wall_radius, double *cache,
@@ -371,16 +374,23 @@ inline bool wall_plane_step(const PlacedBody &p, const Vec3 &point, const Vec3 &
   return detail::wall_step_geometry(p, cache, set, out);
 }
 
+inline bool wall_contact_step(const PlacedBody &p, const WallContact &contact, double *cache,
+                              const WallStepSettings &set, WallStep &out)
+{
+  out.solved = out.off_face = false;
+  out.converged = contact.status != WallStatus::NOT_CONVERGED;
+  out.iterations = 0;
+  out.was_touching = cache[WallCache::TOUCH] != 0.0;
+  out.contact = contact;
+  return detail::wall_step_geometry(p, cache, set, out);
+}
+
 inline bool wall_edge_step(const PlacedBody &p, const Vec3 &point, double wall_radius,
                            double *cache, const WallStepSettings &set, WallStep &out)
 {
-  out.solved = out.off_face = false;
-  out.converged = true;
-  out.iterations = 0;
-  out.was_touching = cache[WallCache::TOUCH] != 0.0;
-  out.contact = edge_contact(p.body, point);
-  out.contact.wall_radius = wall_radius;
-  return detail::wall_step_geometry(p, cache, set, out);
+  WallContact contact = edge_contact(p.body, point);
+  contact.wall_radius = wall_radius;
+  return wall_contact_step(p, contact, cache, set, out);
 }
 
 template <class Surface>

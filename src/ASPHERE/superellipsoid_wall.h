@@ -71,6 +71,19 @@ WallContact plane_contact(const Body &b, const Vec3 &point, const Vec3 &normal);
 // towards X_c (for a sphere the contact of a sphere with an edge); no contact for a point at
 // the centre
 WallContact edge_contact(const Body &b, const Vec3 &point);
+// a circle of the wall (the rim of an open face: centre o, unit axis, radius rho > 0) and the
+// particle: the circle's point Q deepest inside the particle, the maximum over the circle of
+// the signed distance d(Q) of Q from the particle's surface (> 0 inside), the surface point X
+// nearest to Q as the contact point, overlap d(Q), normal -n (n the particle's outward normal
+// at X: from the wall into the particle), wall point Q. At a maximum over the circle Q moves
+// along it only, to first order, so that the overlap is a function of the particle's pose whose
+// gradient is the normal force: the contact stores and returns energy as a plane does (the
+// rim point nearest the centre along the ray, edge_contact(), does not for other shapes than
+// spheres; for a sphere both are the contact of a sphere with the circle). The arc of the
+// circle in the bounding sphere is sampled at CIRCLE_SAMPLES points, the deepest refined
+// (several cuts of the circle through the particle: the deepest). Not touching where no point
+// of the circle lies inside the particle
+WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho);
 
 /* ----------------------------------------------------------------------
    Curved walls. The oracle is a callable  SurfacePoint surface(const Vec3 &X)  that for a
@@ -318,6 +331,8 @@ namespace detail {
     double residual;      // |m + normal|: 0 at a stationary point of the depth
   };
   bool point_on_ray(const Shape &s, const Vec3 &y, WallPoint &p);
+  bool nearest_surface_point(const Shape &s, const Vec3 &y, WallPoint &p);
+  static constexpr int CIRCLE_SAMPLES = 16;
   void point_along(const Shape &s, const Vec3 &d, WallPoint &p);
   void curvature(const Shape &s, WallPoint &p);
   template <class Surface> bool ask(const Body &b, const Surface &surface, WallPoint &p);
@@ -402,6 +417,136 @@ inline WallContact edge_contact(const Body &b, const Vec3 &point)
   c.overlap = c.branch.norm() - dist;
   c.touching = c.overlap > 0.0;
   c.wall_point = point;
+  return c;
+}
+
+// the surface point nearest to y (body frame, not the centre) by the foot-point iteration:
+// from the surface point on the ray through y, a step along the tangent plane by the part t
+// of y - X in it, back to the surface along the ray, halved until |y - X| or |t| decreases; at
+// its fixed point y - X is normal to the surface. |y - X|^2 falls by about |t|^2 per step,
+// which round-off hides below |t| ~ 1e-8 |y - X|: there the residual decides (an error of
+// |t|^2 / |y - X| in the distance). False where it does not settle
+inline bool detail::nearest_surface_point(const Shape &s, const Vec3 &y, WallPoint &p)
+{
+  if (!point_on_ray(s, y, p)) return false;
+  const double tol = 1e-13 * s.avg_radius;
+  const auto residual = [&y](const WallPoint &w) {
+    const Vec3 v = y - w.local;
+    return Vec3(v - v.dot(w.local_normal) * w.local_normal);
+  };
+  double dist2 = (y - p.local).squaredNorm();
+  for (int it = 0; it < 100; it++) {
+    const Vec3 t = residual(p);
+    const double tn = t.norm();
+    if (!(tn > tol)) return true;
+    WallPoint q;
+    bool moved = false;
+    double step = 1.0;
+    for (int ls = 0; ls < 30 && !moved; ls++, step *= 0.5)
+      if (point_on_ray(s, p.local + step * t, q)) {
+        const double d2 = (y - q.local).squaredNorm();
+        moved = d2 < dist2 || residual(q).norm() < 0.5 * tn;
+        if (moved) dist2 = d2;
+      }
+    if (!moved) return tn <= 1e-8 * (std::sqrt(dist2) + s.avg_radius);
+    p = q;
+  }
+  return false;
+}
+
+inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho)
+{
+  const Shape &s = *b.shape;
+  WallContact none = edge_contact(b, b.center);    // no contact: the centre
+  none.status = WallStatus::NO_SURFACE;
+  // the circle Q(phi) = o + rho (cos phi e1 + sin phi e2), phi = 0 nearest the centre; its arc
+  // in the bounding sphere |phi| <= span (|Q - X_c|^2 = rho^2 + |d|^2 - 2 rho d1 cos phi)
+  const Vec3 d = b.center - o;
+  Vec3 e1 = d - d.dot(axis) * axis;
+  const double d1 = e1.norm(), rb = s.bound_radius;
+  double span = M_PI;
+  if (d1 > 1e-12 * rb) {
+    e1 /= d1;
+    const double c = (rho * rho + d.squaredNorm() - rb * rb) / (2.0 * rho * d1);
+    if (c > 1.0) return none;
+    if (c > -1.0) span = std::acos(c);
+  } else {
+    e1 = axis.unitOrthogonal();    // the centre on the axis: every point as near
+    if (rho * rho + d.squaredNorm() > rb * rb) return none;
+  }
+  const Vec3 e2 = axis.cross(e1);
+
+  // g(phi) = d(Q(phi)) and g'(phi) = -n . Q'(phi) (grad d = -n at Q)
+  struct At {
+    bool ok;
+    double phi, g, slope;
+    detail::WallPoint p;
+    Vec3 q;
+  };
+  const auto at = [&](double phi) {
+    At a;
+    a.phi = phi;
+    a.q = o + rho * (std::cos(phi) * e1 + std::sin(phi) * e2);
+    const Vec3 y = b.rot.transpose() * (a.q - b.center);
+    a.ok = detail::nearest_surface_point(s, y, a.p);
+    a.g = (a.p.local - y).dot(a.p.local_normal);
+    a.slope = -(b.rot * a.p.local_normal).dot(rho * (std::cos(phi) * e2 - std::sin(phi) * e1));
+    return a;
+  };
+
+  // the deepest sample, then a root of g' between its neighbours (secant steps, bisected
+  // where they leave the bracket)
+  constexpr int K = detail::CIRCLE_SAMPLES;
+  const double h = 2.0 * span / K;
+  At best = at(0.0);
+  for (int k = 0; k <= K; k++) {
+    if (2 * k == K) continue;
+    const At a = at(-span + k * h);
+    if (a.ok && (!best.ok || a.g > best.g)) best = a;
+  }
+  if (!best.ok || !(best.g > -rb)) return none;
+  double lo = best.phi - h, hi = best.phi + h;    // g' > 0 at lo, < 0 at hi, as far as known
+  At cur = best, prev = best;
+  bool converged = false;
+  int iterations = 0;
+  const double tol = 1e-12 * s.avg_radius / rho;
+  for (; iterations < 60; iterations++) {
+    (cur.slope > 0.0 ? lo : hi) = cur.phi;
+    // a root, or a bracket this narrow (a maximum where the nearest surface point changes
+    // faces, g' jumping across it)
+    if (cur.slope == 0.0 || std::fabs(hi - lo) <= tol) {
+      converged = true;
+      break;
+    }
+    double to;
+    const double curvature = (cur.phi != prev.phi) ? (cur.slope - prev.slope) / (cur.phi - prev.phi)
+                                                   : 0.0;
+    if (curvature < 0.0)
+      to = cur.phi - cur.slope / curvature;
+    else
+      to = cur.phi + (cur.slope > 0.0 ? 0.01 : -0.01) * h;
+    if (!(to > std::min(lo, hi) && to < std::max(lo, hi))) to = 0.5 * (lo + hi);
+    if (std::fabs(to - cur.phi) <= tol) {
+      converged = true;
+      break;
+    }
+    const At next = at(to);
+    if (!next.ok) break;
+    prev = cur;
+    cur = next;
+  }
+  if (!cur.ok) return none;
+  WallContact c;
+  c.status = converged ? WallStatus::CONVERGED : WallStatus::NOT_CONVERGED;
+  c.iterations = iterations;
+  c.wall_radius = 0.0;
+  c.body_point = cur.p.local;
+  c.branch = b.rot * c.body_point;
+  c.point = b.center + c.branch;
+  c.normal = -(b.rot * cur.p.local_normal);
+  c.overlap = cur.g;
+  c.touching = c.overlap > 0.0;
+  c.wall_point = cur.q;
   return c;
 }
 

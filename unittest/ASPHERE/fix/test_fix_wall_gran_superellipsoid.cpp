@@ -713,13 +713,72 @@ TEST(FixWallGranSuperellipsoid, grains_passing_an_orifice_converge)
     }
 }
 
+// an ellipsoid 1.2 x 0.4 x 0.4 resting on the bottom of a horizontal tube (radius 1, open at
+// its end x = 0; hooke, no damping, no friction), sliding out of it at 0.1 and 0.3 and tipping
+// over the rim: its energy is that of the start and of its contact's spring (0.5 kn delta^2 =
+// 5e-5) to 1e-7 (1e-8 measured). Beyond the open end the region reports the rim as a flat contact of the point
+// nearest the centre: taken as the plane through that point the grain gained 0.12 (a plane
+// normal to the centre's direction cuts the grain's long axis where the rim does not); the
+// rim's circle gives the contact (circle_contact()), static and moving tube alike
+TEST(FixWallGranSuperellipsoid, ellipsoid_leaving_an_open_tube_keeps_its_energy)
+{
+  if (!have_styles()) GTEST_SKIP();
+  for (const char *motion : {"", " move v_zero NULL NULL"})
+    for (const double vx : {0.1, 0.3}) {
+      LAMMPS *lmp = make_lammps();
+      run(lmp,
+          {"units lj",
+           "atom_style ellipsoid superellipsoid",
+           "atom_modify map array",
+           "boundary f f f",
+           "region box block -10 10 -10 10 -100 10 units box",
+           "create_box 1 box",
+           "create_atoms 1 single -1.5 0.0 -0.8001 units box",
+           "set atom 1 mass 1.0",
+           "set atom 1 shape 1.2 0.4 0.4 block 2 2",
+           fmt::format("velocity all set {} 0 0 units box", vx),
+           "variable zero equal 0",
+           std::string("region c cylinder x 0 0 1.0 -5 0 side in open 2") + motion + " units box",
+           "comm_modify vel yes",
+           "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+           "linear_nohistory 0.0 0.0 damping mass_velocity region c",
+           "fix g all gravity 1.0 vector 0 0 -1",
+           "fix nve all nve/asphere",
+           "timestep 5e-4",
+           "compute rot all erotate/asphere",
+           "compute ke all ke",
+           "variable e equal c_ke+c_rot+mass[1]*z[1]",
+           "thermo_style custom step v_e",
+           "run 0 post no"});
+      const double e0 = lmp->input->variable->compute_equal("v_e") + 5e-5;
+      double emax = e0;
+      const int chunks = static_cast<int>((2.1 / vx + 2.0) / (100 * 5e-4));
+      for (int chunk = 0; chunk < chunks; chunk++) {
+        run(lmp, {"run 100 pre no post no"});
+        emax = std::max(emax, lmp->input->variable->compute_equal("v_e"));
+      }
+      const double e1 = lmp->input->variable->compute_equal("v_e");
+      if (verbose)
+        std::cout << "tube" << motion << ", vx " << vx << ": energy " << e0 << " -> " << e1
+                  << " (max " << emax << "), x " << lmp->atom->x[0][0] << " z "
+                  << lmp->atom->x[0][2] << "\n";
+      EXPECT_GT(lmp->atom->x[0][0], 0.5) << motion << vx;     // out of the tube
+      EXPECT_LT(lmp->atom->x[0][2], -1.0) << motion << vx;    // fallen over the rim
+      EXPECT_NEAR(e1, e0, 1e-7) << motion << vx;
+      EXPECT_LT(emax, e0 + 1e-7) << motion << vx;
+      destroy(lmp);
+    }
+}
+
 // a (4,3) grain falling through a static open hopper cone (helper-21): the search for the
 // second contact of the concave side was skipped by its own clearance (a seed a quarter
 // bounding radius from the wall, no ascent gaining more than that: the search's evidence, no
 // proof), and near the open rim a second contact came into touch while the clearance still
 // claimed 0.006: no force at steps 3886-3891 where the varshape cone (searched at every step)
 // has 2.2 to 11.9, then a jump. Now only second_contact_bounds()' clearance skips a search:
-// the static cone gives the varshape cone's run
+// the static cone gives the varshape cone's run. Since the rims' contacts are those of their
+// circles (circle_contact()) the grain passes the orifice by step 2080 instead of bouncing in
+// it (forces up to 264) until step 3995: compared at step 2000, in contact with the rim
 TEST(FixWallGranSuperellipsoid, second_contact_near_an_open_rim_in_time)
 {
     if (!have_styles()) GTEST_SKIP();
@@ -745,14 +804,14 @@ TEST(FixWallGranSuperellipsoid, second_contact_near_an_open_rim_in_time)
                   "fix w all wall/gran/region/superellipsoid hooke 1.0e4 10.0 tangential "
                   "linear_history 5.0e3 0.5 0.4 damping mass_velocity region c",
                   "fix grav all gravity 1.0 vector 0.0 0.0 -1.0", "fix nve all nve/asphere",
-                  "timestep 0.00025", "run 3888 post no"});
+                  "timestep 0.00025", "run 2000 post no"});
         for (int d = 0; d < 3; d++) load[varshape][d] = fix_vector(lmp, "w", d);
         state[varshape] = gather(lmp, "x");
         destroy(lmp);
     }
     const double f = std::sqrt(load[1][0] * load[1][0] + load[1][1] * load[1][1] +
                                load[1][2] * load[1][2]);
-    EXPECT_GT(f, 1.0);    // in contact at step 3888
+    EXPECT_GT(f, 1.0);    // in contact at step 2000
     for (int d = 0; d < 3; d++) EXPECT_NEAR(load[0][d], load[1][d], 1e-9 * f);
     EXPECT_LT(max_diff(state[0], state[1]), 1e-12);
 }

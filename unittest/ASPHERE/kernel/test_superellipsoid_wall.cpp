@@ -1673,3 +1673,150 @@ TEST(SuperellipsoidWall, second_contact_bounds_hold)
               pairs, pair_margins);
   EXPECT_GT(pairs, 50);
 }
+
+// ---- the contact of a rim's circle (circle_contact())
+
+// signed distance of the body-frame point y from the surface (> 0 inside) by brute force: the
+// surface sampled in its parametric form (signed powers of cosines and sines, std::pow), the
+// nearest sample refined by a pattern search of the two parameters; nothing of the kernel
+double brute_distance(const Shape &s, const Vec3 &y)
+{
+  const auto sp = [](double v, double e) {
+    return std::copysign(std::pow(std::fabs(v), e), v);
+  };
+  const double e1 = 2.0 / s.n1, e2 = 2.0 / s.n2;
+  const auto surface = [&](double th, double ph) {
+    return Vec3(s.half[0] * sp(std::cos(th), e1) * sp(std::cos(ph), e2),
+                s.half[1] * sp(std::cos(th), e1) * sp(std::sin(ph), e2),
+                s.half[2] * sp(std::sin(th), e1));
+  };
+  constexpr int N = 60;
+  double best = HUGE_VAL, th = 0.0, ph = 0.0;
+  for (int i = 0; i <= N; i++)
+    for (int j = 0; j < 2 * N; j++) {
+      const double t = -M_PI / 2 + M_PI * i / N, p = M_PI * j / N;
+      const double d = (surface(t, p) - y).norm();
+      if (d < best) {
+        best = d;
+        th = t;
+        ph = p;
+      }
+    }
+  double step = M_PI / N;
+  while (step > 1e-13) {
+    bool better = false;
+    for (int a = -1; a <= 1; a++)
+      for (int c = -1; c <= 1; c++) {
+        const double d = (surface(th + a * step, ph + c * step) - y).norm();
+        if (d < best) {
+          best = d;
+          th += a * step;
+          ph += c * step;
+          better = true;
+        }
+      }
+    if (!better) step *= 0.5;
+  }
+  return (reference_gauge(s, y, nullptr) < 1.0) ? best : -best;
+}
+
+// circles cutting shallowly into particles of every class (a circle point 0 to 0.05 average
+// radii inside along a direction in the circle's radial-axial plane, the particle turned at
+// random; rims of radius 0.5 to 3 bounding radii; deepest points up to 0.1 average radii
+// inside): the deepest point of the circle by a scan of brute-force distances over the
+// circle's arc in the bounding sphere and golden sections, against circle_contact(): overlap
+// and normal within 1e-6 (of the average radius)
+TEST(SuperellipsoidWall, circle_contact_brute_force)
+{
+  Random rng(83);
+  int cases = 0, deep = 0;
+  double worst = 0.0, worst_normal = 0.0;
+  for (const ShapeClass &sc : shape_classes()) {
+    for (int t = 0; t < 5; ++t) {
+      const Shape s = sc.make(rng);
+      const Mat3 rot = rng.rotation();
+      const Vec3 axis = rng.unit(), o(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+      const double rho = rng.uniform(0.5, 3.0) * s.bound_radius;
+      const Vec3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+      const Vec3 u = (rng.uniform(-1, 1) * e1 + rng.uniform(-1, 1) * axis).normalized();
+      const double delta = rng.uniform(0.0, 0.05) * s.avg_radius;
+      const Vec3 q0 = o + rho * e1;
+      const Body b = {&s, q0 - delta * u - rot * support_point(s, rot.transpose() * (-u)), rot};
+      const WallContact c = circle_contact(b, o, axis, rho);
+
+      const auto Q = [&](double phi) {
+        return o + rho * (std::cos(phi) * e1 + std::sin(phi) * e2);
+      };
+      const auto g = [&](double phi) {
+        return brute_distance(s, rot.transpose() * (Q(phi) - b.center));
+      };
+      double best = -HUGE_VAL, at = 0.0;
+      constexpr int SCAN = 120;
+      for (int k = 0; k < SCAN; k++) {
+        const double phi = 2.0 * M_PI * k / SCAN;
+        if ((Q(phi) - b.center).norm() > s.bound_radius) continue;
+        const double v = g(phi);
+        if (v > best) {
+          best = v;
+          at = phi;
+        }
+      }
+      double lo = at - 2.0 * M_PI / SCAN, hi = at + 2.0 * M_PI / SCAN;
+      for (int it = 0; it < 60; it++) {
+        const double m1 = lo + 0.381966 * (hi - lo), m2 = lo + 0.618034 * (hi - lo);
+        (g(m1) > g(m2) ? hi : lo) = (g(m1) > g(m2)) ? m2 : m1;
+      }
+      const double phi = 0.5 * (lo + hi), depth = g(phi);
+      ASSERT_GT(depth, 0.0) << sc.name << " case " << t;
+      // the nearest surface point of a point this deep can be a local one: not the regime
+      if (depth > 0.1 * s.avg_radius) {
+        deep++;
+        continue;
+      }
+      ASSERT_TRUE(c.touching) << sc.name << " case " << t;
+      EXPECT_EQ(c.status, WallStatus::CONVERGED) << sc.name << " case " << t;
+      const double err = std::fabs(c.overlap - depth) / s.avg_radius;
+      EXPECT_LT(err, 1e-6) << sc.name << " case " << t << ": " << c.overlap << " vs " << depth;
+      // the normal: from the rim point to the particle's nearest surface point, reversed
+      EXPECT_LT((c.wall_point - Q(phi)).norm() / s.avg_radius, 1e-5) << sc.name << " case " << t;
+      const Vec3 m = (c.wall_point - c.point).normalized();
+      EXPECT_LT((c.normal - m).norm(), 1e-6) << sc.name << " case " << t;
+      EXPECT_NEAR(c.normal.dot(c.wall_point - c.point), c.overlap, 1e-12 * s.avg_radius);
+      worst = std::max(worst, err);
+      worst_normal = std::max(worst_normal, (c.normal - m).norm());
+      cases++;
+    }
+  }
+  std::printf("[ INFO ] circle_contact against brute force: %d cases (%d deeper than 0.1 average "
+              "radii left out), overlap within %.2g of the average radius, normal %.2g\n",
+              cases, deep, worst, worst_normal);
+  EXPECT_GE(cases, 25);
+}
+
+// a sphere and a circle: the circle's point nearest the centre, overlap r - its distance
+// (fix wall/gran/region's contact of a sphere with an edge), the normal towards the centre;
+// also with the centre on the circle's axis, and not touching beyond reach
+TEST(SuperellipsoidWall, circle_contact_sphere_limit)
+{
+  Random rng(89);
+  for (int t = 0; t < 200; ++t) {
+    const double r = rng.uniform(0.5, 2.0);
+    const Shape s = make_shape(r, r, r, 2.0, 2.0);
+    const Vec3 axis = rng.unit(), o(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const double rho = rng.uniform(0.3, 5.0) * r;
+    const Vec3 e1 = axis.unitOrthogonal();
+    const double along = rng.uniform(-1.0, 1.0) * r;
+    const double off = (t % 10 == 0) ? 0.0 : rho + rng.uniform(-1.0, 1.0) * r;
+    const Body b = {&s, o + along * axis + off * e1, rng.rotation()};
+    const WallContact c = circle_contact(b, o, axis, rho);
+    const double dist = std::sqrt(along * along + (std::fabs(off) - rho) * (std::fabs(off) - rho));
+    if (dist >= r) {
+      EXPECT_FALSE(c.touching) << t;
+      continue;
+    }
+    ASSERT_TRUE(c.touching) << t;
+    EXPECT_NEAR(c.overlap, r - dist, 1e-12 * r) << t;
+    EXPECT_NEAR((b.center - c.point).norm(), r, 1e-12 * r) << t;
+    EXPECT_LT((c.normal - (b.center - c.wall_point).normalized()).norm(), 1e-9) << t;
+  }
+}
