@@ -563,6 +563,23 @@ void FixWallGranRegionSuperellipsoid::find_axis(Region *r, RegionAxis &c)
        radius + slope * (ends[1] - s_radius)};
 }
 
+// the origin of region r's own frame and its unit axis `axis` (0, 1, 2) in space, where the
+// region's motion has taken them now
+static void axis_in_space(Region *r, int along, Vec3 &origin, Vec3 &axis)
+{
+  double o[3] = {0.0, 0.0, 0.0}, t[3] = {0.0, 0.0, 0.0};
+  t[along] = 1.0;
+  axis = Vec3::Unit(along);
+  if (r->dynamic) {
+    r->forward_transform(o[0], o[1], o[2]);
+    if (r->rotateflag) {
+      r->forward_transform(t[0], t[1], t[2]);
+      axis = Vec3(t[0] - o[0], t[1] - o[1], t[2] - o[2]).normalized();
+    }
+  }
+  origin = Vec3(o[0], o[1], o[2]);
+}
+
 // the axis of cylinder or cone region r, found at its first use (a cone of variable shape: at
 // every call, for its radii now); nullptr for other regions and where it cannot be found
 FixWallGranRegionSuperellipsoid::RegionAxis *FixWallGranRegionSuperellipsoid::known_axis(Region *r)
@@ -591,16 +608,8 @@ bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoi
 {
   RegionAxis *known = known_axis(r);
   if (!known) return false;
-  double o[3] = {0.0, 0.0, 0.0}, t[3] = {0.0, 0.0, 0.0};
-  t[known->axis] = 1.0;
-  Vec3 axis = Vec3::Unit(known->axis);
-  if (r->dynamic) {
-    r->forward_transform(o[0], o[1], o[2]);
-    if (r->rotateflag) {
-      r->forward_transform(t[0], t[1], t[2]);
-      axis = Vec3(t[0] - o[0], t[1] - o[1], t[2] - o[2]).normalized();
-    }
-  }
+  Vec3 origin, axis;
+  axis_in_space(r, known->axis, origin, axis);
   const Vec3 S = body.center - Vec3(del[0], del[1], del[2]);
   int end = -1;
   Vec3 centre[2];
@@ -666,17 +675,8 @@ int FixWallGranRegionSuperellipsoid::round_face(Region *r, int wall, bool flip,
   if (!known) return 0;
 
   // the axis and the frame's origin in space (the region's motion now)
-  double o[3] = {0.0, 0.0, 0.0}, t[3] = {0.0, 0.0, 0.0};
-  t[known->axis] = 1.0;
-  Vec3 axis = Vec3::Unit(known->axis);
-  if (r->dynamic) {
-    r->forward_transform(o[0], o[1], o[2]);
-    if (r->rotateflag) {
-      r->forward_transform(t[0], t[1], t[2]);
-      axis = Vec3(t[0] - o[0], t[1] - o[1], t[2] - o[2]).normalized();
-    }
-  }
-  const Vec3 origin(o[0], o[1], o[2]);
+  Vec3 origin, axis;
+  axis_in_space(r, known->axis, origin, axis);
   const double R = 0.5 * std::fabs(radius);
   if (!is_cone) {
     cylinder.axis = axis;
