@@ -632,6 +632,55 @@ bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoi
   return true;
 }
 
+// the contact of a particle with the side of cylinder or cone region r (side in) where the
+// region does not report it (the centre beyond an open end: the region reports the rim's
+// point only), the side in closed form from its axis, warm started from the body point at
+// (zero: cold); false for other regions and where r's axis cannot be found
+bool FixWallGranRegionSuperellipsoid::side_contact(Region *r, const SuperEllipsoid::Body &body,
+                                                   const double *at,
+                                                   SuperEllipsoid::WallContact &contact)
+{
+  RegionAxis *known = known_axis(r);
+  if (!known || !r->interior) return false;
+  Vec3 origin, axis;
+  axis_in_space(r, known->axis, origin, axis);
+  double c[3] = {known->point[0], known->point[1], known->point[2]};
+  if (r->dynamic) r->forward_transform(c[0], c[1], c[2]);
+  const Vec3 point(c[0], c[1], c[2]);
+  const double s = known->point[known->axis];    // the point's axial coordinate, own frame
+  SuperEllipsoid::WallGuess guess;
+  guess.point = Vec3(at[0], at[1], at[2]);
+  guess.valid = guess.point != Vec3::Zero();
+  if (strcmp(r->style, "cylinder") == 0) {
+    SuperEllipsoid::CylinderFace face;
+    face.axis_point = point;
+    face.axis = axis;
+    face.origin = origin;
+    face.lo = known->lo;
+    face.hi = known->hi;
+    face.R = known->r_lo;
+    face.inside = true;
+    face.open_lo = r->open_faces[0] != 0;
+    face.open_hi = r->open_faces[1] != 0;
+    contact = SuperEllipsoid::surface_contact(body, face, guess);
+    return true;
+  }
+  SuperEllipsoid::ConeFace face;
+  const double R = known->r_lo + known->slope * (s - known->lo);
+  face.axis_point = point;
+  face.axis = axis;
+  face.R = R;
+  face.cos_a = 1.0 / std::sqrt(1.0 + known->slope * known->slope);
+  face.sin_a = known->slope * face.cos_a;
+  face.lo = known->lo - s;
+  face.hi = known->hi - s;
+  face.radius = -2.0 * face.radius_at(axis.dot(body.center - point));
+  face.open_lo = r->open_faces[0] != 0;
+  face.open_hi = r->open_faces[1] != 0;
+  contact = SuperEllipsoid::surface_contact(body, face, guess);
+  return true;
+}
+
 /* ----------------------------------------------------------------------
    the closed form of face wall of region r (face_of(): a region itself or
    a sub-region of a union or intersect) for a particle (body) whose curved
@@ -824,11 +873,37 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         // does not touch (an elongated grain leaving an open tube was thrown off by it)
         if (face_region->openflag && face.on_rim(centre - del, m)) {
           const double rdel[3] = {rc.delx, rc.dely, rc.delz};
-          SuperEllipsoid::WallContact rim;
-          if (rim_contact(face_region, p.placed.body, rdel, rim)) {
+          SuperEllipsoid::WallContact rim, side;
+          bool reported = false;    // the region's side itself (the curved face's rules)
+          for (int j = 0; j < nc; j++) {
+            Region *other;
+            int other_wall;
+            bool other_flip;
+            face_of(region, faces[j].contact.iwall, other, other_wall, other_flip);
+            reported = reported ||
+                (j != k && faces[j].contact.radius != 0.0 && other == face_region);
+          }
+          if (reported) {
+            rim.touching = false;
+            rim.status = SuperEllipsoid::WallStatus::NO_SURFACE;
+            rim.overlap = -p.placed.body.shape->bound_radius;
+            rim.point = rim.wall_point = centre;
+            rim.branch = rim.body_point = rim.normal = Vec3::Zero();
+            rim.wall_radius = 0.0;
+            rim.iterations = 0;
             SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
-            c.solved = true;    // the ascent along the rim's circle, in the statistics
-            c.iterations = rim.iterations;
+          } else if (rim_contact(face_region, p.placed.body, rdel, rim)) {
+            // the side's contact where it lies inside the side (a grain reaching back into the
+            // tube), else the rim's: the rules of a curved face's contact by its rim
+            const double *at = cache + WallCache::POINT;
+            int iterations = rim.iterations;
+            if (side_contact(face_region, p.placed.body, at, side)) {
+              iterations += side.iterations;
+              if (side.touching && side.status == SuperEllipsoid::WallStatus::CONVERGED) rim = side;
+            }
+            SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
+            c.solved = true;    // the ascents along the rim's circle and the side
+            c.iterations = iterations;
           } else {
             SuperEllipsoid::wall_edge_step(p.placed, centre - del, 0.0, cache, *settings, c);
           }

@@ -54,6 +54,8 @@ class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
   RegionAxis *known_axis(class Region *);
   bool rim_contact(class Region *, const SuperEllipsoid::Body &, const double *,
                    SuperEllipsoid::WallContact &);
+  bool side_contact(class Region *, const SuperEllipsoid::Body &, const double *,
+                    SuperEllipsoid::WallContact &);
   int round_face(class Region *, int, bool, const SuperEllipsoid::Body &, const double *, double,
                  SuperEllipsoid::SphereFace &, SuperEllipsoid::CylinderFace &,
                  SuperEllipsoid::ConeFace &);

@@ -535,7 +535,9 @@ inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis
     prev = cur;
     cur = next;
   }
-  if (!cur.ok) return none;
+  // no point inside the particle and no maximum found (one at the arc's end, on the bounding
+  // sphere: no contact either): none; a maximum outside the particle gives its gap
+  if (!cur.ok || (!(cur.g > 0.0) && !converged)) return none;
   WallContact c;
   c.status = converged ? WallStatus::CONVERGED : WallStatus::NOT_CONVERGED;
   c.iterations = iterations;

@@ -770,6 +770,41 @@ TEST(FixWallGranSuperellipsoid, ellipsoid_leaving_an_open_tube_keeps_its_energy)
     }
 }
 
+// an ellipsoid 1.2 x 0.4 x 0.4 tilted by 30 degrees, its lower end 0.0064 into the bottom of
+// a horizontal tube (radius 1, open at x = 0), moved along the axis by fix move (helper-22):
+// its overlap does not change while the end lies inside the tube, nor its force, as its centre
+// crosses the open end's plane. Beyond it the region reports the rim alone: the rim's circle
+// gave no force (0 from x = 0.0001 to 0.33, the end still in the side), the plane through its
+// point forces up to 1179; now the side's contact where it lies inside the side
+TEST(FixWallGranSuperellipsoid, grain_reaching_back_into_a_tube_keeps_its_side_contact)
+{
+  if (!have_styles()) GTEST_SKIP();
+  for (const char *motion : {"", " move v_zero NULL NULL"}) {
+    LAMMPS *lmp = make_lammps();
+    run(lmp,
+        {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+         "boundary f f f", "region box block -20 20 -20 20 -100 20 units box", "create_box 1 box",
+         "create_atoms 1 single -0.1 0 -0.66 units box", "set atom 1 mass 1.0",
+         "set atom 1 shape 1.2 0.4 0.4 block 2 2", "set atom 1 quat 0 1 0 -30",
+         "variable zero equal 0",
+         std::string("region c cylinder x 0 0 1.0 -5 0 side in open 2") + motion + " units box",
+         "comm_modify vel yes",
+         "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+         "linear_nohistory 0.0 0.0 damping mass_velocity region c",
+         "fix m all move linear 0.1 0 0 units box", "timestep 1e-3", "run 0 post no"});
+    const double f0 = fix_vector(lmp, "w", 2);
+    EXPECT_LT(f0, -60.0) << motion;
+    for (int chunk = 0; chunk < 8; chunk++) {
+      run(lmp, {"run 500 pre no post no"});
+      const double x = lmp->atom->x[0][0];
+      EXPECT_NEAR(fix_vector(lmp, "w", 2), f0, 1e-9 * std::fabs(f0)) << motion << " x " << x;
+      EXPECT_NEAR(fix_vector(lmp, "w", 0), 0.0, 1e-9 * std::fabs(f0)) << motion << " x " << x;
+    }
+    EXPECT_GT(lmp->atom->x[0][0], 0.3) << motion;    // the centre beyond the open end
+    destroy(lmp);
+  }
+}
+
 // a (4,3) grain falling through a static open hopper cone (helper-21): the search for the
 // second contact of the concave side was skipped by its own clearance (a seed a quarter
 // bounding radius from the wall, no ascent gaining more than that: the search's evidence, no
