@@ -884,14 +884,9 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                 (j != k && faces[j].contact.radius != 0.0 && other == face_region);
           }
           if (reported) {
-            rim.touching = false;
-            rim.status = SuperEllipsoid::WallStatus::NO_SURFACE;
-            rim.overlap = -p.placed.body.shape->bound_radius;
-            rim.point = rim.wall_point = centre;
-            rim.branch = rim.body_point = rim.normal = Vec3::Zero();
-            rim.wall_radius = 0.0;
-            rim.iterations = 0;
-            SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
+            SuperEllipsoid::wall_contact_step(p.placed,
+                                              SuperEllipsoid::detail::no_contact(p.placed.body, 0),
+                                              cache, *settings, c);
           } else if (rim_contact(face_region, p.placed.body, rdel, rim)) {
             // the side's contact where it lies inside the side (a grain reaching back into the
             // tube), else the rim's: the rules of a curved face's contact by its rim

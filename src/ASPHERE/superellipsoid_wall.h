@@ -350,7 +350,7 @@ namespace detail {
   int cold_starts(const Body &b, const Surface &surface, const WallSettings &set,
                   WallPoint start[MAX_STARTS]);
   WallContact wall_result(const Body &b, const WallPoint &p, WallStatus status, int iterations);
-  WallContact no_second_contact(const Body &b, int iterations);
+  WallContact no_contact(const Body &b, int iterations);
 }    // namespace detail
 
 inline Vec3 support_point(const Body &b, const Vec3 &d, double *h)
@@ -457,8 +457,7 @@ inline bool detail::nearest_surface_point(const Shape &s, const Vec3 &y, WallPoi
 inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho)
 {
   const Shape &s = *b.shape;
-  WallContact none = edge_contact(b, b.center);    // no contact: the centre
-  none.status = WallStatus::NO_SURFACE;
+  const WallContact none = detail::no_contact(b, 0);
   // the circle Q(phi) = o + rho (cos phi e1 + sin phi e2), phi = 0 nearest the centre; its arc
   // in the bounding sphere |phi| <= span (|Q - X_c|^2 = rho^2 + |d|^2 - 2 rho d1 cos phi)
   const Vec3 d = b.center - o;
@@ -552,8 +551,9 @@ inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis
   return c;
 }
 
-// second_surface_contact() without a second contact: not touching, the centre
-inline WallContact detail::no_second_contact(const Body &b, int iterations)
+// no contact (second_surface_contact() without a second contact, circle_contact() without
+// a point of the circle in the particle): not touching, the centre
+inline WallContact detail::no_contact(const Body &b, int iterations)
 {
   WallContact none = {};
   none.status = WallStatus::NO_SURFACE;
@@ -898,7 +898,7 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
       status = st;
     }
   }
-  if (status == WallStatus::NO_SURFACE) return detail::no_second_contact(b, iterations);
+  if (status == WallStatus::NO_SURFACE) return detail::no_contact(b, iterations);
   return detail::wall_result(b, best, status, iterations);
 }
 
@@ -1277,7 +1277,7 @@ namespace detail {
         status = st;
       }
     }
-    if (status == WallStatus::NO_SURFACE) return detail::no_second_contact(b, iterations);
+    if (status == WallStatus::NO_SURFACE) return detail::no_contact(b, iterations);
     return detail::ray_result(b, f, best, status, iterations);
   }
 }    // namespace detail
