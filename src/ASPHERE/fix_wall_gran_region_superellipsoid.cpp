@@ -635,7 +635,8 @@ bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoi
 // the contact of a particle with the side of cylinder or cone region r (side in) where the
 // region does not report it (the centre beyond an open end: the region reports the rim's
 // point only), the side in closed form from its axis, warm started from the body point at
-// (zero: cold); false for other regions and where r's axis cannot be found
+// (zero: cold); false for other regions, where r's axis cannot be found, and where no point
+// of the particle's bounding sphere reaches the side
 bool FixWallGranRegionSuperellipsoid::side_contact(Region *r, const SuperEllipsoid::Body &body,
                                                    const double *at,
                                                    SuperEllipsoid::WallContact &contact)
@@ -648,6 +649,16 @@ bool FixWallGranRegionSuperellipsoid::side_contact(Region *r, const SuperEllipso
   if (r->dynamic) r->forward_transform(c[0], c[1], c[2]);
   const Vec3 point(c[0], c[1], c[2]);
   const double s = known->point[known->axis];    // the point's axial coordinate, own frame
+  // no point of the particle within the side's radius over its axial range: no contact (the
+  // bounding sphere's farthest radius and axial range against the side's least radius there)
+  const Vec3 d = body.center - point;
+  const double along = axis.dot(d), perp = (d - along * axis).norm();
+  const double rb = body.shape->bound_radius;
+  const double from = std::max(s + along - rb, known->lo), to = std::min(s + along + rb, known->hi);
+  if (!(from <= to)) return false;
+  const double least = std::min(known->r_lo + known->slope * (from - known->lo),
+                                known->r_lo + known->slope * (to - known->lo));
+  if (perp + rb < least) return false;
   SuperEllipsoid::WallGuess guess;
   guess.point = Vec3(at[0], at[1], at[2]);
   guess.valid = guess.point != Vec3::Zero();
