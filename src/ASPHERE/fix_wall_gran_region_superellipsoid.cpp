@@ -600,11 +600,14 @@ FixWallGranRegionSuperellipsoid::RegionAxis *FixWallGranRegionSuperellipsoid::kn
 
 // the contact of a particle with the rim of an open face of cylinder or cone region r (the
 // rim whose circle is nearest to the region's point S = centre - del, space frame): the
-// circle's deepest point inside the particle (circle_contact()). False for other regions and
-// where r's axis cannot be found (the caller takes the rim point S itself)
+// circle's deepest point inside the particle (circle_contact()); with first, the deepest a
+// quarter of the average radius or more from first's rim point (the face's second contact,
+// as wall_second_step() keeps them apart). False for other regions and where r's axis
+// cannot be found (the caller takes the rim point S itself)
 bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoid::Body &body,
                                                   const double *del,
-                                                  SuperEllipsoid::WallContact &contact)
+                                                  SuperEllipsoid::WallContact &contact,
+                                                  const SuperEllipsoid::WallContact *first)
 {
   RegionAxis *known = known_axis(r);
   if (!known) return false;
@@ -628,7 +631,11 @@ bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoi
   if (end < 0) return false;
   const double rho = end ? known->r_hi : known->r_lo;
   if (!(rho > 0.0)) return false;
-  contact = SuperEllipsoid::circle_contact(body, centre[end], axis, rho);
+  if (first)
+    contact = SuperEllipsoid::circle_contact(body, centre[end], axis, rho, &first->wall_point,
+                                             0.25 * body.shape->avg_radius);
+  else
+    contact = SuperEllipsoid::circle_contact(body, centre[end], axis, rho);
   return true;
 }
 
@@ -948,7 +955,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         // its contact with the rim, with the face's radius as fix wall/gran/region)
         const bool inside_face = c.geometry && c.touching && c.converged && !c.off_face;
         SuperEllipsoid::WallContact rim;
-        if (!inside_face && face_region->openflag && face.on_rim(centre - del, m)) {
+        if (!inside_face && face_region->openflag && (c.off_face || face.on_rim(centre - del, m))) {
           if (!rim_contact(face_region, p.placed.body, rdel, rim))
             rim = SuperEllipsoid::edge_contact(p.placed.body, centre - del);
           rim.wall_radius = rc.radius;
@@ -963,15 +970,28 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
           c.solved = face_step.solved || rim.iterations > 0;
           c.iterations = face_step.iterations + rim.iterations;
           c.off_face = face_step.off_face;
-          // the face's second contact, if any, lies at its end beside the rim as well
+          // the face's second contact: kept where it lies inside the face apart from the rim's,
+          // else the rim's second cut (a flat face across the rim cut at both its edges)
           for (int j = nc; j < n; j++)
             if (first[j] == k) {
               double *second = &history[i][slot[j] * slot_size];
-              WallStep &none = faces[j].step;
-              none.solved = none.geometry = none.touching = false;
-              second[WallCache::TOUCH] = 0.0;
-              if (settings->update)
-                for (int d = 0; d < 3; d++) second[WallCache::POINT + d] = 0.0;
+              WallStep &s2 = faces[j].step;
+              const double apart = 0.25 * p.placed.body.shape->avg_radius;
+              if (s2.geometry && s2.touching && s2.converged && !s2.off_face &&
+                  (s2.contact.point - rim.point).norm() > apart)
+                continue;
+              SuperEllipsoid::WallContact cut;
+              if (rim_contact(face_region, p.placed.body, rdel, cut, &rim) && cut.touching) {
+                cut.wall_radius = rc.radius;
+                second[WallCache::TOUCH] = s2.was_touching ? 1.0 : 0.0;
+                SuperEllipsoid::wall_contact_step(p.placed, cut, second, *settings, s2);
+                s2.solved = false;
+              } else {
+                s2.solved = s2.geometry = s2.touching = false;
+                second[WallCache::TOUCH] = 0.0;
+                if (settings->update)
+                  for (int d = 0; d < 3; d++) second[WallCache::POINT + d] = 0.0;
+              }
             }
         }
         curved = true;

@@ -53,7 +53,8 @@ class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
   void find_axis(class Region *, RegionAxis &);
   RegionAxis *known_axis(class Region *);
   bool rim_contact(class Region *, const SuperEllipsoid::Body &, const double *,
-                   SuperEllipsoid::WallContact &);
+                   SuperEllipsoid::WallContact &,
+                   const SuperEllipsoid::WallContact *first = nullptr);
   bool side_contact(class Region *, const SuperEllipsoid::Body &, const double *,
                     SuperEllipsoid::WallContact &);
   int round_face(class Region *, int, bool, const SuperEllipsoid::Body &, const double *, double,

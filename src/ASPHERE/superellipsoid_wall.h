@@ -81,9 +81,11 @@ WallContact edge_contact(const Body &b, const Vec3 &point);
 // rim point nearest the centre along the ray, edge_contact(), does not for other shapes than
 // spheres; for a sphere both are the contact of a sphere with the circle). The arc of the
 // circle in the bounding sphere is sampled at CIRCLE_SAMPLES points, the deepest refined
-// (several cuts of the circle through the particle: the deepest). Not touching where no point
-// of the circle lies inside the particle
-WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho);
+// (several cuts of the circle through the particle: the deepest; with away, the deepest of the
+// circle's points farther than apart from the point away: a second cut). Not touching where no
+// point of the circle lies inside the particle
+WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho,
+                           const Vec3 *away = nullptr, double apart = 0.0);
 
 /* ----------------------------------------------------------------------
    Curved walls. The oracle is a callable  SurfacePoint surface(const Vec3 &X)  that for a
@@ -454,7 +456,8 @@ inline bool detail::nearest_surface_point(const Shape &s, const Vec3 &y, WallPoi
   return false;
 }
 
-inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho)
+inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho,
+                                  const Vec3 *away, double apart)
 {
   const Shape &s = *b.shape;
   const WallContact none = detail::no_contact(b, 0);
@@ -497,11 +500,15 @@ inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis
   // where they leave the bracket)
   constexpr int K = detail::CIRCLE_SAMPLES;
   const double h = 2.0 * span / K;
+  const auto allowed = [&](const At &a) {
+    return !away || (a.q - *away).norm() > apart;
+  };
   At best = at(0.0);
+  best.ok = best.ok && allowed(best);
   for (int k = 0; k <= K; k++) {
     if (2 * k == K) continue;
     const At a = at(-span + k * h);
-    if (a.ok && (!best.ok || a.g > best.g)) best = a;
+    if (a.ok && allowed(a) && (!best.ok || a.g > best.g)) best = a;
   }
   if (!best.ok || !(best.g > -rb)) return none;
   double lo = best.phi - h, hi = best.phi + h;    // g' > 0 at lo, < 0 at hi, as far as known
@@ -536,7 +543,7 @@ inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis
   }
   // no point inside the particle and no maximum found (one at the arc's end, on the bounding
   // sphere: no contact either): none; a maximum outside the particle gives its gap
-  if (!cur.ok || (!(cur.g > 0.0) && !converged)) return none;
+  if (!cur.ok || (!(cur.g > 0.0) && !converged) || !allowed(cur)) return none;
   WallContact c;
   c.status = converged ? WallStatus::CONVERGED : WallStatus::NOT_CONVERGED;
   c.iterations = iterations;

@@ -805,6 +805,61 @@ TEST(FixWallGranSuperellipsoid, grain_reaching_back_into_a_tube_keeps_its_side_c
   }
 }
 
+// an ellipsoid 1.2 x 0.4 x 0.4 tilted by 15 and 30 degrees dropped at 1 (no gravity, no damping,
+// no friction) onto the bottom of a horizontal tube near its open end x = 0, its centre inside
+// the tube at x = -0.05 and -0.1, its deepest part beyond the open end's plane (helper-22):
+// the side's contact stopped at the face's end was kept where the centre's nearest wall point
+// is not the rim, a force along the side's normal only: energy 0.5 -> 0.82 and 0.5 -> 0.33.
+// Now the rim's circle takes a contact that stops at an open end: the energy after the bounce
+// is the energy before it
+TEST(FixWallGranSuperellipsoid, grain_bouncing_past_an_open_end_keeps_its_energy)
+{
+  if (!have_styles()) GTEST_SKIP();
+  struct Drop {
+    double x, tilt;
+  };
+  for (const Drop &g : {Drop{-0.05, 15.0}, Drop{-0.1, 30.0}}) {
+    LAMMPS *lmp = make_lammps();
+    run(lmp,
+        {"units lj",
+         "atom_style ellipsoid superellipsoid",
+         "atom_modify map array",
+         "boundary f f f",
+         "region box block -20 20 -20 20 -100 20 units box",
+         "create_box 1 box",
+         fmt::format("create_atoms 1 single {} 0 -0.5 units box", g.x),
+         "set atom 1 mass 1.0",
+         "set atom 1 shape 1.2 0.4 0.4 block 2 2",
+         fmt::format("set atom 1 quat 0 1 0 {}", g.tilt),
+         "velocity all set 0 0 -1 units box",
+         "region c cylinder x 0 0 1.0 -5 0 side in open 2 units box",
+         "comm_modify vel yes",
+         "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+         "linear_nohistory 0.0 0.0 damping mass_velocity region c",
+         "fix nve all nve/asphere",
+         "timestep 2.5e-4",
+         "compute rot all erotate/asphere",
+         "compute ke all ke",
+         "variable e equal c_ke+c_rot",
+         "thermo_style custom step v_e",
+         "run 0 post no"});
+    const double e0 = lmp->input->variable->compute_equal("v_e");
+    double contacts = 0.0;
+    for (int chunk = 0; chunk < 80; chunk++) {
+      run(lmp, {"run 100 pre no post no"});
+      contacts = std::max(contacts, std::fabs(fix_vector(lmp, "w", 2)));
+    }
+    const double e1 = lmp->input->variable->compute_equal("v_e");
+    if (verbose)
+      std::cout << "drop at " << g.x << ", tilt " << g.tilt << ": energy " << e0 << " -> " << e1
+                << ", largest force " << contacts << "\n";
+    EXPECT_GT(contacts, 10.0) << g.x;                  // it bounced
+    EXPECT_EQ(fix_vector(lmp, "w", 2), 0.0) << g.x;    // and left
+    EXPECT_NEAR(e1, e0, 1e-3 * e0) << g.x;
+    destroy(lmp);
+  }
+}
+
 // a (4,3) grain falling through a static open hopper cone (helper-21): the search for the
 // second contact of the concave side was skipped by its own clearance (a seed a quarter
 // bounding radius from the wall, no ascent gaining more than that: the search's evidence, no
