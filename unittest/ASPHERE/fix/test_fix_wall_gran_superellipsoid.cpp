@@ -716,58 +716,58 @@ TEST(FixWallGranSuperellipsoid, grains_passing_an_orifice_converge)
 // an ellipsoid 1.2 x 0.4 x 0.4 resting on the bottom of a horizontal tube (radius 1, open at
 // its end x = 0; hooke, no damping, no friction), sliding out of it at 0.1 and 0.3 and tipping
 // over the rim: its energy is that of the start and of its contact's spring (0.5 kn delta^2 =
-// 5e-5) to 1e-7 (1e-8 measured). Beyond the open end the region reports the rim as a flat contact of the point
-// nearest the centre: taken as the plane through that point the grain gained 0.12 (a plane
-// normal to the centre's direction cuts the grain's long axis where the rim does not); the
+// 5e-5) to 1e-7 (1e-8 measured). Beyond the open end the region reports the rim as a flat contact
+// of the point nearest the centre: taken as the plane through that point the grain gained 0.12 (a
+// plane normal to the centre's direction cuts the grain's long axis where the rim does not); the
 // rim's circle gives the contact (circle_contact()), static and moving tube alike
 TEST(FixWallGranSuperellipsoid, ellipsoid_leaving_an_open_tube_keeps_its_energy)
 {
-  if (!have_styles()) GTEST_SKIP();
-  for (const char *motion : {"", " move v_zero NULL NULL"})
-    for (const double vx : {0.1, 0.3}) {
-      LAMMPS *lmp = make_lammps();
-      run(lmp,
-          {"units lj",
-           "atom_style ellipsoid superellipsoid",
-           "atom_modify map array",
-           "boundary f f f",
-           "region box block -10 10 -10 10 -100 10 units box",
-           "create_box 1 box",
-           "create_atoms 1 single -1.5 0.0 -0.8001 units box",
-           "set atom 1 mass 1.0",
-           "set atom 1 shape 1.2 0.4 0.4 block 2 2",
-           fmt::format("velocity all set {} 0 0 units box", vx),
-           "variable zero equal 0",
-           std::string("region c cylinder x 0 0 1.0 -5 0 side in open 2") + motion + " units box",
-           "comm_modify vel yes",
-           "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
-           "linear_nohistory 0.0 0.0 damping mass_velocity region c",
-           "fix g all gravity 1.0 vector 0 0 -1",
-           "fix nve all nve/asphere",
-           "timestep 5e-4",
-           "compute rot all erotate/asphere",
-           "compute ke all ke",
-           "variable e equal c_ke+c_rot+mass[1]*z[1]",
-           "thermo_style custom step v_e",
-           "run 0 post no"});
-      const double e0 = lmp->input->variable->compute_equal("v_e") + 5e-5;
-      double emax = e0;
-      const int chunks = static_cast<int>((2.1 / vx + 2.0) / (100 * 5e-4));
-      for (int chunk = 0; chunk < chunks; chunk++) {
-        run(lmp, {"run 100 pre no post no"});
-        emax = std::max(emax, lmp->input->variable->compute_equal("v_e"));
-      }
-      const double e1 = lmp->input->variable->compute_equal("v_e");
-      if (verbose)
-        std::cout << "tube" << motion << ", vx " << vx << ": energy " << e0 << " -> " << e1
-                  << " (max " << emax << "), x " << lmp->atom->x[0][0] << " z "
-                  << lmp->atom->x[0][2] << "\n";
-      EXPECT_GT(lmp->atom->x[0][0], 0.5) << motion << vx;     // out of the tube
-      EXPECT_LT(lmp->atom->x[0][2], -1.0) << motion << vx;    // fallen over the rim
-      EXPECT_NEAR(e1, e0, 1e-7) << motion << vx;
-      EXPECT_LT(emax, e0 + 1e-7) << motion << vx;
-      destroy(lmp);
-    }
+    if (!have_styles()) GTEST_SKIP();
+    for (const char *motion : {"", " move v_zero NULL NULL"})
+        for (const double vx : {0.1, 0.3}) {
+            LAMMPS *lmp = make_lammps();
+            run(lmp, {"units lj",
+                      "atom_style ellipsoid superellipsoid",
+                      "atom_modify map array",
+                      "boundary f f f",
+                      "region box block -10 10 -10 10 -100 10 units box",
+                      "create_box 1 box",
+                      "create_atoms 1 single -1.5 0.0 -0.8001 units box",
+                      "set atom 1 mass 1.0",
+                      "set atom 1 shape 1.2 0.4 0.4 block 2 2",
+                      fmt::format("velocity all set {} 0 0 units box", vx),
+                      "variable zero equal 0",
+                      std::string("region c cylinder x 0 0 1.0 -5 0 side in open 2") + motion +
+                          " units box",
+                      "comm_modify vel yes",
+                      "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+                      "linear_nohistory 0.0 0.0 damping mass_velocity region c",
+                      "fix g all gravity 1.0 vector 0 0 -1",
+                      "fix nve all nve/asphere",
+                      "timestep 5e-4",
+                      "compute rot all erotate/asphere",
+                      "compute ke all ke",
+                      "variable e equal c_ke+c_rot+mass[1]*z[1]",
+                      "thermo_style custom step v_e",
+                      "run 0 post no"});
+            const double e0  = lmp->input->variable->compute_equal("v_e") + 5e-5;
+            double emax      = e0;
+            const int chunks = static_cast<int>((2.1 / vx + 2.0) / (100 * 5e-4));
+            for (int chunk = 0; chunk < chunks; chunk++) {
+                run(lmp, {"run 100 pre no post no"});
+                emax = std::max(emax, lmp->input->variable->compute_equal("v_e"));
+            }
+            const double e1 = lmp->input->variable->compute_equal("v_e");
+            if (verbose)
+                std::cout << "tube" << motion << ", vx " << vx << ": energy " << e0 << " -> " << e1
+                          << " (max " << emax << "), x " << lmp->atom->x[0][0] << " z "
+                          << lmp->atom->x[0][2] << "\n";
+            EXPECT_GT(lmp->atom->x[0][0], 0.5) << motion << vx;  // out of the tube
+            EXPECT_LT(lmp->atom->x[0][2], -1.0) << motion << vx; // fallen over the rim
+            EXPECT_NEAR(e1, e0, 1e-7) << motion << vx;
+            EXPECT_LT(emax, e0 + 1e-7) << motion << vx;
+            destroy(lmp);
+        }
 }
 
 // an ellipsoid 1.2 x 0.4 x 0.4 tilted by 30 degrees, its lower end 0.0064 into the bottom of
@@ -778,31 +778,31 @@ TEST(FixWallGranSuperellipsoid, ellipsoid_leaving_an_open_tube_keeps_its_energy)
 // point forces up to 1179; now the side's contact where it lies inside the side
 TEST(FixWallGranSuperellipsoid, grain_reaching_back_into_a_tube_keeps_its_side_contact)
 {
-  if (!have_styles()) GTEST_SKIP();
-  for (const char *motion : {"", " move v_zero NULL NULL"}) {
-    LAMMPS *lmp = make_lammps();
-    run(lmp,
-        {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-         "boundary f f f", "region box block -20 20 -20 20 -100 20 units box", "create_box 1 box",
-         "create_atoms 1 single -0.1 0 -0.66 units box", "set atom 1 mass 1.0",
-         "set atom 1 shape 1.2 0.4 0.4 block 2 2", "set atom 1 quat 0 1 0 -30",
-         "variable zero equal 0",
-         std::string("region c cylinder x 0 0 1.0 -5 0 side in open 2") + motion + " units box",
-         "comm_modify vel yes",
-         "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
-         "linear_nohistory 0.0 0.0 damping mass_velocity region c",
-         "fix m all move linear 0.1 0 0 units box", "timestep 1e-3", "run 0 post no"});
-    const double f0 = fix_vector(lmp, "w", 2);
-    EXPECT_LT(f0, -60.0) << motion;
-    for (int chunk = 0; chunk < 8; chunk++) {
-      run(lmp, {"run 500 pre no post no"});
-      const double x = lmp->atom->x[0][0];
-      EXPECT_NEAR(fix_vector(lmp, "w", 2), f0, 1e-9 * std::fabs(f0)) << motion << " x " << x;
-      EXPECT_NEAR(fix_vector(lmp, "w", 0), 0.0, 1e-9 * std::fabs(f0)) << motion << " x " << x;
+    if (!have_styles()) GTEST_SKIP();
+    for (const char *motion : {"", " move v_zero NULL NULL"}) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp,
+            {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+             "boundary f f f", "region box block -20 20 -20 20 -100 20 units box",
+             "create_box 1 box", "create_atoms 1 single -0.1 0 -0.66 units box",
+             "set atom 1 mass 1.0", "set atom 1 shape 1.2 0.4 0.4 block 2 2",
+             "set atom 1 quat 0 1 0 -30", "variable zero equal 0",
+             std::string("region c cylinder x 0 0 1.0 -5 0 side in open 2") + motion + " units box",
+             "comm_modify vel yes",
+             "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+             "linear_nohistory 0.0 0.0 damping mass_velocity region c",
+             "fix m all move linear 0.1 0 0 units box", "timestep 1e-3", "run 0 post no"});
+        const double f0 = fix_vector(lmp, "w", 2);
+        EXPECT_LT(f0, -60.0) << motion;
+        for (int chunk = 0; chunk < 8; chunk++) {
+            run(lmp, {"run 500 pre no post no"});
+            const double x = lmp->atom->x[0][0];
+            EXPECT_NEAR(fix_vector(lmp, "w", 2), f0, 1e-9 * std::fabs(f0)) << motion << " x " << x;
+            EXPECT_NEAR(fix_vector(lmp, "w", 0), 0.0, 1e-9 * std::fabs(f0)) << motion << " x " << x;
+        }
+        EXPECT_GT(lmp->atom->x[0][0], 0.3) << motion; // the centre beyond the open end
+        destroy(lmp);
     }
-    EXPECT_GT(lmp->atom->x[0][0], 0.3) << motion;    // the centre beyond the open end
-    destroy(lmp);
-  }
 }
 
 // an ellipsoid 1.2 x 0.4 x 0.4 tilted by 15 and 30 degrees dropped at 1 (no gravity, no damping,
@@ -814,50 +814,49 @@ TEST(FixWallGranSuperellipsoid, grain_reaching_back_into_a_tube_keeps_its_side_c
 // is the energy before it
 TEST(FixWallGranSuperellipsoid, grain_bouncing_past_an_open_end_keeps_its_energy)
 {
-  if (!have_styles()) GTEST_SKIP();
-  struct Drop {
-    double x, tilt;
-  };
-  for (const Drop &g : {Drop{-0.05, 15.0}, Drop{-0.1, 30.0}}) {
-    LAMMPS *lmp = make_lammps();
-    run(lmp,
-        {"units lj",
-         "atom_style ellipsoid superellipsoid",
-         "atom_modify map array",
-         "boundary f f f",
-         "region box block -20 20 -20 20 -100 20 units box",
-         "create_box 1 box",
-         fmt::format("create_atoms 1 single {} 0 -0.5 units box", g.x),
-         "set atom 1 mass 1.0",
-         "set atom 1 shape 1.2 0.4 0.4 block 2 2",
-         fmt::format("set atom 1 quat 0 1 0 {}", g.tilt),
-         "velocity all set 0 0 -1 units box",
-         "region c cylinder x 0 0 1.0 -5 0 side in open 2 units box",
-         "comm_modify vel yes",
-         "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
-         "linear_nohistory 0.0 0.0 damping mass_velocity region c",
-         "fix nve all nve/asphere",
-         "timestep 2.5e-4",
-         "compute rot all erotate/asphere",
-         "compute ke all ke",
-         "variable e equal c_ke+c_rot",
-         "thermo_style custom step v_e",
-         "run 0 post no"});
-    const double e0 = lmp->input->variable->compute_equal("v_e");
-    double contacts = 0.0;
-    for (int chunk = 0; chunk < 80; chunk++) {
-      run(lmp, {"run 100 pre no post no"});
-      contacts = std::max(contacts, std::fabs(fix_vector(lmp, "w", 2)));
+    if (!have_styles()) GTEST_SKIP();
+    struct Drop {
+        double x, tilt;
+    };
+    for (const Drop &g : {Drop{-0.05, 15.0}, Drop{-0.1, 30.0}}) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj",
+                  "atom_style ellipsoid superellipsoid",
+                  "atom_modify map array",
+                  "boundary f f f",
+                  "region box block -20 20 -20 20 -100 20 units box",
+                  "create_box 1 box",
+                  fmt::format("create_atoms 1 single {} 0 -0.5 units box", g.x),
+                  "set atom 1 mass 1.0",
+                  "set atom 1 shape 1.2 0.4 0.4 block 2 2",
+                  fmt::format("set atom 1 quat 0 1 0 {}", g.tilt),
+                  "velocity all set 0 0 -1 units box",
+                  "region c cylinder x 0 0 1.0 -5 0 side in open 2 units box",
+                  "comm_modify vel yes",
+                  "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+                  "linear_nohistory 0.0 0.0 damping mass_velocity region c",
+                  "fix nve all nve/asphere",
+                  "timestep 2.5e-4",
+                  "compute rot all erotate/asphere",
+                  "compute ke all ke",
+                  "variable e equal c_ke+c_rot",
+                  "thermo_style custom step v_e",
+                  "run 0 post no"});
+        const double e0 = lmp->input->variable->compute_equal("v_e");
+        double contacts = 0.0;
+        for (int chunk = 0; chunk < 80; chunk++) {
+            run(lmp, {"run 100 pre no post no"});
+            contacts = std::max(contacts, std::fabs(fix_vector(lmp, "w", 2)));
+        }
+        const double e1 = lmp->input->variable->compute_equal("v_e");
+        if (verbose)
+            std::cout << "drop at " << g.x << ", tilt " << g.tilt << ": energy " << e0 << " -> "
+                      << e1 << ", largest force " << contacts << "\n";
+        EXPECT_GT(contacts, 10.0) << g.x;               // it bounced
+        EXPECT_EQ(fix_vector(lmp, "w", 2), 0.0) << g.x; // and left
+        EXPECT_NEAR(e1, e0, 1e-3 * e0) << g.x;
+        destroy(lmp);
     }
-    const double e1 = lmp->input->variable->compute_equal("v_e");
-    if (verbose)
-      std::cout << "drop at " << g.x << ", tilt " << g.tilt << ": energy " << e0 << " -> " << e1
-                << ", largest force " << contacts << "\n";
-    EXPECT_GT(contacts, 10.0) << g.x;                  // it bounced
-    EXPECT_EQ(fix_vector(lmp, "w", 2), 0.0) << g.x;    // and left
-    EXPECT_NEAR(e1, e0, 1e-3 * e0) << g.x;
-    destroy(lmp);
-  }
 }
 
 // a (4,3) grain falling through a static open hopper cone (helper-21): the search for the
