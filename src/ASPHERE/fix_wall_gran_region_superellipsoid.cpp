@@ -295,6 +295,16 @@ struct FixWallGranRegionSuperellipsoid::RegionAxis {
   int axis;
   double lo, hi, slope;
   double point[3], r_lo, r_hi;
+  // the side's radius at the axial coordinate s (own frame)
+  double radius_at(double s) const { return r_lo + slope * (s - lo); }
+  // the axis' point at the axial coordinate s (own frame), in space where the motion took it
+  Vec3 on_axis(double s) const
+  {
+    double c[3] = {point[0], point[1], point[2]};
+    c[axis] = s;
+    if (region->dynamic) region->forward_transform(c[0], c[1], c[2]);
+    return Vec3(c[0], c[1], c[2]);
+  }
 };
 
 /* ---------------------------------------------------------------------- */
@@ -618,10 +628,7 @@ bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoi
   Vec3 centre[2];
   double off[2];
   for (int e = 0; e < 2; e++) {
-    double c[3] = {known->point[0], known->point[1], known->point[2]};
-    c[known->axis] = e ? known->hi : known->lo;
-    if (r->dynamic) r->forward_transform(c[0], c[1], c[2]);
-    centre[e] = Vec3(c[0], c[1], c[2]);
+    centre[e] = known->on_axis(e ? known->hi : known->lo);
     const Vec3 d = S - centre[e];
     const double along = d.dot(axis);
     const double radial = (d - along * axis).norm() - (e ? known->r_hi : known->r_lo);
@@ -652,10 +659,8 @@ bool FixWallGranRegionSuperellipsoid::side_contact(Region *r, const SuperEllipso
   if (!known || !r->interior) return false;
   Vec3 origin, axis;
   axis_in_space(r, known->axis, origin, axis);
-  double c[3] = {known->point[0], known->point[1], known->point[2]};
-  if (r->dynamic) r->forward_transform(c[0], c[1], c[2]);
-  const Vec3 point(c[0], c[1], c[2]);
   const double s = known->point[known->axis];    // the point's axial coordinate, own frame
+  const Vec3 point = known->on_axis(s);
   // no point of the particle within the side's radius over its axial range: no contact (the
   // bounding sphere's farthest radius and axial range against the side's least radius there)
   const Vec3 d = body.center - point;
@@ -663,8 +668,7 @@ bool FixWallGranRegionSuperellipsoid::side_contact(Region *r, const SuperEllipso
   const double rb = body.shape->bound_radius;
   const double from = std::max(s + along - rb, known->lo), to = std::min(s + along + rb, known->hi);
   if (!(from <= to)) return false;
-  const double least = std::min(known->r_lo + known->slope * (from - known->lo),
-                                known->r_lo + known->slope * (to - known->lo));
+  const double least = std::min(known->radius_at(from), known->radius_at(to));
   if (perp + rb < least) return false;
   SuperEllipsoid::WallGuess guess;
   guess.point = Vec3(at[0], at[1], at[2]);
@@ -684,7 +688,7 @@ bool FixWallGranRegionSuperellipsoid::side_contact(Region *r, const SuperEllipso
     return true;
   }
   SuperEllipsoid::ConeFace face;
-  const double R = known->r_lo + known->slope * (s - known->lo);
+  const double R = known->radius_at(s);
   face.axis_point = point;
   face.axis = axis;
   face.R = R;
