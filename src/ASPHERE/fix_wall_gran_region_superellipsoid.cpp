@@ -833,12 +833,21 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
     } else {
       s.stats[STAT_BEYOND] += 1.0;
     }
-    // the faces, then a second contact of each concave one (radius < 0), keyed apart
+    // the faces, then a second contact of each concave one (radius < 0) and of each flat one of
+    // a region with open faces (the rim's second cut, below), keyed apart
     int n = nc;
     for (int k = 0; k < nc; k++) {
       faces[k].contact = region->contact[k];
       iwall[k] = region->contact[k].iwall;
-      if (region->contact[k].radius < 0.0) {
+      bool open_rim = false;
+      if (region->contact[k].radius == 0.0) {
+        Region *face_region;
+        int face_wall;
+        bool flip;
+        face_of(region, iwall[k], face_region, face_wall, flip);
+        open_rim = face_region->openflag != 0;
+      }
+      if (region->contact[k].radius < 0.0 || open_rim) {
         faces[n].contact = region->contact[k];
         iwall[n] = SECOND_KEY + iwall[k];
         first[n++] = k;
@@ -861,6 +870,35 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             update->dt;
     const Vec3 centre(x[i][0], x[i][1], x[i][2]);
     bool curved = false;
+    // the second contact of face k where its contact is the rim's circle `rim`: the second
+    // contact of a concave face (stepped: wall_second_step()) kept where it lies inside the face
+    // apart from the rim's, else the rim's second cut (a flat face across the rim cut at both
+    // its edges, with the centre on either side of the open face's plane); none without rim
+    const auto rim_second = [&](int k, Region *face_region, const double *rdel,
+                                const SuperEllipsoid::WallContact *rim, bool stepped) {
+      for (int j = nc; j < n; j++) {
+        if (first[j] != k) continue;
+        double *second = &history[i][slot[j] * slot_size];
+        WallStep &s2 = faces[j].step;
+        if (!stepped) s2.was_touching = second[WallCache::TOUCH] != 0.0;
+        const double apart = 0.25 * p.placed.body.shape->avg_radius;
+        if (stepped && s2.geometry && s2.touching && s2.converged && !s2.off_face &&
+            (s2.contact.point - rim->point).norm() > apart)
+          continue;
+        SuperEllipsoid::WallContact cut;
+        if (rim && rim_contact(face_region, p.placed.body, rdel, cut, rim) && cut.touching) {
+          cut.wall_radius = rim->wall_radius;
+          second[WallCache::TOUCH] = s2.was_touching ? 1.0 : 0.0;
+          SuperEllipsoid::wall_contact_step(p.placed, cut, second, *settings, s2);
+          s2.solved = false;
+        } else {
+          s2.solved = s2.geometry = s2.touching = false;
+          second[WallCache::TOUCH] = 0.0;
+          if (settings->update)
+            for (int d = 0; d < 3; d++) second[WallCache::POINT + d] = 0.0;
+        }
+      }
+    };
     for (int k = 0; k < nc; k++) {
       const Region::Contact &rc = faces[k].contact;
       WallStep &c = faces[k].step;
@@ -905,6 +943,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             reported = reported ||
                 (j != k && faces[j].contact.radius != 0.0 && other == face_region);
           }
+          const SuperEllipsoid::WallContact *cut_by = nullptr;    // the rim's circle, if taken
           if (reported) {
             SuperEllipsoid::wall_contact_step(p.placed,
                                               SuperEllipsoid::detail::no_contact(p.placed.body, 0),
@@ -914,9 +953,13 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             // tube), else the rim's: the rules of a curved face's contact by its rim
             const double *at = cache + WallCache::POINT;
             int iterations = rim.iterations;
+            cut_by = &rim;
             if (side_contact(face_region, p.placed.body, at, side)) {
               iterations += side.iterations;
-              if (side.touching && side.status == SuperEllipsoid::WallStatus::CONVERGED) rim = side;
+              if (side.touching && side.status == SuperEllipsoid::WallStatus::CONVERGED) {
+                rim = side;
+                cut_by = nullptr;
+              }
             }
             SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
             c.solved = true;    // the ascents along the rim's circle and the side
@@ -924,8 +967,10 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
           } else {
             SuperEllipsoid::wall_edge_step(p.placed, centre - del, 0.0, cache, *settings, c);
           }
+          rim_second(k, face_region, rdel, (cut_by && c.touching) ? cut_by : nullptr, false);
         } else {
           SuperEllipsoid::wall_plane_step(p.placed, centre - del, m, cache, *settings, c);
+          rim_second(k, face_region, nullptr, nullptr, false);
         }
       } else {
         const double touched = cache[WallCache::TOUCH];
@@ -974,29 +1019,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
           c.solved = face_step.solved || rim.iterations > 0;
           c.iterations = face_step.iterations + rim.iterations;
           c.off_face = face_step.off_face;
-          // the face's second contact: kept where it lies inside the face apart from the rim's,
-          // else the rim's second cut (a flat face across the rim cut at both its edges)
-          for (int j = nc; j < n; j++)
-            if (first[j] == k) {
-              double *second = &history[i][slot[j] * slot_size];
-              WallStep &s2 = faces[j].step;
-              const double apart = 0.25 * p.placed.body.shape->avg_radius;
-              if (s2.geometry && s2.touching && s2.converged && !s2.off_face &&
-                  (s2.contact.point - rim.point).norm() > apart)
-                continue;
-              SuperEllipsoid::WallContact cut;
-              if (rim_contact(face_region, p.placed.body, rdel, cut, &rim) && cut.touching) {
-                cut.wall_radius = rc.radius;
-                second[WallCache::TOUCH] = s2.was_touching ? 1.0 : 0.0;
-                SuperEllipsoid::wall_contact_step(p.placed, cut, second, *settings, s2);
-                s2.solved = false;
-              } else {
-                s2.solved = s2.geometry = s2.touching = false;
-                second[WallCache::TOUCH] = 0.0;
-                if (settings->update)
-                  for (int d = 0; d < 3; d++) second[WallCache::POINT + d] = 0.0;
-              }
-            }
+          rim_second(k, face_region, rdel, &rim, true);
         }
         curved = true;
       }

@@ -859,6 +859,71 @@ TEST(FixWallGranSuperellipsoid, grain_bouncing_past_an_open_end_keeps_its_energy
     }
 }
 
+// an ellipsoid 1.04 x 0.6 x 0.6 across a tube of diameter 1 open at its bottom z = 0, its centre
+// 0.005 and 0.02 off the axis (hooke, no damping, no friction): inside, the side presses on both
+// ends of its long axis, 0.02 +- x0 deep; the rim's circle then cuts it at both ends. With the
+// centre beyond the open end's plane the region reports the rim as one flat contact, which gave
+// one cut, the deeper: the force jumped from 100 to 250 as the centre crossed the plane, and the
+// grain squeezed out of the tube left with 2.76 instead of 4.75 (8.5: 6.58). Now the flat
+// report has the rim's second cut too: the force is continuous, and the energy stored at the
+// start (the two overlaps' 0.5 k delta^2 and the kinetic 0.5) is the energy it leaves with;
+// static and moving tube
+TEST(FixWallGranSuperellipsoid, grain_squeezed_out_of_an_open_tube_keeps_both_rim_cuts)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const double k = 1.0e4;
+    for (const char *motion : {"", " move v_zero NULL NULL"}) {
+        for (double x0 : {0.005, 0.02}) {
+            LAMMPS *lmp = make_lammps();
+            run(lmp, {"units lj",
+                      "atom_style ellipsoid superellipsoid",
+                      "atom_modify map array",
+                      "boundary f f f",
+                      "region box block -20 20 -20 20 -20 20 units box",
+                      "create_box 1 box",
+                      fmt::format("create_atoms 1 single {} 0 0.3 units box", x0),
+                      "set atom 1 mass 1.0",
+                      "set atom 1 shape 1.04 0.6 0.6 block 2 2",
+                      "velocity all set 0 0 -1 units box",
+                      "variable zero equal 0",
+                      std::string("region c cylinder z 0 0 0.5 0 5 side in open 1") + motion +
+                          " units box",
+                      "comm_modify vel yes",
+                      "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+                      "linear_nohistory 0.0 0.0 damping mass_velocity region c",
+                      "fix nve all nve/asphere",
+                      "timestep 1e-4",
+                      "compute rot all erotate/asphere",
+                      "compute ke all ke",
+                      "variable e equal c_ke+c_rot",
+                      "thermo_style custom step v_e",
+                      "run 0 post no"});
+            const double e0 =
+                0.5 + 0.5 * k * ((0.02 + x0) * (0.02 + x0) + (0.02 - x0) * (0.02 - x0));
+            EXPECT_NEAR(fix_vector(lmp, "w", 0), 2.0 * k * x0, 1e-9 * k) << motion << x0;
+            // the centre to 1e-4 above and below the open end's plane, still in the tube's bottom
+            double before = 0.0;
+            while (lmp->atom->x[0][2] > 1e-4) {
+                before = fix_vector(lmp, "w", 0);
+                run(lmp, {"run 1 pre no post no"});
+            }
+            run(lmp, {"run 2 pre no post no"});
+            EXPECT_LT(lmp->atom->x[0][2], -1e-4) << motion << x0;
+            // (it swings across the tube: 4 steps change the force by 1% of its amplitude)
+            EXPECT_NEAR(fix_vector(lmp, "w", 0), before, 0.05 * 2.0 * k * x0) << motion << x0;
+            run(lmp, {"run 6000 pre no post no"});
+            const double e1 = lmp->input->variable->compute_equal("v_e");
+            if (verbose)
+                std::cout << "squeezed out" << motion << ", x0 " << x0 << ": energy " << e0
+                          << " -> " << e1 << ", force at the plane " << before << "\n";
+            EXPECT_EQ(fix_vector(lmp, "w", 2), 0.0) << motion << x0; // it left
+            EXPECT_LT(lmp->atom->x[0][2], -0.5) << motion << x0;
+            EXPECT_NEAR(e1, e0, 1e-4 * e0) << motion << x0;
+            destroy(lmp);
+        }
+    }
+}
+
 // a (4,3) grain falling through a static open hopper cone (helper-21): the search for the
 // second contact of the concave side was skipped by its own clearance (a seed a quarter
 // bounding radius from the wall, no ascent gaining more than that: the search's evidence, no
