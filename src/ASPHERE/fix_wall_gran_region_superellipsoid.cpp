@@ -354,11 +354,11 @@ void FixWallGranRegionSuperellipsoid::init()
                    "faces are not handled",
                    command, idregion);
   if (now != region) {
-    if (2 * now->tmax != tmax)
+    if (region_slots(now->tmax) != tmax)
       error->all(FLERR,
                  "{}: region {} was redefined with {} faces a particle can touch, not {}; define "
                  "the fix anew",
-                 command, idregion, now->tmax, tmax / 2);
+                 command, idregion, now->tmax, region->tmax);
     region = now;
     if (comm->me == 0)
       error->warning(FLERR, "{}: region {} changed between runs, resetting its motion", command,
@@ -812,7 +812,8 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
   Scratch &s = scratch[0];
   Particle p;
   std::vector<int> iwall(tmax);
-  std::vector<int> first(tmax);    // of each second contact, its face
+  std::vector<int> first(tmax);    // of each further contact, its face
+  std::vector<int> rank(tmax);     // and its rank: 1 its second contact, 2 its third, ...
   SphereFace sphere_face;
   CylinderFace cylinder_face;
   ConeFace cone_face;
@@ -827,14 +828,18 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
     if (region->match(x[i][0], x[i][1], x[i][2])) {
       if (screen_it && screened(i, cutoff)) continue;
       nc = faces_in_reach(i, cutoff, screen_it);
-      if (2 * nc > tmax)
+      if (nc > region->tmax)
         error->one(FLERR, "{}: atom {} is in reach of {} faces of region {}, at most {} expected",
-                   command, atom->tag[i], nc, idregion, tmax / 2);
+                   command, atom->tag[i], nc, idregion, region->tmax);
     } else {
       s.stats[STAT_BEYOND] += 1.0;
     }
     // the faces, then a second contact of each concave one (radius < 0) and of each flat one of
-    // a region with open faces (the rim's second cut, below), keyed apart
+    // a region with open faces (the rim's second cut, below), then up to MAX_FACE_CONTACTS in
+    // all of one concave face that the particle spans (its bounding radius a quarter of the
+    // face's LAMMPS radius or more, half the radius of a cylinder: a block in a tube touches it
+    // at its four edges; a convex grain much smaller than the face touches it in two places at
+    // most, which must then be nearly opposite on it), keyed apart
     int n = nc;
     for (int k = 0; k < nc; k++) {
       faces[k].contact = region->contact[k];
@@ -850,8 +855,20 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       if (region->contact[k].radius < 0.0 || open_rim) {
         faces[n].contact = region->contact[k];
         iwall[n] = SECOND_KEY + iwall[k];
+        rank[n] = 1;
         first[n++] = k;
       }
+    }
+    for (int k = 0; k < nc; k++) {
+      if (!(region->contact[k].radius < 0.0 && radius[i] >= -0.25 * region->contact[k].radius))
+        continue;
+      for (int m = 2; m < SuperEllipsoid::MAX_FACE_CONTACTS; m++) {
+        faces[n].contact = region->contact[k];
+        iwall[n] = m * SECOND_KEY + iwall[k];
+        rank[n] = m;
+        first[n++] = k;
+      }
+      break;
     }
     const int *slot = match_slots(i, iwall.data(), n, s);
     if (nc == 0) continue;
@@ -870,10 +887,20 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             update->dt;
     const Vec3 centre(x[i][0], x[i][1], x[i][2]);
     bool curved = false;
+    // further contact j out of contact, its cache as of a contact never seen
+    const auto forget = [&](int j) {
+      double *cache_j = &history[i][slot[j] * slot_size];
+      WallStep &further = faces[j].step;
+      further.solved = further.geometry = further.touching = false;
+      cache_j[WallCache::TOUCH] = 0.0;
+      if (settings->update)
+        for (int d = 0; d < 3; d++) cache_j[WallCache::POINT + d] = 0.0;
+    };
     // the second contact of face k where its contact is the rim's circle `rim`: the second
     // contact of a concave face (stepped: wall_second_step()) kept where it lies inside the face
     // apart from the rim's, else the rim's second cut (a flat face across the rim cut at both
-    // its edges, with the centre on either side of the open face's plane); none without rim
+    // its edges, with the centre on either side of the open face's plane); none without rim.
+    // Its third and fourth contacts: kept where they lie inside the face apart from the rim's
     const auto rim_second = [&](int k, Region *face_region, const double *rdel,
                                 const SuperEllipsoid::WallContact *rim, bool stepped) {
       for (int j = nc; j < n; j++) {
@@ -886,16 +913,14 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             (s2.contact.point - rim->point).norm() > apart)
           continue;
         SuperEllipsoid::WallContact cut;
-        if (rim && rim_contact(face_region, p.placed.body, rdel, cut, rim) && cut.touching) {
+        if (rank[j] == 1 && rim && rim_contact(face_region, p.placed.body, rdel, cut, rim) &&
+            cut.touching) {
           cut.wall_radius = rim->wall_radius;
           second[WallCache::TOUCH] = s2.was_touching ? 1.0 : 0.0;
           SuperEllipsoid::wall_contact_step(p.placed, cut, second, *settings, s2);
           s2.solved = false;
         } else {
-          s2.solved = s2.geometry = s2.touching = false;
-          second[WallCache::TOUCH] = 0.0;
-          if (settings->update)
-            for (int d = 0; d < 3; d++) second[WallCache::POINT + d] = 0.0;
+          forget(j);
         }
       }
     };
@@ -975,13 +1000,26 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       } else {
         const double touched = cache[WallCache::TOUCH];
         // the face's contact and that of its second contact, if any, with the oracle
+        // (a third and fourth only while the ones before are in touch, apart from them all)
         const auto solve = [&](const auto &oracle) {
           SuperEllipsoid::wall_surface_step(p.placed, oracle, cache, *settings, c);
-          for (int j = nc; j < n; j++)
-            if (first[j] == k)
-              SuperEllipsoid::wall_second_step(p.placed, oracle, c,
-                                               &history[i][slot[j] * slot_size], *settings,
-                                               approach, faces[j].step);
+          Vec3 also[SuperEllipsoid::MAX_FACE_CONTACTS];
+          int nalso = 0;
+          bool chain = c.geometry && c.touching;
+          for (int j = nc; j < n; j++) {
+            if (first[j] != k) continue;
+            WallStep &further = faces[j].step;
+            double *cache_j = &history[i][slot[j] * slot_size];
+            if (rank[j] == 1 || chain)
+              SuperEllipsoid::wall_second_step(p.placed, oracle, c, cache_j, *settings, approach,
+                                               further, also, nalso);
+            else {
+              further.was_touching = cache_j[WallCache::TOUCH] != 0.0;
+              forget(j);
+            }
+            chain = chain && further.geometry && further.touching;
+            if (chain) also[nalso++] = further.contact.point;
+          }
         };
         const double rdel[3] = {rc.delx, rc.dely, rc.delz};
         switch (round_face(face_region, face_wall, flip, p.placed.body, rdel, rc.radius,

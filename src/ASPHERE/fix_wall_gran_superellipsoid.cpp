@@ -175,8 +175,8 @@ FixWallGranSuperellipsoid::FixWallGranSuperellipsoid(LAMMPS *lmp, int narg, char
   }
   parse_keywords(narg, arg, iarg);
 
-  // every particle may touch 2 plane walls (lo and hi) or tmax faces of a region, each concave
-  // face in two places (wall_second_step())
+  // every particle may touch 2 plane walls (lo and hi) or the faces of a region, concave
+  // faces in several places (wall_second_step(), region_slots())
 
   tmax = 2;
   if (region_style) {
@@ -185,7 +185,7 @@ FixWallGranSuperellipsoid::FixWallGranSuperellipsoid(LAMMPS *lmp, int narg, char
     if (region->tmax <= 0)
       error->all(FLERR, "{}: region {} of style {} has no surface that particles could touch",
                  command, idregion, region->style);
-    tmax = 2 * region->tmax;
+    tmax = region_slots(region->tmax);
   }
   nwall_vector = region_style ? 1 : 2;
   vector_flag = 1;
@@ -349,6 +349,13 @@ void FixWallGranSuperellipsoid::parse_keywords(int narg, char **arg, int iarg)
   if (wshear && axis == wallstyle)
     error->all(FLERR, "{}: the shear direction {} must lie in the wall plane", command,
                "xyz"[axis]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixWallGranSuperellipsoid::region_slots(int ntouch)
+{
+  return 2 * ntouch + SuperEllipsoid::MAX_FACE_CONTACTS - 2;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -107,7 +107,11 @@ class FixWallGranSuperellipsoid : public Fix {
 
   // per-atom contact history: ncontact[i] contacts, the k-th with wall walls[i][k] and its
   // slot history[i][k * slot_size ...]: the kernel's WallCache, then the model's history
-  int tmax;         // contacts per particle at most
+  int tmax;    // contacts per particle at most (region_slots() for a region)
+  // of a region of ntouch faces: a first and a second contact per face (a concave face, or
+  // the rim of an open one), and MAX_FACE_CONTACTS - 2 more for one concave face that a
+  // particle spans (a block in a tube at its four edges)
+  static int region_slots(int ntouch);
   int slot_size;    // doubles per contact
   int *ncontact;
   int **walls;

@@ -429,15 +429,21 @@ inline bool wall_surface_step(const PlacedBody &p, const Surface &surface, doubl
 // the clearance of second_contact_bounds(), or where they apply their margin with a converged
 // first contact deeper than -(depth - approach) (a search's own evidence skips nothing: a
 // second contact near an open rim touched while it still claimed a clearance, helper-21). Out
-// of contact the cache holds these in CLEARANCE, MARGIN and DEPTH
+// of contact the cache holds these in CLEARANCE, MARGIN and DEPTH. With nalso further points
+// `also` (the face's contacts found after the first, in touch: a particle that spans the face
+// can touch it in more places), the face's next contact, apart from all of them, warm or
+// searched at every step (nothing is skipped; the cache holds no bounds)
 constexpr double BOUNDS_BACKOFF = 8.0;
+constexpr int MAX_FACE_CONTACTS = 4;    // contacts of a particle with one concave face at most
 template <class Surface>
 inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const WallStep &first,
                              double *cache, const WallStepSettings &set, double approach,
-                             WallStep &out)
+                             WallStep &out, const Vec3 *also = nullptr, int nalso = 0)
 {
   using C = WallCache;
   out.was_touching = cache[C::TOUCH] != 0.0;
+  nalso = std::max(0, std::min(nalso, MAX_FACE_CONTACTS - 2));
+  if (nalso > 0) approach = -1.0;
   const bool clear = cache[C::CLEARANCE] > approach;
   const bool single = cache[C::MARGIN] > approach && cache[C::DEPTH] > approach &&
       first.contact.status == WallStatus::CONVERGED &&
@@ -453,6 +459,8 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
   }
   const double apart = 0.25 * p.body.shape->avg_radius;
   const Vec3 &at = first.contact.point;
+  Vec3 taken[MAX_FACE_CONTACTS - 1] = {at};
+  for (int k = 0; k < nalso; ++k) taken[k + 1] = also[k];
   const double countdown = out.was_touching ? 0.0 : std::min(cache[C::DEPTH], 0.0);
   bool kept = false;
   int iterations = 0;
@@ -462,10 +470,11 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
   if (guess.valid) {
     out.contact = surface_contact(p.body, surface, guess, set.surface);
     iterations = out.contact.iterations;
-    kept = out.contact.status != WallStatus::NO_SURFACE && (out.contact.point - at).norm() > apart;
+    kept = out.contact.status != WallStatus::NO_SURFACE &&
+        !detail::near_taken(out.contact.point, taken, 1 + nalso, apart);
   }
   if (!kept) {
-    out.contact = second_surface_contact(p.body, surface, at, apart, set.surface);
+    out.contact = second_surface_contact(p.body, surface, taken, 1 + nalso, apart, set.surface);
     out.contact.iterations += iterations;
   }
   out.solved = guess.valid || out.contact.status != WallStatus::NO_SURFACE;    // an ascent made
@@ -483,7 +492,9 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
       cache[C::CLEARANCE] = 0.0;    // nothing proven: the next step searches
       // where the search has just found no second contact in touch; where they prove
       // nothing, not again for the next BOUNDS_BACKOFF searches (a negative DEPTH counts them)
-      if (countdown < 0.0) {
+      if (nalso > 0) {
+        cache[C::MARGIN] = cache[C::DEPTH] = 0.0;
+      } else if (countdown < 0.0) {
         cache[C::DEPTH] = countdown + 1.0;
       } else if (!kept && !out.contact.touching && first.contact.status == WallStatus::CONVERGED) {
         const SecondBounds bounds = second_contact_bounds(p.body, surface, first.contact.point);

@@ -262,6 +262,13 @@ WallContact surface_contact(const Body &b, const Surface &surface, const WallGue
 template <class Surface>
 WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 &first,
                                    double apart, const WallSettings &set);
+// the same farther than apart from each of the count points taken (the contacts followed: a
+// particle that spans a concave face can touch it in more places, a block in a tube at its
+// four edges); with more than one taken, from all 15 seeds (the 4 deepest may all lie at the
+// contacts taken)
+template <class Surface>
+WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 *taken,
+                                   int count, double apart, const WallSettings &set);
 
 // Inside a cylinder (CylinderFace with the particles inside) the deepest point is found in
 // one dimension (below, detail::ray_ascend()) when the particle's bounding sphere lies between
@@ -274,10 +281,14 @@ WallContact surface_contact(const Body &b, const CylinderFace &face, const WallG
                             const WallSettings &settings = WallSettings());
 WallContact second_surface_contact(const Body &b, const CylinderFace &face, const Vec3 &first,
                                    double apart, const WallSettings &set);
+WallContact second_surface_contact(const Body &b, const CylinderFace &face, const Vec3 *taken,
+                                   int count, double apart, const WallSettings &set);
 WallContact surface_contact(const Body &b, const ConeFace &face, const WallGuess &guess,
                             const WallSettings &settings = WallSettings());
 WallContact second_surface_contact(const Body &b, const ConeFace &face, const Vec3 &first,
                                    double apart, const WallSettings &set);
+WallContact second_surface_contact(const Body &b, const ConeFace &face, const Vec3 *taken,
+                                   int count, double apart, const WallSettings &set);
 
 // What lets the search for a second contact be skipped at later steps, inside a cylinder or a
 // cone (the one-dimensional ascent, its particle's bounding sphere between the face's ends:
@@ -348,9 +359,12 @@ namespace detail {
   WallStatus ascend(const Body &b, const Surface &surface, const WallSettings &set, WallPoint &cur,
                     int &iterations);
   static constexpr int MAX_STARTS = 4;
+  // all seeds (the centre's support point, 6 tips, 8 corners): the starts of the search for a
+  // third or fourth contact, whose seeds may all lie at the contacts taken
+  static constexpr int MAX_SEEDS = 15;
   template <class Surface>
-  int cold_starts(const Body &b, const Surface &surface, const WallSettings &set,
-                  WallPoint start[MAX_STARTS]);
+  int cold_starts(const Body &b, const Surface &surface, const WallSettings &set, WallPoint *start,
+                  int capacity = MAX_STARTS);
   WallContact wall_result(const Body &b, const WallPoint &p, WallStatus status, int iterations);
   WallContact no_contact(const Body &b, int iterations);
 }    // namespace detail
@@ -793,16 +807,16 @@ inline WallStatus detail::ascend(const Body &b, const Surface &surface, const Wa
   return (pressed >= PRESSED) ? WallStatus::OFF_FACE : WallStatus::NOT_CONVERGED;
 }
 
-// starts without guess, deepest first (at most MAX_STARTS, found by the oracle): the support
+// starts without guess, deepest first (at most set.starts <= capacity, found by the oracle): the support
 // point along -m of the centre's nearest surface point; with seeds also those along the
 // 6 body axes (the tips) and the 8 diagonals (the corners of a blocky particle)
 template <class Surface>
 inline int detail::cold_starts(const Body &b, const Surface &surface, const WallSettings &set,
-                               WallPoint start[MAX_STARTS])
+                               WallPoint *start, int capacity)
 {
   const Shape &s = *b.shape;
   int count = 0;
-  const int wanted = set.seeds ? std::min(std::max(set.starts, 1), MAX_STARTS) : 1;
+  const int wanted = set.seeds ? std::min(std::max(set.starts, 1), capacity) : 1;
   // local: support_point(s, d)
   const auto consider = [&](const Vec3 &d, const Vec3 &local) {
     WallPoint p;
@@ -879,27 +893,45 @@ inline WallContact surface_contact(const Body &b, const Surface &surface, const 
   return detail::wall_result(b, cur, status, iterations);
 }
 
+namespace detail {
+  // x within apart of one of the count points taken
+  inline bool near_taken(const Vec3 &x, const Vec3 *taken, int count, double apart)
+  {
+    for (int k = 0; k < count; ++k)
+      if ((x - taken[k]).norm() <= apart) return true;
+    return false;
+  }
+}    // namespace detail
+
 template <class Surface>
 inline WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 &first,
                                           double apart, const WallSettings &set)
 {
+  return second_surface_contact<Surface>(b, surface, &first, 1, apart, set);
+}
+
+template <class Surface>
+inline WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 *taken,
+                                          int count, double apart, const WallSettings &set)
+{
   WallSettings all = set;
   all.seeds = true;
-  all.starts = detail::MAX_STARTS;
-  detail::WallPoint start[detail::MAX_STARTS], best;
-  const int count = detail::cold_starts(b, surface, all, start);
+  all.starts = (count > 1) ? detail::MAX_SEEDS : detail::MAX_STARTS;
+  detail::WallPoint start[detail::MAX_SEEDS], best;
+  const int starts = detail::cold_starts(b, surface, all, start, all.starts);
   WallStatus status = WallStatus::NO_SURFACE;
   int iterations = 0;
   // seeds more than a quarter of the bounding radius from the wall are not ascended (the
   // seeds are 14 directions apart at most 55 degrees: an ascent from one gains less than that,
   // by the evidence of the tests; no proof, so that no search is skipped by it)
   const double gain = 0.25 * b.shape->bound_radius;
-  for (int k = 0; k < count; ++k) {
+  for (int k = 0; k < starts; ++k) {
     detail::WallPoint &p = start[k];
     if (p.depth < -gain) break;    // deepest first: none of the rest touches after its ascent
-    if ((p.x - first).norm() <= apart) continue;    // its ascent would end at the first
+    // its ascent would end at a contact taken
+    if (detail::near_taken(p.x, taken, count, apart)) continue;
     const WallStatus st = detail::ascend(b, surface, all, p, iterations);
-    if ((p.x - first).norm() <= apart) continue;
+    if (detail::near_taken(p.x, taken, count, apart)) continue;
     if (status == WallStatus::NO_SURFACE || p.depth > best.depth) {
       best = p;
       status = st;
@@ -1258,27 +1290,30 @@ namespace detail {
   }
 
   template <class Face>
-  inline WallContact ray_second_contact(const Body &b, const Face &f, const Vec3 &first,
+  inline WallContact ray_second_contact(const Body &b, const Face &f, const Vec3 *taken, int ntaken,
                                         double apart, const WallSettings &set)
   {
-    if (!detail::ray_applies(b, f)) return second_surface_contact<Face>(b, f, first, apart, set);
+    if (!detail::ray_applies(b, f))
+      return second_surface_contact<Face>(b, f, taken, ntaken, apart, set);
     const detail::RayFrame fr = detail::ray_frame(f);
     // as second_surface_contact(), with the same seeds, their depths and the same gain
-    detail::RaySeed seed[detail::MAX_STARTS];
-    const int count = detail::ray_seeds(b, f, detail::MAX_STARTS, seed);
+    detail::RaySeed seed[detail::MAX_SEEDS];
+    const int count =
+        detail::ray_seeds(b, f, (ntaken > 1) ? detail::MAX_SEEDS : detail::MAX_STARTS, seed);
     WallStatus status = WallStatus::NO_SURFACE;
     int iterations = 0;
     const double gain = 0.25 * b.shape->bound_radius;
     detail::RayPoint best;
     for (int k = 0; k < count; ++k) {
       if (seed[k].depth < -gain) break;
-      if ((seed[k].x - first).norm() <= apart) continue;
+      if (near_taken(seed[k].x, taken, ntaken, apart)) continue;
       detail::RayPoint p;
       detail::ray_start(b, f, seed[k], p);
-      if ((p.x - first).norm() <= apart) continue;    // its first step is at the first contact
+      if (near_taken(p.x, taken, ntaken, apart)) continue;    // its first step is at a contact
       const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
-      if (!detail::ray_on_face(f, p)) return second_surface_contact<Face>(b, f, first, apart, set);
-      if ((p.x - first).norm() <= apart) continue;
+      if (!detail::ray_on_face(f, p))
+        return second_surface_contact<Face>(b, f, taken, ntaken, apart, set);
+      if (near_taken(p.x, taken, ntaken, apart)) continue;
       if (status == WallStatus::NO_SURFACE || p.D > best.D) {
         best = p;
         status = st;
@@ -1302,12 +1337,22 @@ inline WallContact surface_contact(const Body &b, const ConeFace &f, const WallG
 inline WallContact second_surface_contact(const Body &b, const CylinderFace &f, const Vec3 &first,
                                           double apart, const WallSettings &set)
 {
-  return detail::ray_second_contact(b, f, first, apart, set);
+  return detail::ray_second_contact(b, f, &first, 1, apart, set);
+}
+inline WallContact second_surface_contact(const Body &b, const CylinderFace &f, const Vec3 *taken,
+                                          int count, double apart, const WallSettings &set)
+{
+  return detail::ray_second_contact(b, f, taken, count, apart, set);
 }
 inline WallContact second_surface_contact(const Body &b, const ConeFace &f, const Vec3 &first,
                                           double apart, const WallSettings &set)
 {
-  return detail::ray_second_contact(b, f, first, apart, set);
+  return detail::ray_second_contact(b, f, &first, 1, apart, set);
+}
+inline WallContact second_surface_contact(const Body &b, const ConeFace &f, const Vec3 *taken,
+                                          int count, double apart, const WallSettings &set)
+{
+  return detail::ray_second_contact(b, f, taken, count, apart, set);
 }
 
 /* ----------------------------------------------------------------------

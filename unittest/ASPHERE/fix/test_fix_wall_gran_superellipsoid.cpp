@@ -924,6 +924,67 @@ TEST(FixWallGranSuperellipsoid, grain_squeezed_out_of_an_open_tube_keeps_both_ri
     }
 }
 
+// a block 1.04 x 0.6 x 0.6 with a square-ish cross-section (block 4 3 and 2 4) jammed in a tube
+// of diameter 1, started 0.005 and 0.003 off the axis at rest (hooke, no damping, no friction):
+// its four edges along the tube press on the side. With two contacts per concave face it
+// rattled from edge to edge, each switch a jump of the force: its mean kinetic energy went
+// from 0.0 to 328 in 5e4 steps ((4,3)), and the (2,4) block was thrown through the wall. A
+// particle that spans the face (its bounding radius half the tube's radius or more) now has up
+// to four contacts with it: the mean kinetic energy over the last 5000 steps is that of the
+// first 5000 (0.2536 -> 0.2510, 0.2456 -> 0.2461; an ellipsoid's run, one contact at each end,
+// is as before); static and moving tube alike
+TEST(FixWallGranSuperellipsoid, block_jammed_in_a_tube_keeps_its_energy)
+{
+    if (!have_styles()) GTEST_SKIP();
+    for (const char *shape : {"block 4 3", "block 2 4"}) {
+        std::vector<double> means;
+        for (const char *motion : {"", " move v_zero NULL NULL"}) {
+            LAMMPS *lmp = make_lammps();
+            run(lmp,
+                {"units lj",
+                 "atom_style ellipsoid superellipsoid",
+                 "atom_modify map array",
+                 "boundary f f f",
+                 "region box block -20 20 -20 20 -60 60 units box",
+                 "create_box 1 box",
+                 "create_atoms 1 single 0.005 0.003 0.3 units box",
+                 "set atom 1 mass 1.0",
+                 std::string("set atom 1 shape 1.04 0.6 0.6 ") + shape,
+                 "variable zero equal 0",
+                 std::string("region c cylinder z 0 0 0.5 -50 50 side in") + motion + " units box",
+                 "comm_modify vel yes",
+                 "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+                 "linear_nohistory 0.0 0.0 damping mass_velocity region c contacts",
+                 "fix nve all nve/asphere",
+                 "timestep 1e-4",
+                 "compute rot all erotate/asphere",
+                 "compute ke all ke",
+                 "variable e equal c_ke+c_rot",
+                 "thermo_style custom step v_e",
+                 "run 0 post no"});
+            double early = 0.0, late = 0.0, most = 0.0;
+            const int chunks = 1000, window = 100;
+            for (int chunk = 0; chunk < chunks; chunk++) {
+                run(lmp, {"run 50 pre no post no"});
+                const double e = lmp->input->variable->compute_equal("v_e");
+                if (chunk < window) early += e / window;
+                if (chunk >= chunks - window) late += e / window;
+                most = std::max(most, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
+            }
+            if (verbose)
+                std::cout << shape << motion << ": mean kinetic energy " << early << " -> " << late
+                          << ", contacts at most " << most << "\n";
+            EXPECT_EQ(lmp->atom->natoms, 1) << shape << motion;
+            EXPECT_GT(early, 0.1) << shape << motion;
+            EXPECT_NEAR(late, early, 0.03 * early) << shape << motion;
+            EXPECT_GE(most, 3.0) << shape << motion;
+            means.push_back(late);
+            destroy(lmp);
+        }
+        EXPECT_NEAR(means[1], means[0], 1e-9 * means[0]) << shape;
+    }
+}
+
 // a (4,3) grain falling through a static open hopper cone (helper-21): the search for the
 // second contact of the concave side was skipped by its own clearance (a seed a quarter
 // bounding radius from the wall, no ascent gaining more than that: the search's evidence, no
