@@ -610,14 +610,15 @@ FixWallGranRegionSuperellipsoid::RegionAxis *FixWallGranRegionSuperellipsoid::kn
 
 // the contact of a particle with the rim of an open face of cylinder or cone region r (the
 // rim whose circle is nearest to the region's point S = centre - del, space frame): the
-// circle's deepest point inside the particle (circle_contact()); with first, the deepest a
-// quarter of the average radius or more from first's rim point (the face's second contact,
-// as wall_second_step() keeps them apart). False for other regions and where r's axis
-// cannot be found (the caller takes the rim point S itself)
+// circle's deepest point inside the particle (circle_contact()); with ntaken contacts taken
+// (found before), the deepest maximum a quarter of the average radius or more from the wall
+// point of each (the face's further contacts, as wall_second_step() keeps them apart). False for
+// other regions and where r's axis cannot be found (the caller takes the rim point S itself)
 bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoid::Body &body,
                                                   const double *del,
                                                   SuperEllipsoid::WallContact &contact,
-                                                  const SuperEllipsoid::WallContact *first)
+                                                  const SuperEllipsoid::WallContact *taken,
+                                                  int ntaken)
 {
   RegionAxis *known = known_axis(r);
   if (!known) return false;
@@ -638,12 +639,27 @@ bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoi
   if (end < 0) return false;
   const double rho = end ? known->r_hi : known->r_lo;
   if (!(rho > 0.0)) return false;
-  if (first)
-    contact = SuperEllipsoid::circle_contact(body, centre[end], axis, rho, &first->wall_point,
-                                             0.25 * body.shape->avg_radius);
+  Vec3 away[SuperEllipsoid::MAX_FACE_CONTACTS];
+  ntaken = std::min(ntaken, SuperEllipsoid::MAX_FACE_CONTACTS);
+  for (int k = 0; k < ntaken; k++) away[k] = taken[k].wall_point;
+  if (ntaken > 0)
+    contact = SuperEllipsoid::circle_contact(body, centre[end], axis, rho, away,
+                                             0.25 * body.shape->avg_radius, ntaken);
   else
     contact = SuperEllipsoid::circle_contact(body, centre[end], axis, rho);
   return true;
+}
+
+// a particle of bounding radius rb spans an open rim of cylinder or cone region r: rb half
+// the rim's radius or more (the rule of a concave face, up to four cuts; false where the axis
+// is unknown)
+bool FixWallGranRegionSuperellipsoid::spans_rim(Region *r, double rb)
+{
+  RegionAxis *known = known_axis(r);
+  if (!known) return false;
+  for (int e = 0; e < 2; e++)
+    if (r->open_faces[e] && rb >= 0.5 * (e ? known->r_hi : known->r_lo)) return true;
+  return false;
 }
 
 // the contact of a particle with the side of cylinder or cone region r (side in) where the
@@ -860,8 +876,16 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       }
     }
     for (int k = 0; k < nc; k++) {
-      if (!(region->contact[k].radius < 0.0 && radius[i] >= -0.25 * region->contact[k].radius))
-        continue;
+      const double rk = region->contact[k].radius;
+      bool spans = rk < 0.0 && radius[i] >= -0.25 * rk;
+      if (rk == 0.0 && !spans) {
+        Region *face_region;
+        int face_wall;
+        bool flip;
+        face_of(region, iwall[k], face_region, face_wall, flip);
+        spans = face_region->openflag && spans_rim(face_region, radius[i]);
+      }
+      if (!spans) continue;
       for (int m = 2; m < SuperEllipsoid::MAX_FACE_CONTACTS; m++) {
         faces[n].contact = region->contact[k];
         iwall[n] = m * SECOND_KEY + iwall[k];
@@ -896,29 +920,38 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       if (settings->update)
         for (int d = 0; d < 3; d++) cache_j[WallCache::POINT + d] = 0.0;
     };
-    // the second contact of face k where its contact is the rim's circle `rim`: the second
-    // contact of a concave face (stepped: wall_second_step()) kept where it lies inside the face
-    // apart from the rim's, else the rim's second cut (a flat face across the rim cut at both
-    // its edges, with the centre on either side of the open face's plane); none without rim.
-    // Its third and fourth contacts: kept where they lie inside the face apart from the rim's
-    const auto rim_second = [&](int k, Region *face_region, const double *rdel,
-                                const SuperEllipsoid::WallContact *rim, bool stepped) {
+    // the further contacts of face k where its contact is the rim's circle `rim` (or, beyond
+    // the open end, the side's contact): those of a concave face (stepped: wall_second_step())
+    // kept where they lie inside the face apart from the rim's, the others the rim's further
+    // cuts, each apart from the contacts before it (a flat face across the rim cut at both its
+    // edges, a block spanning the rim at its four edges, with the centre on either side of the
+    // open face's plane), the cuts' radius wall_radius, while the ones before are in touch;
+    // none without rim
+    const auto rim_further = [&](int k, Region *face_region, const double *rdel,
+                                 const SuperEllipsoid::WallContact *rim, double wall_radius,
+                                 bool stepped) {
+      SuperEllipsoid::WallContact taken[SuperEllipsoid::MAX_FACE_CONTACTS];
+      int ntaken = 0;
+      if (rim) taken[ntaken++] = *rim;
+      const double apart = 0.25 * p.placed.body.shape->avg_radius;
       for (int j = nc; j < n; j++) {
         if (first[j] != k) continue;
-        double *second = &history[i][slot[j] * slot_size];
+        double *further = &history[i][slot[j] * slot_size];
         WallStep &s2 = faces[j].step;
-        if (!stepped) s2.was_touching = second[WallCache::TOUCH] != 0.0;
-        const double apart = 0.25 * p.placed.body.shape->avg_radius;
-        if (stepped && s2.geometry && s2.touching && s2.converged && !s2.off_face &&
-            (s2.contact.point - rim->point).norm() > apart)
+        if (!stepped) s2.was_touching = further[WallCache::TOUCH] != 0.0;
+        if (rim && stepped && s2.geometry && s2.touching && s2.converged && !s2.off_face &&
+            (s2.contact.point - rim->point).norm() > apart) {
+          if (ntaken == rank[j]) taken[ntaken++] = s2.contact;
           continue;
+        }
         SuperEllipsoid::WallContact cut;
-        if (rank[j] == 1 && rim && rim_contact(face_region, p.placed.body, rdel, cut, rim) &&
-            cut.touching) {
-          cut.wall_radius = rim->wall_radius;
-          second[WallCache::TOUCH] = s2.was_touching ? 1.0 : 0.0;
-          SuperEllipsoid::wall_contact_step(p.placed, cut, second, *settings, s2);
+        if (rim && ntaken == rank[j] &&
+            rim_contact(face_region, p.placed.body, rdel, cut, taken, ntaken) && cut.touching) {
+          cut.wall_radius = wall_radius;
+          further[WallCache::TOUCH] = s2.was_touching ? 1.0 : 0.0;
+          SuperEllipsoid::wall_contact_step(p.placed, cut, further, *settings, s2);
           s2.solved = false;
+          taken[ntaken++] = cut;
         } else {
           forget(j);
         }
@@ -968,7 +1001,8 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             reported = reported ||
                 (j != k && faces[j].contact.radius != 0.0 && other == face_region);
           }
-          const SuperEllipsoid::WallContact *cut_by = nullptr;    // the rim's circle, if taken
+          // the first contact, if the rim's circle or the side: the rim's second cut apart from it
+          const SuperEllipsoid::WallContact *cut_by = nullptr;
           if (reported) {
             SuperEllipsoid::wall_contact_step(p.placed,
                                               SuperEllipsoid::detail::no_contact(p.placed.body, 0),
@@ -981,21 +1015,20 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             cut_by = &rim;
             if (side_contact(face_region, p.placed.body, at, side)) {
               iterations += side.iterations;
-              if (side.touching && side.status == SuperEllipsoid::WallStatus::CONVERGED) {
-                rim = side;
-                cut_by = nullptr;
-              }
+              if (side.touching && side.status == SuperEllipsoid::WallStatus::CONVERGED)
+                cut_by = &side;
             }
-            SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
+            SuperEllipsoid::wall_contact_step(p.placed, *cut_by, cache, *settings, c);
             c.solved = true;    // the ascents along the rim's circle and the side
             c.iterations = iterations;
           } else {
             SuperEllipsoid::wall_edge_step(p.placed, centre - del, 0.0, cache, *settings, c);
           }
-          rim_second(k, face_region, rdel, (cut_by && c.touching) ? cut_by : nullptr, false);
+          rim_further(k, face_region, rdel, (cut_by && c.touching) ? cut_by : nullptr,
+                      rim.wall_radius, false);
         } else {
           SuperEllipsoid::wall_plane_step(p.placed, centre - del, m, cache, *settings, c);
-          rim_second(k, face_region, nullptr, nullptr, false);
+          rim_further(k, face_region, nullptr, nullptr, 0.0, false);
         }
       } else {
         const double touched = cache[WallCache::TOUCH];
@@ -1057,7 +1090,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
           c.solved = face_step.solved || rim.iterations > 0;
           c.iterations = face_step.iterations + rim.iterations;
           c.off_face = face_step.off_face;
-          rim_second(k, face_region, rdel, &rim, true);
+          rim_further(k, face_region, rdel, &rim, rc.radius, true);
         }
         curved = true;
       }

@@ -54,7 +54,8 @@ class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
   RegionAxis *known_axis(class Region *);
   bool rim_contact(class Region *, const SuperEllipsoid::Body &, const double *,
                    SuperEllipsoid::WallContact &,
-                   const SuperEllipsoid::WallContact *first = nullptr);
+                   const SuperEllipsoid::WallContact *taken = nullptr, int ntaken = 0);
+  bool spans_rim(class Region *, double);
   bool side_contact(class Region *, const SuperEllipsoid::Body &, const double *,
                     SuperEllipsoid::WallContact &);
   int round_face(class Region *, int, bool, const SuperEllipsoid::Body &, const double *, double,

@@ -81,11 +81,11 @@ WallContact edge_contact(const Body &b, const Vec3 &point);
 // rim point nearest the centre along the ray, edge_contact(), does not for other shapes than
 // spheres; for a sphere both are the contact of a sphere with the circle). The arc of the
 // circle in the bounding sphere is sampled at CIRCLE_SAMPLES points, the deepest refined
-// (several cuts of the circle through the particle: the deepest; with away, the deepest of the
-// circle's points farther than apart from the point away: a second cut). Not touching where no
-// point of the circle lies inside the particle
+// (several cuts of the circle through the particle: the deepest; with away, the deepest
+// maximum of the circle's points farther than apart from each of the naway points away: a
+// further cut). Not touching where no point of the circle lies inside the particle
 WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho,
-                           const Vec3 *away = nullptr, double apart = 0.0);
+                           const Vec3 *away = nullptr, double apart = 0.0, int naway = 1);
 
 /* ----------------------------------------------------------------------
    Curved walls. The oracle is a callable  SurfacePoint surface(const Vec3 &X)  that for a
@@ -470,8 +470,18 @@ inline bool detail::nearest_surface_point(const Shape &s, const Vec3 &y, WallPoi
   return false;
 }
 
+namespace detail {
+  // x within apart of one of the count points taken
+  inline bool near_taken(const Vec3 &x, const Vec3 *taken, int count, double apart)
+  {
+    for (int k = 0; k < count; ++k)
+      if ((x - taken[k]).norm() <= apart) return true;
+    return false;
+  }
+}    // namespace detail
+
 inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho,
-                                  const Vec3 *away, double apart)
+                                  const Vec3 *away, double apart, int naway)
 {
   const Shape &s = *b.shape;
   const WallContact none = detail::no_contact(b, 0);
@@ -510,20 +520,33 @@ inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis
     return a;
   };
 
-  // the deepest sample, then a root of g' between its neighbours (secant steps, bisected
-  // where they leave the bracket)
+  // the deepest sample (with away: of those farther than apart from it that are not below
+  // their neighbours, a maximum of its own: not the edge of the excluded arc on the slope of
+  // the first cut, which a flat face across the rim would give as a second cut of the same
+  // place), then a root of g' between its neighbours (secant steps, bisected where they leave
+  // the bracket)
   constexpr int K = detail::CIRCLE_SAMPLES;
   const double h = 2.0 * span / K;
   const auto allowed = [&](const At &a) {
-    return !away || (a.q - *away).norm() > apart;
+    return !away || !detail::near_taken(a.q, away, naway, apart);
   };
-  At best = at(0.0);
-  best.ok = best.ok && allowed(best);
-  for (int k = 0; k <= K; k++) {
-    if (2 * k == K) continue;
-    const At a = at(-span + k * h);
-    if (a.ok && allowed(a) && (!best.ok || a.g > best.g)) best = a;
-  }
+  // (the whole circle in the bounding sphere, span = pi: its samples 0 and K are one point,
+  // the neighbours of each other's neighbours)
+  At sample[K + 1];
+  for (int k = 0; k <= K; k++) sample[k] = at((2 * k == K) ? 0.0 : -span + k * h);
+  const bool whole = span == M_PI;
+  const auto candidate = [&](int k) {
+    const At &a = sample[k];
+    if (!a.ok || !allowed(a)) return false;
+    if (!away) return true;
+    if (!whole && (k == 0 || k == K)) return false;
+    const At &left = sample[(k == 0) ? K - 1 : k - 1], &right = sample[(k == K) ? 1 : k + 1];
+    return left.ok && right.ok && a.g >= left.g && a.g >= right.g;
+  };
+  At best = sample[K / 2];
+  best.ok = candidate(K / 2);
+  for (int k = 0; k <= K; k++)
+    if (2 * k != K && candidate(k) && (!best.ok || sample[k].g > best.g)) best = sample[k];
   if (!best.ok || !(best.g > -rb)) return none;
   double lo = best.phi - h, hi = best.phi + h;    // g' > 0 at lo, < 0 at hi, as far as known
   At cur = best, prev = best;
@@ -893,16 +916,6 @@ inline WallContact surface_contact(const Body &b, const Surface &surface, const 
   return detail::wall_result(b, cur, status, iterations);
 }
 
-namespace detail {
-  // x within apart of one of the count points taken
-  inline bool near_taken(const Vec3 &x, const Vec3 *taken, int count, double apart)
-  {
-    for (int k = 0; k < count; ++k)
-      if ((x - taken[k]).norm() <= apart) return true;
-    return false;
-  }
-}    // namespace detail
-
 template <class Surface>
 inline WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 &first,
                                           double apart, const WallSettings &set)
@@ -1086,15 +1099,23 @@ namespace detail {
 
   constexpr double MAX_NEWTON_TURN = 0.5;    // radians
 
+  // cold: a start that is already stationary is tested for a maximum (a start on a symmetry
+  // line of the particle, the middle of a face across the wall, can be a minimum of D, D' = 0
+  // there exactly: a block centred in a tube started from its end face's middle, between the
+  // corners that touch); at a minimum the ascent turns by a step and goes on
   template <class Face>
   inline WallStatus ray_ascend(const Body &b, const Face &f, const RayFrame &fr,
-                               const WallSettings &set, RayPoint &cur, int &iterations)
+                               const WallSettings &set, RayPoint &cur, int &iterations,
+                               bool cold = false)
   {
     const double max_turn = set.max_step * b.shape->avg_radius / f.R;
     if (std::isnan(cur.theta)) cur.theta = fr.angle(cur.u);
     for (int it = 0; it < set.max_iterations; ++it, ++iterations) {
-      if (cur.residual <= set.angle_tol) return WallStatus::CONVERGED;
-      const double D2 = ray_curvature(b, f, cur);
+      const double D2 = (cur.residual <= set.angle_tol && !(cold && it == 0))
+          ? 0.0
+          : ray_curvature(b, f, cur);
+      if (cur.residual <= set.angle_tol && !(cold && it == 0 && D2 > 0.0))
+        return WallStatus::CONVERGED;
       double step = std::copysign(max_turn, cur.D1);
       if (D2 < 0.0) step = std::max(-MAX_NEWTON_TURN, std::min(MAX_NEWTON_TURN, -cur.D1 / D2));
       const double slack = 1e-14 * (cur.x.norm() + f.axis_point.norm() + f.R);
@@ -1276,7 +1297,7 @@ namespace detail {
     for (int k = 0; k < count; ++k) {
       detail::RayPoint p;
       detail::ray_start(b, f, seed[k], p);
-      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
+      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations, true);
       const double slack = 1e-14 * (p.x.norm() + f.axis_point.norm() + b.shape->avg_radius);
       if ((k == 0 && !warm) || p.D > cur.D + slack ||
           (p.D >= cur.D - slack && p.residual < cur.residual)) {
@@ -1310,7 +1331,7 @@ namespace detail {
       detail::RayPoint p;
       detail::ray_start(b, f, seed[k], p);
       if (near_taken(p.x, taken, ntaken, apart)) continue;    // its first step is at a contact
-      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
+      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations, true);
       if (!detail::ray_on_face(f, p))
         return second_surface_contact<Face>(b, f, taken, ntaken, apart, set);
       if (near_taken(p.x, taken, ntaken, apart)) continue;

@@ -924,6 +924,77 @@ TEST(FixWallGranSuperellipsoid, grain_squeezed_out_of_an_open_tube_keeps_both_ri
     }
 }
 
+// grains across the open bottom z = 0 of a tube of diameter 1, centres 0.001 off the axis, at
+// centre heights on both sides of the open end's plane (helper-24): a flat-ended rod 1.03 x 0.3
+// x 0.3 (block 8 2), both ends in the wall by 0.016 and 0.014, whose upper part touches the side
+// where the centre is beyond the plane: the side's contact alone, 160, where both ends give 20
+// (the rim's cut apart from the side's contact now); a block 1.03 x 0.6 x 0.6 (block 4 4), cut
+// at its four vertical edges: two cuts of the same end gave 571.6 beyond the plane (a second
+// cut at the edge of the excluded arc, on the first's slope), and inside, the ascent started
+// from its end face's middle stayed there (a minimum of the depth, between the corners), 445.8
+// with a y force of -96.7. Now the same force on both sides of the plane, none along y
+TEST(FixWallGranSuperellipsoid, grains_across_an_open_rim_keep_all_their_cuts)
+{
+    if (!have_styles()) GTEST_SKIP();
+    struct Grain {
+        const char *shape;
+        std::vector<double> heights;
+        double force; // the expected force, 0: not known in closed form
+    };
+    for (const Grain &g : {Grain{"1.03 0.3 0.3 block 8 2", {0.001, -1e-9, -0.003, -0.0095}, 20.0},
+                           Grain{"1.03 0.6 0.6 block 4 4", {0.01, 0.001, -0.001, -0.01}, 0.0}}) {
+        std::vector<double> fx;
+        for (double z : g.heights) {
+            LAMMPS *lmp = make_lammps();
+            run(lmp,
+                {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                 "boundary f f f", "region box block -30 30 -30 30 -30 30 units box",
+                 "create_box 1 box", fmt::format("create_atoms 1 single 0.001 0 {} units box", z),
+                 "set atom 1 mass 1.0", std::string("set atom 1 shape ") + g.shape,
+                 "region c cylinder z 0 0 0.5 0 5 side in open 1 units box",
+                 "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+                 "linear_nohistory 0.0 0.0 damping mass_velocity region c",
+                 "run 0 post no"});
+            fx.push_back(fix_vector(lmp, "w", 0));
+            EXPECT_NEAR(fix_vector(lmp, "w", 1), 0.0, 1e-8) << g.shape << " z " << z;
+            destroy(lmp);
+        }
+        if (g.force > 0.0)
+            for (std::size_t k = 0; k < fx.size(); k++)
+                EXPECT_NEAR(fx[k], g.force, 1e-6) << g.shape << " z " << g.heights[k];
+        for (std::size_t k = 1; k < fx.size(); k++)
+            EXPECT_NEAR(fx[k], fx[0], 1e-6 * std::fabs(fx[0])) << g.shape << " z " << g.heights[k];
+        EXPECT_LT(std::fabs(fx[0]), 40.0) << g.shape;
+    }
+}
+
+// the ellipsoid 1.04 x 0.6 x 0.6 below a tube of diameter 1 open at both ends, 0.005 off its axis,
+// thrown up at 2.5 into its bottom rim (no damping, no friction): too slow to enter, it bounces
+// back with its energy 3.125 (helper-24: 2.087 where the side's contact replaced the rim's two
+// cuts beyond the open end, 2.679 with the rim point's plane)
+TEST(FixWallGranSuperellipsoid, grain_bouncing_off_an_open_rim_from_outside_keeps_its_energy)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *lmp = make_lammps();
+    run(lmp,
+        {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+         "boundary f f f", "region box block -30 30 -30 30 -30 30 units box", "create_box 1 box",
+         "create_atoms 1 single 0.005 0 -0.8 units box", "set atom 1 mass 1.0",
+         "set atom 1 shape 1.04 0.6 0.6 block 2 2", "velocity all set 0 0 2.5 units box",
+         "region c cylinder z 0 0 0.5 0 3 side in open 1 open 2 units box",
+         "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+         "linear_nohistory 0.0 0.0 damping mass_velocity region c",
+         "fix nve all nve/asphere", "timestep 1e-4", "compute rot all erotate/asphere",
+         "compute ke all ke", "variable e equal c_ke+c_rot", "thermo_style custom step v_e",
+         "run 30000 post no"});
+    const double e1 = lmp->input->variable->compute_equal("v_e");
+    if (verbose) std::cout << "bounce off the rim: energy 3.125 -> " << e1 << "\n";
+    EXPECT_LT(lmp->atom->v[0][2], 0.0); // it bounced back
+    EXPECT_EQ(fix_vector(lmp, "w", 2), 0.0);
+    EXPECT_NEAR(e1, 3.125, 1e-3 * 3.125);
+    destroy(lmp);
+}
+
 // a block 1.04 x 0.6 x 0.6 with a square-ish cross-section (block 4 3 and 2 4) jammed in a tube
 // of diameter 1, started 0.005 and 0.003 off the axis at rest (hooke, no damping, no friction):
 // its four edges along the tube press on the side. With two contacts per concave face it
