@@ -49,6 +49,15 @@ using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
+// the lines that integrate the grains (nve/asphere, time step dt) and define their energy v_e,
+// kinetic and rotational
+static std::vector<std::string> energy_lines(const std::string &dt)
+{
+    return {"fix nve all nve/asphere",         "timestep " + dt,
+            "compute rot all erotate/asphere", "compute ke all ke",
+            "variable e equal c_ke+c_rot",     "thermo_style custom step v_e"};
+}
+
 namespace {
 
 bool have_styles()
@@ -820,28 +829,17 @@ TEST(FixWallGranSuperellipsoid, grain_bouncing_past_an_open_end_keeps_its_energy
     };
     for (const Drop &g : {Drop{-0.05, 15.0}, Drop{-0.1, 30.0}}) {
         LAMMPS *lmp = make_lammps();
-        run(lmp, {"units lj",
-                  "atom_style ellipsoid superellipsoid",
-                  "atom_modify map array",
-                  "boundary f f f",
-                  "region box block -20 20 -20 20 -100 20 units box",
-                  "create_box 1 box",
-                  fmt::format("create_atoms 1 single {} 0 -0.5 units box", g.x),
-                  "set atom 1 mass 1.0",
-                  "set atom 1 shape 1.2 0.4 0.4 block 2 2",
-                  fmt::format("set atom 1 quat 0 1 0 {}", g.tilt),
-                  "velocity all set 0 0 -1 units box",
-                  "region c cylinder x 0 0 1.0 -5 0 side in open 2 units box",
-                  "comm_modify vel yes",
-                  "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
-                  "linear_nohistory 0.0 0.0 damping mass_velocity region c",
-                  "fix nve all nve/asphere",
-                  "timestep 2.5e-4",
-                  "compute rot all erotate/asphere",
-                  "compute ke all ke",
-                  "variable e equal c_ke+c_rot",
-                  "thermo_style custom step v_e",
-                  "run 0 post no"});
+        run(lmp,
+            {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+             "boundary f f f", "region box block -20 20 -20 20 -100 20 units box",
+             "create_box 1 box", fmt::format("create_atoms 1 single {} 0 -0.5 units box", g.x),
+             "set atom 1 mass 1.0", "set atom 1 shape 1.2 0.4 0.4 block 2 2",
+             fmt::format("set atom 1 quat 0 1 0 {}", g.tilt), "velocity all set 0 0 -1 units box",
+             "region c cylinder x 0 0 1.0 -5 0 side in open 2 units box", "comm_modify vel yes",
+             "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+             "linear_nohistory 0.0 0.0 damping mass_velocity region c"});
+        run(lmp, energy_lines("2.5e-4"));
+        run(lmp, {"run 0 post no"});
         const double e0 = lmp->input->variable->compute_equal("v_e");
         double contacts = 0.0;
         for (int chunk = 0; chunk < 80; chunk++) {
@@ -875,29 +873,19 @@ TEST(FixWallGranSuperellipsoid, grain_squeezed_out_of_an_open_tube_keeps_both_ri
     for (const char *motion : {"", " move v_zero NULL NULL"}) {
         for (double x0 : {0.005, 0.02}) {
             LAMMPS *lmp = make_lammps();
-            run(lmp, {"units lj",
-                      "atom_style ellipsoid superellipsoid",
-                      "atom_modify map array",
-                      "boundary f f f",
-                      "region box block -20 20 -20 20 -20 20 units box",
-                      "create_box 1 box",
-                      fmt::format("create_atoms 1 single {} 0 0.3 units box", x0),
-                      "set atom 1 mass 1.0",
-                      "set atom 1 shape 1.04 0.6 0.6 block 2 2",
-                      "velocity all set 0 0 -1 units box",
-                      "variable zero equal 0",
-                      std::string("region c cylinder z 0 0 0.5 0 5 side in open 1") + motion +
-                          " units box",
-                      "comm_modify vel yes",
-                      "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
-                      "linear_nohistory 0.0 0.0 damping mass_velocity region c",
-                      "fix nve all nve/asphere",
-                      "timestep 1e-4",
-                      "compute rot all erotate/asphere",
-                      "compute ke all ke",
-                      "variable e equal c_ke+c_rot",
-                      "thermo_style custom step v_e",
-                      "run 0 post no"});
+            run(lmp,
+                {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                 "boundary f f f", "region box block -20 20 -20 20 -20 20 units box",
+                 "create_box 1 box", fmt::format("create_atoms 1 single {} 0 0.3 units box", x0),
+                 "set atom 1 mass 1.0", "set atom 1 shape 1.04 0.6 0.6 block 2 2",
+                 "velocity all set 0 0 -1 units box", "variable zero equal 0",
+                 std::string("region c cylinder z 0 0 0.5 0 5 side in open 1") + motion +
+                     " units box",
+                 "comm_modify vel yes",
+                 "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+                 "linear_nohistory 0.0 0.0 damping mass_velocity region c"});
+            run(lmp, energy_lines("1e-4"));
+            run(lmp, {"run 0 post no"});
             const double e0 =
                 0.5 + 0.5 * k * ((0.02 + x0) * (0.02 + x0) + (0.02 - x0) * (0.02 - x0));
             EXPECT_NEAR(fix_vector(lmp, "w", 0), 2.0 * k * x0, 1e-9 * k) << motion << x0;
@@ -983,10 +971,9 @@ TEST(FixWallGranSuperellipsoid, grain_bouncing_off_an_open_rim_from_outside_keep
          "set atom 1 shape 1.04 0.6 0.6 block 2 2", "velocity all set 0 0 2.5 units box",
          "region c cylinder z 0 0 0.5 0 3 side in open 1 open 2 units box",
          "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
-         "linear_nohistory 0.0 0.0 damping mass_velocity region c",
-         "fix nve all nve/asphere", "timestep 1e-4", "compute rot all erotate/asphere",
-         "compute ke all ke", "variable e equal c_ke+c_rot", "thermo_style custom step v_e",
-         "run 30000 post no"});
+         "linear_nohistory 0.0 0.0 damping mass_velocity region c"});
+    run(lmp, energy_lines("1e-4"));
+    run(lmp, {"run 30000 post no"});
     const double e1 = lmp->input->variable->compute_equal("v_e");
     if (verbose) std::cout << "bounce off the rim: energy 3.125 -> " << e1 << "\n";
     EXPECT_LT(lmp->atom->v[0][2], 0.0); // it bounced back
@@ -1012,27 +999,17 @@ TEST(FixWallGranSuperellipsoid, block_jammed_in_a_tube_keeps_its_energy)
         for (const char *motion : {"", " move v_zero NULL NULL"}) {
             LAMMPS *lmp = make_lammps();
             run(lmp,
-                {"units lj",
-                 "atom_style ellipsoid superellipsoid",
-                 "atom_modify map array",
-                 "boundary f f f",
-                 "region box block -20 20 -20 20 -60 60 units box",
-                 "create_box 1 box",
-                 "create_atoms 1 single 0.005 0.003 0.3 units box",
-                 "set atom 1 mass 1.0",
-                 std::string("set atom 1 shape 1.04 0.6 0.6 ") + shape,
+                {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                 "boundary f f f", "region box block -20 20 -20 20 -60 60 units box",
+                 "create_box 1 box", "create_atoms 1 single 0.005 0.003 0.3 units box",
+                 "set atom 1 mass 1.0", std::string("set atom 1 shape 1.04 0.6 0.6 ") + shape,
                  "variable zero equal 0",
                  std::string("region c cylinder z 0 0 0.5 -50 50 side in") + motion + " units box",
                  "comm_modify vel yes",
                  "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
-                 "linear_nohistory 0.0 0.0 damping mass_velocity region c contacts",
-                 "fix nve all nve/asphere",
-                 "timestep 1e-4",
-                 "compute rot all erotate/asphere",
-                 "compute ke all ke",
-                 "variable e equal c_ke+c_rot",
-                 "thermo_style custom step v_e",
-                 "run 0 post no"});
+                 "linear_nohistory 0.0 0.0 damping mass_velocity region c contacts"});
+            run(lmp, energy_lines("1e-4"));
+            run(lmp, {"run 0 post no"});
             double early = 0.0, late = 0.0, most = 0.0;
             const int chunks = 1000, window = 100;
             for (int chunk = 0; chunk < chunks; chunk++) {
