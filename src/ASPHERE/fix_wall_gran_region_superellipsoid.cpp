@@ -1001,7 +1001,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             reported = reported ||
                 (j != k && faces[j].contact.radius != 0.0 && other == face_region);
           }
-          // the first contact, if the rim's circle or the side: the rim's second cut apart from it
+          // the first contact, if the rim's circle or the side: the rim's further cuts apart from it
           const SuperEllipsoid::WallContact *cut_by = nullptr;
           if (reported) {
             SuperEllipsoid::wall_contact_step(p.placed,

@@ -25,7 +25,8 @@ FixStyle(wall/gran/region/superellipsoid,FixWallGranRegionSuperellipsoid);
 namespace LAMMPS_NS {
 
 // fix wall/gran/region of superellipsoid particles: the faces of any LAMMPS region with
-// surfaces (moving, rotating, of variable shape), one contact per face and particle
+// surfaces (moving, rotating, of variable shape), one contact per face and particle, up to
+// four with a concave face or an open rim (region_slots())
 class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
  public:
   FixWallGranRegionSuperellipsoid(class LAMMPS *, int, char **);
