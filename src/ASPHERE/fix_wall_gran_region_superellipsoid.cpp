@@ -1091,6 +1091,14 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
           c.iterations = face_step.iterations + rim.iterations;
           c.off_face = face_step.off_face;
           rim_further(k, face_region, rdel, &rim, rc.radius, true);
+        } else if (inside_face && face_region->openflag) {
+          // the face's contact inside it, a further one stopped at an open end (a tilted grain
+          // with one end beyond it): that one the rim's cut apart from the contacts kept
+          bool stopped = false;
+          for (int j = nc; j < n; j++)
+            stopped = stopped ||
+                (first[j] == k && faces[j].step.geometry && faces[j].step.off_face);
+          if (stopped) rim_further(k, face_region, rdel, &c.contact, rc.radius, true);
         }
         curved = true;
       }

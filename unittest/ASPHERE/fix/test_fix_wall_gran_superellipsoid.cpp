@@ -920,17 +920,25 @@ TEST(FixWallGranSuperellipsoid, grain_squeezed_out_of_an_open_tube_keeps_both_ri
 // at its four vertical edges: two cuts of the same end gave 571.6 beyond the plane (a second
 // cut at the edge of the excluded arc, on the first's slope), and inside, the ascent started
 // from its end face's middle stayed there (a minimum of the depth, between the corners), 445.8
-// with a y force of -96.7. Now the same force on both sides of the plane, none along y
+// with a y force of -96.7; the ellipsoid 1.04 x 0.6 x 0.6 tilted by 5 degrees about y, its
+// lower end beyond the plane with the centre inside: that end's contact stopped at the open end
+// (the side's ascent at the face's end, off the symmetry plane: a y force of 8.7), now the rim's
+// cut. Now the same force on both sides of the plane (the ellipsoid's changes with the height,
+// by 3.5e-5 of itself between 1e-7 above and below), none along y
 TEST(FixWallGranSuperellipsoid, grains_across_an_open_rim_keep_all_their_cuts)
 {
     if (!have_styles()) GTEST_SKIP();
     struct Grain {
         const char *shape;
+        double tilt; // about y, degrees
         std::vector<double> heights;
-        double force; // the expected force, 0: not known in closed form
+        double force;  // the expected force, 0: not known in closed form
+        double spread; // of the forces at the heights, relative
     };
-    for (const Grain &g : {Grain{"1.03 0.3 0.3 block 8 2", {0.001, -1e-9, -0.003, -0.0095}, 20.0},
-                           Grain{"1.03 0.6 0.6 block 4 4", {0.01, 0.001, -0.001, -0.01}, 0.0}}) {
+    for (const Grain &g :
+         {Grain{"1.03 0.3 0.3 block 8 2", 0.0, {0.001, -1e-9, -0.003, -0.0095}, 20.0, 1e-6},
+          Grain{"1.03 0.6 0.6 block 4 4", 0.0, {0.01, 0.001, -0.001, -0.01}, 0.0, 1e-6},
+          Grain{"1.04 0.6 0.6 block 2 2", 5.0, {1e-7, -1e-7}, 0.0, 1e-4}}) {
         std::vector<double> fx;
         for (double z : g.heights) {
             LAMMPS *lmp = make_lammps();
@@ -939,6 +947,7 @@ TEST(FixWallGranSuperellipsoid, grains_across_an_open_rim_keep_all_their_cuts)
                  "boundary f f f", "region box block -30 30 -30 30 -30 30 units box",
                  "create_box 1 box", fmt::format("create_atoms 1 single 0.001 0 {} units box", z),
                  "set atom 1 mass 1.0", std::string("set atom 1 shape ") + g.shape,
+                 fmt::format("set atom 1 quat 0 1 0 {}", g.tilt),
                  "region c cylinder z 0 0 0.5 0 5 side in open 1 units box",
                  "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
                  "linear_nohistory 0.0 0.0 damping mass_velocity region c",
@@ -951,7 +960,8 @@ TEST(FixWallGranSuperellipsoid, grains_across_an_open_rim_keep_all_their_cuts)
             for (std::size_t k = 0; k < fx.size(); k++)
                 EXPECT_NEAR(fx[k], g.force, 1e-6) << g.shape << " z " << g.heights[k];
         for (std::size_t k = 1; k < fx.size(); k++)
-            EXPECT_NEAR(fx[k], fx[0], 1e-6 * std::fabs(fx[0])) << g.shape << " z " << g.heights[k];
+            EXPECT_NEAR(fx[k], fx[0], g.spread * std::fabs(fx[0]))
+                << g.shape << " z " << g.heights[k];
         EXPECT_LT(std::fabs(fx[0]), 40.0) << g.shape;
     }
 }
