@@ -833,6 +833,10 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
   SphereFace sphere_face;
   CylinderFace cylinder_face;
   ConeFace cone_face;
+  // the searches for the further contacts of a particle that spans a concave face start from
+  // all seeds (the deepest few may all lie at its first contact, the other side's missed)
+  SuperEllipsoid::WallStepSettings spanning = *settings;
+  spanning.surface.starts = SuperEllipsoid::detail::MAX_SEEDS;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
 
@@ -925,8 +929,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
     // kept where they lie inside the face apart from the rim's, the others the rim's further
     // cuts, each apart from the contacts before it (a flat face across the rim cut at both its
     // edges, a block spanning the rim at its four edges, with the centre on either side of the
-    // open face's plane), the cuts' radius wall_radius, while the ones before are in touch;
-    // none without rim
+    // open face's plane; the slots in turn), the cuts' radius wall_radius; none without rim
     const auto rim_further = [&](int k, Region *face_region, const double *rdel,
                                  const SuperEllipsoid::WallContact *rim, double wall_radius,
                                  bool stepped) {
@@ -941,12 +944,12 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         if (!stepped) s2.was_touching = further[WallCache::TOUCH] != 0.0;
         if (rim && stepped && s2.geometry && s2.touching && s2.converged && !s2.off_face &&
             (s2.contact.point - rim->point).norm() > apart) {
-          if (ntaken == rank[j]) taken[ntaken++] = s2.contact;
+          taken[ntaken++] = s2.contact;
           continue;
         }
         SuperEllipsoid::WallContact cut;
-        if (rim && ntaken == rank[j] &&
-            rim_contact(face_region, p.placed.body, rdel, cut, taken, ntaken) && cut.touching) {
+        if (rim && rim_contact(face_region, p.placed.body, rdel, cut, taken, ntaken) &&
+            cut.touching) {
           cut.wall_radius = wall_radius;
           further[WallCache::TOUCH] = s2.was_touching ? 1.0 : 0.0;
           SuperEllipsoid::wall_contact_step(p.placed, cut, further, *settings, s2);
@@ -1033,25 +1036,31 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       } else {
         const double touched = cache[WallCache::TOUCH];
         // the face's contact and that of its second contact, if any, with the oracle
-        // (a third and fourth only while the ones before are in touch, apart from them all)
+        // (a third and fourth searched while the ones before are in touch, apart from those in
+        // touch, and followed while they are: a further contact in touch stays when the first
+        // lets go)
         const auto solve = [&](const auto &oracle) {
           SuperEllipsoid::wall_surface_step(p.placed, oracle, cache, *settings, c);
           Vec3 also[SuperEllipsoid::MAX_FACE_CONTACTS];
           int nalso = 0;
           bool chain = c.geometry && c.touching;
+          const SuperEllipsoid::WallStepSettings &further_set =
+              (radius[i] >= -0.25 * rc.radius) ? spanning : *settings;
           for (int j = nc; j < n; j++) {
             if (first[j] != k) continue;
             WallStep &further = faces[j].step;
             double *cache_j = &history[i][slot[j] * slot_size];
-            if (rank[j] == 1 || chain)
-              SuperEllipsoid::wall_second_step(p.placed, oracle, c, cache_j, *settings, approach,
+            if (rank[j] == 1 || chain || cache_j[WallCache::TOUCH] != 0.0) {
+              SuperEllipsoid::wall_second_step(p.placed, oracle, c, cache_j, further_set, approach,
                                                further, also, nalso);
-            else {
-              further.was_touching = cache_j[WallCache::TOUCH] != 0.0;
+            } else {
+              further.was_touching = false;
               forget(j);
             }
-            chain = chain && further.geometry && further.touching;
-            if (chain) also[nalso++] = further.contact.point;
+            const bool in_touch = further.geometry && further.touching;
+            chain = chain && in_touch;
+            if (in_touch && nalso < SuperEllipsoid::MAX_FACE_CONTACTS - 2)
+              also[nalso++] = further.contact.point;
           }
         };
         const double rdel[3] = {rc.delx, rc.dely, rc.delz};

@@ -265,7 +265,7 @@ WallContact second_surface_contact(const Body &b, const Surface &surface, const 
 // the same farther than apart from each of the count points taken (the contacts followed: a
 // particle that spans a concave face can touch it in more places, a block in a tube at its
 // four edges); with more than one taken, from all 15 seeds (the 4 deepest may all lie at the
-// contacts taken)
+// contacts taken); set.starts more than 4: as many seeds for the second too
 template <class Surface>
 WallContact second_surface_contact(const Body &b, const Surface &surface, const Vec3 *taken,
                                    int count, double apart, const WallSettings &set);
@@ -929,7 +929,8 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
 {
   WallSettings all = set;
   all.seeds = true;
-  all.starts = (count > 1) ? detail::MAX_SEEDS : detail::MAX_STARTS;
+  all.starts = std::min(std::max(set.starts, (count > 1) ? detail::MAX_SEEDS : detail::MAX_STARTS),
+                        detail::MAX_SEEDS);
   detail::WallPoint start[detail::MAX_SEEDS], best;
   const int starts = detail::cold_starts(b, surface, all, start, all.starts);
   WallStatus status = WallStatus::NO_SURFACE;
@@ -1111,9 +1112,8 @@ namespace detail {
     const double max_turn = set.max_step * b.shape->avg_radius / f.R;
     if (std::isnan(cur.theta)) cur.theta = fr.angle(cur.u);
     for (int it = 0; it < set.max_iterations; ++it, ++iterations) {
-      const double D2 = (cur.residual <= set.angle_tol && !(cold && it == 0))
-          ? 0.0
-          : ray_curvature(b, f, cur);
+      const double D2 =
+          (cur.residual <= set.angle_tol && !(cold && it == 0)) ? 0.0 : ray_curvature(b, f, cur);
       if (cur.residual <= set.angle_tol && !(cold && it == 0 && D2 > 0.0))
         return WallStatus::CONVERGED;
       double step = std::copysign(max_turn, cur.D1);
@@ -1319,8 +1319,9 @@ namespace detail {
     const detail::RayFrame fr = detail::ray_frame(f);
     // as second_surface_contact(), with the same seeds, their depths and the same gain
     detail::RaySeed seed[detail::MAX_SEEDS];
-    const int count =
-        detail::ray_seeds(b, f, (ntaken > 1) ? detail::MAX_SEEDS : detail::MAX_STARTS, seed);
+    const int wanted = std::min(
+        std::max(set.starts, (ntaken > 1) ? detail::MAX_SEEDS : detail::MAX_STARTS), MAX_SEEDS);
+    const int count = detail::ray_seeds(b, f, wanted, seed);
     WallStatus status = WallStatus::NO_SURFACE;
     int iterations = 0;
     const double gain = 0.25 * b.shape->bound_radius;

@@ -1043,6 +1043,40 @@ TEST(FixWallGranSuperellipsoid, block_jammed_in_a_tube_keeps_its_energy)
     }
 }
 
+// a block 0.8 x 0.5 x 0.5 (block 4 4) dropped spinning into a cone of radius 0.3 to 1 (helper-25;
+// undamped, frictionless): it spans the cone's side where it bounces, with up to three contacts
+// at once; the third was dropped, 0.0017 deep, where the first let go (a further contact was
+// followed only while the ones before it touched): energy 0.51097 -> 0.49679. Now a further
+// contact in touch is followed on its own: the energy after the bounces is the energy before
+TEST(FixWallGranSuperellipsoid, block_bouncing_in_a_cone_keeps_its_energy)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+              "boundary f f f", "region box block -30 30 -30 30 -30 30 units box",
+              "create_box 1 box", "create_atoms 1 single 0 0 3 units box", "set atom 1 mass 1.0",
+              "set atom 1 shape 0.8 0.5 0.5 block 4 4", "velocity all set 0.1 0.05 -1 units box",
+              "set atom 1 angmom 0.01 0.02 0", "region c cone z 0 0 0.3 1.0 0 5 side in units box",
+              "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+              "linear_nohistory 0.0 0.0 damping mass_velocity region c contacts"});
+    run(lmp, energy_lines("1e-4"));
+    run(lmp, {"run 0 post no"});
+    const double e0 = lmp->input->variable->compute_equal("v_e");
+    double most     = 0.0;
+    for (int chunk = 0; chunk < 400; chunk++) {
+        run(lmp, {"run 100 pre no post no"});
+        most = std::max(most, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
+    }
+    const double e1 = lmp->input->variable->compute_equal("v_e");
+    if (verbose)
+        std::cout << "block in a cone: energy " << e0 << " -> " << e1 << ", contacts at most "
+                  << most << "\n";
+    EXPECT_EQ(fix_vector(lmp, "w", 2), 0.0); // in flight at the end
+    EXPECT_GE(most, 3.0);
+    EXPECT_NEAR(e1, e0, 1e-4 * e0);
+    destroy(lmp);
+}
+
 // a (4,3) grain falling through a static open hopper cone (helper-21): the search for the
 // second contact of the concave side was skipped by its own clearance (a seed a quarter
 // bounding radius from the wall, no ascent gaining more than that: the search's evidence, no
