@@ -425,6 +425,8 @@ bool FixWallGranRegionSuperellipsoid::screened(int i, double cutoff) const
    screened(); a face at the cutoff or nearer: the query within cutoff itself
 ------------------------------------------------------------------------- */
 
+static void axis_in_space(Region *r, int along, Vec3 &origin, Vec3 &axis);
+
 int FixWallGranRegionSuperellipsoid::faces_in_reach(int i, double cutoff, bool screen_it)
 {
   const double *xi = atom->x[i];
@@ -454,7 +456,25 @@ int FixWallGranRegionSuperellipsoid::faces_in_reach(int i, double cutoff, bool s
       return 0;
     }
   }
-  return region->surface(xi[0], xi[1], xi[2], cutoff);
+  const int found = region->surface(xi[0], xi[1], xi[2], cutoff);
+  // a centre exactly on the axis of a cylinder or cone region: LAMMPS reports no point of its
+  // side there (no nearest point), and a grain wider than the tube would pass it unopposed;
+  // asked a round-off length off the axis, normal to it (the caps' contacts are the same: the
+  // shift lies in their planes; not for a cone of variable shape, whose axis is found anew at
+  // each use)
+  for (int k = 0; k < found; k++)
+    if (region->contact[k].radius != 0.0) return found;
+  RegionAxis *known = region->varshape ? nullptr : known_axis(region);
+  if (!known) return found;
+  Vec3 origin, axis;
+  axis_in_space(region, known->axis, origin, axis);
+  const Vec3 x(xi[0], xi[1], xi[2]);
+  Vec3 d = x - known->on_axis(known->point[known->axis]);
+  d -= d.dot(axis) * axis;
+  const double rb = atom->radius[i];
+  if (!(d.norm() <= 1.0e-12 * rb)) return found;
+  const Vec3 q = x + 1.0e-9 * rb * axis.unitOrthogonal();
+  return region->surface(q[0], q[1], q[2], cutoff);
 }
 
 /* ----------------------------------------------------------------------

@@ -1077,6 +1077,37 @@ TEST(FixWallGranSuperellipsoid, block_bouncing_in_a_cone_keeps_its_energy)
     destroy(lmp);
 }
 
+// a cube 0.8 (n = 8) centred exactly on the axis of a tube of diameter 1 (helper-25), its four
+// vertical edges 0.0187 into the side, spinning about the axis: LAMMPS' cylinder reports no point
+// of its side for a centre on its axis, and the cube had no contact in 40000 steps (its edges
+// turned through the wall unopposed). The region is now asked a round-off length off the axis:
+// four contacts at every step, static and moving tube
+TEST(FixWallGranSuperellipsoid, grain_centred_on_a_tube_axis_touches_it)
+{
+    if (!have_styles()) GTEST_SKIP();
+    for (const char *motion : {"", " move v_zero NULL NULL"}) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                  "boundary f f f", "region box block -30 30 -30 30 -30 30 units box",
+                  "create_box 1 box", "create_atoms 1 single 0 0 0 units box",
+                  "set atom 1 mass 1.0", "set atom 1 shape 0.8 0.8 0.8 block 8 8",
+                  "set atom 1 angmom 0 0 0.3", "variable zero equal 0",
+                  std::string("region c cylinder z 0 0 0.5 -50 50 side in") + motion + " units box",
+                  "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+                  "linear_nohistory 0.0 0.0 damping mass_velocity region c contacts",
+                  "fix nve all nve/asphere", "timestep 1e-4", "run 0 post no"});
+        EXPECT_EQ(lmp->modify->get_fix_by_id("w")->array_atom[0][0], 4.0) << motion;
+        double fewest = 4.0;
+        for (int chunk = 0; chunk < 20; chunk++) {
+            run(lmp, {"run 100 pre no post no"});
+            fewest = std::min(fewest, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
+        }
+        EXPECT_EQ(fewest, 4.0) << motion;
+        EXPECT_LT(std::hypot(lmp->atom->x[0][0], lmp->atom->x[0][1]), 1e-9) << motion;
+        destroy(lmp);
+    }
+}
+
 // a (4,3) grain falling through a static open hopper cone (helper-21): the search for the
 // second contact of the concave side was skipped by its own clearance (a seed a quarter
 // bounding radius from the wall, no ascent gaining more than that: the search's evidence, no
