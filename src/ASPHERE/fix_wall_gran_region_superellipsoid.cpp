@@ -456,7 +456,7 @@ int FixWallGranRegionSuperellipsoid::faces_in_reach(int i, double cutoff, bool s
       return 0;
     }
   }
-  const int found = region->surface(xi[0], xi[1], xi[2], cutoff);
+  int found = region->surface(xi[0], xi[1], xi[2], cutoff);
   // a centre exactly on the axis of a cylinder or cone region: LAMMPS reports no point of its
   // side there (no nearest point), and a grain wider than the tube would pass it unopposed;
   // asked a round-off length off the axis, normal to it (the caps' contacts are the same: the
@@ -464,7 +464,10 @@ int FixWallGranRegionSuperellipsoid::faces_in_reach(int i, double cutoff, bool s
   // each use)
   for (int k = 0; k < found; k++)
     if (region->contact[k].radius != 0.0) return found;
+  // (the first search for the axis asks the region itself: the centre's faces asked again)
+  const std::size_t axes_known = axes.size();
   RegionAxis *known = region->varshape ? nullptr : known_axis(region);
+  if (axes.size() != axes_known) found = region->surface(xi[0], xi[1], xi[2], cutoff);
   if (!known) return found;
   Vec3 origin, axis;
   axis_in_space(region, known->axis, origin, axis);
