@@ -851,8 +851,9 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
   Scratch &s = scratch[0];
   Particle p;
   std::vector<int> iwall(tmax);
-  std::vector<int> first(tmax);    // of each further contact, its face
-  std::vector<int> rank(tmax);     // and its rank: 1 its second contact, 2 its third, ...
+  std::vector<int> first(tmax);            // of each further contact, its face
+  std::vector<int> rank(tmax);             // and its rank: 1 its second contact, 2 its third, ...
+  std::vector<Region *> open_rim(tmax);    // of each flat face of a region with open faces
   SphereFace sphere_face;
   CylinderFace cylinder_face;
   ConeFace cone_face;
@@ -887,15 +888,15 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
     for (int k = 0; k < nc; k++) {
       faces[k].contact = region->contact[k];
       iwall[k] = region->contact[k].iwall;
-      bool open_rim = false;
+      open_rim[k] = nullptr;
       if (region->contact[k].radius == 0.0) {
         Region *face_region;
         int face_wall;
         bool flip;
         face_of(region, iwall[k], face_region, face_wall, flip);
-        open_rim = face_region->openflag != 0;
+        if (face_region->openflag) open_rim[k] = face_region;
       }
-      if (region->contact[k].radius < 0.0 || open_rim) {
+      if (region->contact[k].radius < 0.0 || open_rim[k]) {
         faces[n].contact = region->contact[k];
         iwall[n] = SECOND_KEY + iwall[k];
         rank[n] = 1;
@@ -904,14 +905,8 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
     }
     for (int k = 0; k < nc; k++) {
       const double rk = region->contact[k].radius;
-      bool spans = rk < 0.0 && radius[i] >= -0.25 * rk;
-      if (rk == 0.0 && !spans) {
-        Region *face_region;
-        int face_wall;
-        bool flip;
-        face_of(region, iwall[k], face_region, face_wall, flip);
-        spans = face_region->openflag && spans_rim(face_region, radius[i]);
-      }
+      const bool spans = (rk < 0.0 && radius[i] >= -0.25 * rk) ||
+          (open_rim[k] && spans_rim(open_rim[k], radius[i]));
       if (!spans) continue;
       for (int m = 2; m < SuperEllipsoid::MAX_FACE_CONTACTS; m++) {
         faces[n].contact = region->contact[k];
