@@ -1277,6 +1277,84 @@ TEST(SuperellipsoidWall, further_contacts_of_a_block_in_a_tube)
   }
 }
 
+// the search for a further contact in one dimension stops an ascent at the first step that
+// ends near a contact taken (WallSettings::stop_at_taken): the same further contacts as
+// ascending each start to its end. Grains of every class against the inside of cylinders and
+// cones from 0.7 to 20 bounding radii, touching by up to 0.3 of it, a third of them with a
+// body axis within 0.1 rad of the radius (a face across the wall: two deepest points, the
+// case of the silo example), the further contacts in turn with those found taken
+template <class Face>
+void check_stop_at_taken(const Body &b, const Face &face, int &cases, int &stopped)
+{
+  const double apart = 0.25 * b.shape->avg_radius;
+  WallSettings full;
+  full.stop_at_taken = false;
+  const WallContact first = surface_contact(b, face, {false, Vec3::Zero()});
+  if (!first.touching || first.status != WallStatus::CONVERGED) return;
+  Vec3 taken[4] = {first.point};    // MAX_FACE_CONTACTS of a face (superellipsoid_protocol.h)
+  for (int count = 1; count < 4; ++count) {
+    const WallContact fast = second_surface_contact(b, face, taken, count, apart, WallSettings());
+    const WallContact slow = second_surface_contact(b, face, taken, count, apart, full);
+    ++cases;
+    if (fast.iterations < slow.iterations) ++stopped;
+    EXPECT_LE(fast.iterations, slow.iterations);
+    EXPECT_EQ(fast.status, slow.status) << cases;
+    EXPECT_EQ(fast.touching, slow.touching) << cases;
+    EXPECT_EQ(fast.overlap, slow.overlap) << cases;
+    EXPECT_EQ(fast.point, slow.point) << cases;
+    EXPECT_EQ(fast.normal, slow.normal) << cases;
+    if (!slow.touching) return;
+    taken[count] = slow.point;
+  }
+}
+
+TEST(SuperellipsoidWall, further_contact_search_stops_at_taken_contacts)
+{
+  Random rng(71);
+  int cases = 0, stopped = 0;
+  for (const ShapeClass &sc : shape_classes()) {
+    for (int t = 0; t < 1000; ++t) {
+      const Shape s = sc.make(rng);
+      const double rb = s.bound_radius;
+      const double R = log_uniform(rng, 0.7, 20.0) * rb;
+      const Vec3 axis = rng.unit();
+      const Vec3 e = radial(rng, axis);
+      Mat3 rot = rng.rotation();
+      if (t % 3 == 0) {    // body axis k along e, turned by up to 0.1 rad
+        const int k = t % 9 / 3;
+        rot = Eigen::AngleAxisd(rng.uniform(0.0, 0.1), rng.unit()).toRotationMatrix() *
+            Eigen::Quaterniond::FromTwoVectors(Vec3::Unit(k), e).toRotationMatrix() *
+            Eigen::AngleAxisd(rng.uniform(0.0, 2.0 * M_PI), Vec3::Unit(k)).toRotationMatrix();
+      }
+      const double delta = log_uniform(rng, 1e-5, 0.3) * rb;
+      if (t % 2 == 0) {
+        const CylinderFace face = {Vec3::Zero(), axis, Vec3::Zero(), -50.0 * rb, 50.0 * rb, R,
+                                   true,         false, false};
+        const double d = R - support_function(s, rot.transpose() * e) + delta;
+        check_stop_at_taken(Body{&s, d * e, rot}, face, cases, stopped);
+      } else {
+        const double alpha = rng.uniform(5.0, 40.0) * M_PI / 180.0, ca = std::cos(alpha),
+                     sa = std::sin(alpha), s0 = R / std::tan(alpha);
+        ConeFace face;
+        face.axis_point = s0 * axis;
+        face.axis = axis;
+        face.R = R;
+        face.cos_a = ca;
+        face.sin_a = sa;
+        face.lo = -0.95 * s0;
+        face.hi = 3.0 * s0;
+        face.radius = -2.0 * R;
+        const Vec3 n = ca * e - sa * axis, W = s0 * axis + R * e;
+        const Body b = {&s, W - (support_function(s, rot.transpose() * n) - delta) * n, rot};
+        check_stop_at_taken(b, face, cases, stopped);
+      }
+    }
+  }
+  std::printf("further contact searches: %d, %d of them stopped at a contact taken\n", cases,
+              stopped);
+  EXPECT_GT(stopped, cases / 4);
+}
+
 // inside a cone (ConeFace, the particle's bounding sphere between the side's rims) the same
 // one-dimensional solution as inside a cylinder, along the side's outward normal w = cos(alpha)
 // u - sin(alpha) axis: cold against the brute force with the test's own cone (ConeWall) and
