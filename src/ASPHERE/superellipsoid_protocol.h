@@ -497,7 +497,8 @@ inline bool wall_second_step(const PlacedBody &p, const Surface &surface, const 
       } else if (countdown < 0.0) {
         cache[C::DEPTH] = countdown + 1.0;
       } else if (!kept && !out.contact.touching && first.contact.status == WallStatus::CONVERGED) {
-        const SecondBounds bounds = second_contact_bounds(p.body, surface, first.contact.point);
+        const SecondBounds bounds =
+            second_contact_bounds(p.body, surface, first.contact.point, approach);
         cache[C::CLEARANCE] = bounds.clearance;
         cache[C::MARGIN] = bounds.margin;
         cache[C::DEPTH] = bounds.depth;

@@ -305,11 +305,13 @@ WallContact second_surface_contact(const Body &b, const ConeFace &face, const Ve
 //   -(depth - s) < 0, and is below that elsewhere, so that every converged ascent of
 //   second_surface_contact() that ends in contact ends at the first contact (the search finds
 //   no second contact).
+// motion: how far a point of the particle moves in a step, if known (else negative): the
+// margin is then sized for some 64 steps of it rather than for 2% of the average radius.
 struct SecondBounds {
   double clearance = 0.0, margin = 0.0, depth = 0.0;
 };
 template <class Surface>
-SecondBounds second_contact_bounds(const Body &, const Surface &, const Vec3 &)
+SecondBounds second_contact_bounds(const Body &, const Surface &, const Vec3 &, double = -1.0)
 {
   return SecondBounds();
 }
@@ -317,8 +319,10 @@ template <class Surface> bool bounds_apply(const Body &, const Surface &)
 {
   return false;
 }
-SecondBounds second_contact_bounds(const Body &b, const CylinderFace &face, const Vec3 &first);
-SecondBounds second_contact_bounds(const Body &b, const ConeFace &face, const Vec3 &first);
+SecondBounds second_contact_bounds(const Body &b, const CylinderFace &face, const Vec3 &first,
+                                   double motion = -1.0);
+SecondBounds second_contact_bounds(const Body &b, const ConeFace &face, const Vec3 &first,
+                                   double motion = -1.0);
 bool bounds_apply(const Body &b, const CylinderFace &face);
 bool bounds_apply(const Body &b, const ConeFace &face);
 
@@ -1407,7 +1411,10 @@ inline WallContact second_surface_contact(const Body &b, const ConeFace &f, cons
       over the ranges of |d_k| and |t_k| on I widened by psi, the largest rotation of the
       margin's motion (|omega| dt <= approach / r_b), and u.(X - A) >= (min_I w.(X1 - A) +
       sin(alpha) axis.(X - A)) / cos(alpha) less what that motion can take. The margin: that
-      motion, at most 2% of the average radius and less than the depth below (0 for no
+      motion, its target 2% of the average radius, or with the motion of a step 64 times that
+      (at least 1e-6 of the average radius, at most 2%: a rotation psi of a few steps' widens
+      the ranges far less, so that a face whose flat band lies near the first contact's
+      directions can still be concave on I), and less than the depth below (0 for no
       concavity): outside I, D stays below -(depth - moved) < 0, no point there in contact.
    2. Outside I: D < -depth. Between two sampled directions u_a, u_b (an arc of width W), u =
       l_a u_a + l_b u_b, l_a, l_b >= 0, l_a + l_b <= kappa = 1 / cos(W/2), so that g(u) <=
@@ -1416,7 +1423,7 @@ inline WallContact second_surface_contact(const Body &b, const ConeFace &f, cons
       each side up to where the bounding sphere's bound cos(alpha) |c_perp| cos(theta -
       theta_c) - sin(alpha) axis.(c - A) + r_b takes over for the rest of the circle.
       With the samples at tau = 0 and +-Delta the same bound on I gives the clearance.
-   Delta puts D at about -(D1 + 2%) of the average radius at its ends for Q << E (D1 the first
+   Delta puts D at about -(D1 + target) at its ends for Q << E (D1 the first
    contact's depth). Upper bounds of g from support_lanes<N, true>; all less 1e-12 of the scale.
 ------------------------------------------------------------------------- */
 
@@ -1495,7 +1502,7 @@ namespace detail {
   }
 
   template <class Face>
-  inline SecondBounds ray_bounds(const Body &b, const Face &f, const Vec3 &first)
+  inline SecondBounds ray_bounds(const Body &b, const Face &f, const Vec3 &first, double motion)
   {
     SecondBounds out;
     const Shape &s = *b.shape;
@@ -1512,7 +1519,9 @@ namespace detail {
     const double scale = f.R + rb + rho_c + std::fabs(sc);
     const double slack = 1e-12 * scale;
     const double D1 = ray_direction(f, u1).dot(d1) - E;
-    const double target = 0.02 * s.avg_radius;
+    const double target = (motion >= 0.0)
+        ? std::min(0.02 * s.avg_radius, std::max(64.0 * motion, 1e-6 * s.avg_radius))
+        : 0.02 * s.avg_radius;
     const double delta = std::sqrt(3.5 * (std::max(D1, 0.0) + target) / E);
     if (!(delta < 0.25 * M_PI)) return out;
 
@@ -1560,6 +1569,9 @@ namespace detail {
     // samples in all
     const double level = E - std::max(target, -0.5 * D1);
     int budget = 24;
+    // a sample at or beyond the wall (g >= E): outside I it proves nothing (the result all
+    // zero), on I no clearance; not sampled further
+    bool hopeless = false;
     const auto arc = [&](double a, double b, double ga, double gb) {
       double top = -std::numeric_limits<double>::infinity();
       struct Piece {
@@ -1569,6 +1581,8 @@ namespace detail {
       stack[n++] = {a, b, ga, gb};
       while (n > 0) {
         const Piece p = stack[--n];
+        hopeless = hopeless || std::max(p.ga, p.gb) >= E;
+        if (hopeless) break;
         const double bound_here = piece(p.b - p.a, p.ga, p.gb);
         if (bound_here <= level || budget <= 0 || n + 2 > 32 || p.b - p.a < 1e-3) {
           top = std::max(top, bound_here);
@@ -1599,9 +1613,11 @@ namespace detail {
         const double g_next = bound(sign * next);
         outside =
             std::max(outside, side ? arc(-next, -offset, g_next, g) : arc(offset, next, g, g_next));
+        if (hopeless) return out;
         offset = next;
         g = g_next;
       }
+      if (g >= E) return out;
       outside = std::max(outside, g);
       reach[side] = offset;
     }
@@ -1614,9 +1630,11 @@ namespace detail {
       out.margin = std::max(std::min(target, depth) - slack, 0.0);
       out.depth = depth;
     }
+    // the first contact touching: g(0) >= E + D1 >= E, no clearance
+    if (D1 >= 0.0) return out;
     const double g0 = bound(0.0);
     const double inside = std::max(arc(-delta, 0.0, edge[1], g0), arc(0.0, delta, g0, edge[0]));
-    out.clearance = std::max(E - std::max(outside, inside) - slack, 0.0);
+    if (!hopeless) out.clearance = std::max(E - std::max(outside, inside) - slack, 0.0);
     return out;
   }
 }    // namespace detail
@@ -1631,13 +1649,14 @@ inline bool bounds_apply(const Body &b, const ConeFace &f)
   return detail::ray_applies(b, f, true);
 }
 inline SecondBounds second_contact_bounds(const Body &b, const CylinderFace &face,
-                                          const Vec3 &first)
+                                          const Vec3 &first, double motion)
 {
-  return bounds_apply(b, face) ? detail::ray_bounds(b, face, first) : SecondBounds();
+  return bounds_apply(b, face) ? detail::ray_bounds(b, face, first, motion) : SecondBounds();
 }
-inline SecondBounds second_contact_bounds(const Body &b, const ConeFace &face, const Vec3 &first)
+inline SecondBounds second_contact_bounds(const Body &b, const ConeFace &face, const Vec3 &first,
+                                          double motion)
 {
-  return bounds_apply(b, face) ? detail::ray_bounds(b, face, first) : SecondBounds();
+  return bounds_apply(b, face) ? detail::ray_bounds(b, face, first, motion) : SecondBounds();
 }
 
 /* ---------------------------------------------------------------------- */

@@ -1681,6 +1681,11 @@ bool single_maximum_above(const std::vector<double> &D, double level, double sla
 }
 }    // namespace
 
+// every third case with the margin's motion scale of a step (second_contact_bounds()'s
+// motion: the margin's target 64 times it, down to 1e-6 of the average radius), the others
+// with the fixed target (2% of the average radius)
+int step_margins = 0;
+
 template <class Face>
 void check_second_bounds(Random &rng, const char *name, int t, const Face &face, const Body &b,
                          int &margins, int &clearances)
@@ -1689,12 +1694,15 @@ void check_second_bounds(Random &rng, const char *name, int t, const Face &face,
   const double rb = s.bound_radius, apart = 0.25 * s.avg_radius;
   const WallContact first = surface_contact(b, face, {false, Vec3::Zero()});
   if (first.status != WallStatus::CONVERGED || !bounds_apply(b, face)) return;
-  const SecondBounds bounds = second_contact_bounds(b, face, first.point);
+  const double motion = (t % 3 == 2) ? log_uniform(rng, 1e-10, 1e-3) * rb : -1.0;
+  const SecondBounds bounds = second_contact_bounds(b, face, first.point, motion);
   EXPECT_GE(bounds.clearance, 0.0);
   EXPECT_GE(bounds.margin, 0.0);
   if (bounds.margin > 0.0) EXPECT_LE(bounds.margin, bounds.depth) << name << " " << t;
+  if (motion >= 0.0) EXPECT_LE(bounds.margin, std::max(64.0 * motion, 1e-6 * s.avg_radius));
   if (bounds.clearance > 0.0) ++clearances;
   if (bounds.margin > 0.0) ++margins;
+  if (bounds.margin > 0.0 && motion >= 0.0) ++step_margins;
   if (!(bounds.margin > 0.0) && !(bounds.clearance > 0.0)) return;
   for (int m = 0; m < 4; ++m) {
     // a motion by `moved` (m = 0: none), split between a translation and a turn
@@ -1830,6 +1838,9 @@ TEST(SuperellipsoidWall, second_contact_bounds_hold)
   std::printf("[ INFO ] second-contact bounds, two maxima near the wall: %d cases, margin in %d\n",
               pairs, pair_margins);
   EXPECT_GT(pairs, 50);
+  std::printf("[ INFO ] second-contact bounds with the motion of a step: margin in %d\n",
+              step_margins);
+  EXPECT_GT(step_margins, 20);
 }
 
 // ---- the contact of a rim's circle (circle_contact())
