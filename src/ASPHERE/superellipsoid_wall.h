@@ -243,9 +243,6 @@ struct WallSettings {
   // concave wall of comparable radius can have several local deepest points
   bool seeds = true;
   int starts = 3;
-  // the one-dimensional search for a further contact stops an ascent at the first step that
-  // ends within `apart` of a contact taken (false: each ascent to its end; the tests compare)
-  bool stop_at_taken = true;
 };
 
 // The deepest point of the particle beyond a wall surface given by the oracle (see above):
@@ -1111,15 +1108,10 @@ namespace detail {
   // line of the particle, the middle of a face across the wall, can be a minimum of D, D' = 0
   // there exactly: a block centred in a tube started from its end face's middle, between the
   // corners that touch); at a minimum the ascent turns by a step and goes on
-  //
-  // taken (ntaken of them): the search for a further contact stops (*stopped) at a step that
-  // ends within `apart` of a contact taken: it climbs to that contact (D rises along the
-  // ascent; passing a maximum takes a step across it), where the search would drop its result
   template <class Face>
   inline WallStatus ray_ascend(const Body &b, const Face &f, const RayFrame &fr,
                                const WallSettings &set, RayPoint &cur, int &iterations,
-                               bool cold = false, const Vec3 *taken = nullptr, int ntaken = 0,
-                               double apart = 0.0, bool *stopped = nullptr)
+                               bool cold = false)
   {
     const double max_turn = set.max_step * b.shape->avg_radius / f.R;
     if (std::isnan(cur.theta)) cur.theta = fr.angle(cur.u);
@@ -1145,10 +1137,6 @@ namespace detail {
         return (cur.residual <= set.floor_tol) ? WallStatus::CONVERGED : WallStatus::NOT_CONVERGED;
       const double before = cur.residual;
       cur = trial;
-      if (ntaken > 0 && near_taken(cur.x, taken, ntaken, apart)) {
-        *stopped = true;
-        return WallStatus::NOT_CONVERGED;
-      }
       if (cur.residual <= set.floor_tol && cur.residual > 0.5 * before) {
         ++iterations;
         return WallStatus::CONVERGED;
@@ -1348,10 +1336,7 @@ namespace detail {
       detail::RayPoint p;
       detail::ray_start(b, f, seed[k], p);
       if (near_taken(p.x, taken, ntaken, apart)) continue;    // its first step is at a contact
-      bool stopped = false;
-      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations, true, taken,
-                                               set.stop_at_taken ? ntaken : 0, apart, &stopped);
-      if (stopped) continue;
+      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations, true);
       if (!detail::ray_on_face(f, p))
         return second_surface_contact<Face>(b, f, taken, ntaken, apart, set);
       if (near_taken(p.x, taken, ntaken, apart)) continue;
