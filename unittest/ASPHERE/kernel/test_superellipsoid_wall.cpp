@@ -1765,6 +1765,54 @@ TEST(SuperellipsoidWall, second_contact_bounds_hold)
   EXPECT_GT(step_margins, 20);
 }
 
+// grains of helper-26 at rest inside a cylinder of radius 1 about z (blocks n1 = 2, n2 = 4):
+// the second maximum of D lies just beyond `apart` from the first (0.0613 and 0.161 apart,
+// against 0.0597 and 0.153), and the only seed whose ascent reaches it passes within `apart`
+// of the first contact on its way (a search that stopped such ascents there, tried for speed,
+// lost the contact: half the wall force). The second contact is found, at the deepest other
+// local maximum of the sampled depth D over the whole circle
+TEST(SuperellipsoidWall, second_contact_just_beyond_apart)
+{
+  struct Grain {
+    Vec3 diameters, centre, axis;
+    double degrees;    // LAMMPS' set quat: the turn about axis
+  };
+  const Grain grains[] = {{{0.6509972691, 0.5360529555, 0.2466377895},
+                           {0.006628171508, -0.876810761338, 2.048369425636},
+                           {0.056472849069624, 0.711597166554588, -0.700314422148681},
+                           173.052457930489737},
+                          {{1.3646682476, 1.0897449747, 1.2108648614},
+                           {-0.216670758602, -0.330169533756, 2.233218873387},
+                           {-0.36030938175730787, 0.76663541214932873, -0.53145770693094274},
+                           260.00387890855581}};
+  const CylinderFace face = {Vec3::Zero(), Vec3(0, 0, 1), Vec3::Zero(), 0.0,  10.0,
+                             1.0,          true,          false,        false};
+  for (const Grain &g : grains) {
+    const Vec3 h = 0.5 * g.diameters;
+    const Shape s = make_shape(h[0], h[1], h[2], 2.0, 4.0);
+    const Mat3 rot =
+        Eigen::AngleAxisd(g.degrees * M_PI / 180.0, g.axis.normalized()).toRotationMatrix();
+    const Body b = {&s, g.centre, rot};
+    const double apart = 0.25 * s.avg_radius;
+    const WallContact first = surface_contact(b, face, {false, Vec3::Zero()});
+    ASSERT_TRUE(first.touching);
+    const WallContact second = second_surface_contact(b, face, first.point, apart, WallSettings());
+    EXPECT_TRUE(second.touching);
+    EXPECT_EQ(second.status, WallStatus::CONVERGED);
+    EXPECT_GT((second.point - first.point).norm(), apart);
+    // brute force: the local maxima of D at 4e5 directions about the axis from the first's
+    const Vec3 u1 = Vec3(first.point[0], first.point[1], 0.0).normalized();
+    const std::vector<double> D = sampled_depth(b, face, u1, -M_PI, M_PI, 400000);
+    std::vector<double> maxima;
+    for (size_t k = 1; k + 1 < D.size(); ++k)
+      if (D[k] > D[k - 1] && D[k] >= D[k + 1] && D[k] > 0.0) maxima.push_back(D[k]);
+    std::sort(maxima.rbegin(), maxima.rend());
+    ASSERT_GE(maxima.size(), 2u);
+    EXPECT_NEAR(first.overlap, maxima[0], 1e-9);
+    EXPECT_NEAR(second.overlap, maxima[1], 1e-9);
+  }
+}
+
 // ---- the contact of a rim's circle (circle_contact())
 
 // signed distance of the body-frame point y from the surface (> 0 inside) by brute force: the
