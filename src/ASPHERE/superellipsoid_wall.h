@@ -1396,10 +1396,10 @@ inline WallContact second_surface_contact(const Body &b, const ConeFace &f, cons
       over the ranges of |d_k| and |t_k| on I widened by psi, the largest rotation of the
       margin's motion (|omega| dt <= approach / r_b), and u.(X - A) >= (min_I w.(X1 - A) +
       sin(alpha) axis.(X - A)) / cos(alpha) less what that motion can take. The margin: that
-      motion, its target 2% of the average radius, or with the motion of a step 64 times that
-      (at least 1e-6 of the average radius, at most 2%: a rotation psi of a few steps' widens
-      the ranges far less, so that a face whose flat band lies near the first contact's
-      directions can still be concave on I), and less than the depth below (0 for no
+      motion, its target 2% of the average radius, or given the motion of a step 64 times that
+      (at least 1e-6 of the average radius, at most 2%: the rotation psi of so few steps widens
+      the ranges far less, so that D can still be shown concave on I where a flat band of the
+      particle lies near the first contact's directions), and less than the depth below (0 for no
       concavity): outside I, D stays below -(depth - moved) < 0, no point there in contact.
    2. Outside I: D < -depth. Between two sampled directions u_a, u_b (an arc of width W), u =
       l_a u_a + l_b u_b, l_a, l_b >= 0, l_a + l_b <= kappa = 1 / cos(W/2), so that g(u) <=
