@@ -969,6 +969,70 @@ int FixWallGranSuperellipsoid::pack_restart(int i, double *buf)
   return n;
 }
 
+/* ----------------------------------------------------------------------
+   a restart file of the other variant (plain or /omp, the same data): LAMMPS
+   passes a fix the per-atom data stored under its ID and exact style, and the
+   global data under its style without the active accelerator suffix, so that
+   a run with -sf omp from a plain run's restart file (or the reverse, or with
+   the /omp style named in the input) dropped the contact histories with only
+   an "Unused restart file" note. Here, before LAMMPS' own matching, the
+   entries under this ID and the other variant's style are read as LAMMPS
+   reads its matches (Modify keeps them protected: reached as members of a
+   class derived from it)
+------------------------------------------------------------------------- */
+
+namespace {
+struct RestartEntries : Modify {
+  using Strings = char **Modify::*;
+  using Ints = int *Modify::*;
+  static constexpr Strings peratom_id = &RestartEntries::id_restart_peratom;
+  static constexpr Strings peratom_style = &RestartEntries::style_restart_peratom;
+  static constexpr Ints peratom_index = &RestartEntries::index_restart_peratom;
+  static constexpr Ints peratom_used = &RestartEntries::used_restart_peratom;
+  static constexpr Strings global_id = &RestartEntries::id_restart_global;
+  static constexpr Strings global_style = &RestartEntries::style_restart_global;
+  static constexpr Strings global_state = &RestartEntries::state_restart_global;
+  static constexpr Ints global_used = &RestartEntries::used_restart_global;
+};
+
+std::string without_omp(const std::string &style)
+{
+  return utils::strmatch(style, "/omp$") ? style.substr(0, style.size() - 4) : style;
+}
+}    // namespace
+
+void FixWallGranSuperellipsoid::post_constructor()
+{
+  using R = RestartEntries;
+  const std::string plain = without_omp(style);
+  // the other variant's, not LAMMPS' own match: a per-atom style not equal to ours, a global
+  // style not equal to ours without the active suffix
+  const auto other = [&](const char *id_stored, const char *style_stored, bool global) {
+    if (strcmp(id_stored, id) != 0 || without_omp(style_stored) != plain) return false;
+    return global ? utils::strip_style_suffix(style, lmp) != style_stored
+                  : strcmp(style_stored, style) != 0;
+  };
+  for (int i = 0; i < modify->nfix_restart_global; i++)
+    if (!(modify->*R::global_used)[i] &&
+        other((modify->*R::global_id)[i], (modify->*R::global_style)[i], true)) {
+      restart((modify->*R::global_state)[i]);
+      (modify->*R::global_used)[i] = 1;
+      restart_reset = 1;
+    }
+  for (int i = 0; i < modify->nfix_restart_peratom; i++)
+    if (!(modify->*R::peratom_used)[i] &&
+        other((modify->*R::peratom_id)[i], (modify->*R::peratom_style)[i], false)) {
+      for (int j = 0; j < atom->nlocal; j++) unpack_restart(j, (modify->*R::peratom_index)[i]);
+      (modify->*R::peratom_used)[i] = 1;
+      restart_reset = 1;
+      if (comm->me == 0)
+        utils::logmesg(lmp,
+                       "Resetting peratom fix info from restart file:\n  fix style: {}, "
+                       "fix ID: {} (written by fix {})\n",
+                       style, id, (modify->*R::peratom_style)[i]);
+    }
+}
+
 void FixWallGranSuperellipsoid::unpack_restart(int nlocal, int nth)
 {
   double **extra = atom->extra;

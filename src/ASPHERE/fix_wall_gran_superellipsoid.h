@@ -60,6 +60,7 @@ class FixWallGranSuperellipsoid : public Fix {
  public:
   FixWallGranSuperellipsoid(class LAMMPS *, int, char **);
   ~FixWallGranSuperellipsoid() override;
+  void post_constructor() override;
   int setmask() override;
   void init() override;
   void setup(int) override;

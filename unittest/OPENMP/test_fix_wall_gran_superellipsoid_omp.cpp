@@ -27,6 +27,7 @@
 
 #include "gtest/gtest.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -35,6 +36,7 @@
 #include <string>
 #include <vector>
 
+using LAMMPS_NS::Fix;
 using LAMMPS_NS::LAMMPS;
 using LAMMPS_NS::tagint;
 
@@ -44,6 +46,7 @@ namespace {
 
 using LammpsSession::destroy;
 using LammpsSession::make_lammps;
+using LammpsSession::run;
 using LammpsSession::run_capture;
 
 // x, v, angmom, torque, heat flow and the contacts array by atom ID
@@ -148,6 +151,78 @@ TEST(FixWallGranSuperellipsoidOMP, same_as_plain)
     EXPECT_EQ(s0, s1);
     destroy(plain);
     destroy(omp);
+}
+
+// a restart file of either variant read by the other (a run with -sf omp from a plain run's
+// restart file, and the reverse; here the /omp style named in the input): the floor's friction
+// spring (per-atom data, which LAMMPS passes on by the exact style) and its wiggle's phase
+// (global data, by the style without the active suffix) are read back
+TEST(FixWallGranSuperellipsoidOMP, restart_between_plain_and_omp)
+{
+    {
+        LAMMPS *probe = make_lammps();
+        const bool ok = LAMMPS_NS::Info(probe).has_style("fix", "wall/gran/superellipsoid/omp");
+        destroy(probe);
+        if (!ok) GTEST_SKIP() << "no OPENMP package";
+    }
+    const std::string file = "wall_gse_omp.restart";
+    const std::string model =
+        " hertz 1.0e6 3.0e5 tangential linear_history 7.0e5 1.0 0.5 damping viscoelastic "
+        "zplane 0.0 NULL wiggle z 1.0e-5 0.07";
+    const auto style = [](bool omp) {
+        return std::string(omp ? "wall/gran/superellipsoid/omp" : "wall/gran/superellipsoid");
+    };
+    const std::vector<std::string> forces = {"fix grav all gravity 9.81 vector 0 0 -1",
+                                             "fix push all addforce 0.003 0.0 0.0",
+                                             "fix integrate all nve/asphere"};
+    // the floor's x and z loads at run 0 after reading the file written with `written`
+    const auto load = [&](bool written, bool read, std::string &out) {
+        LAMMPS *lmp                    = make_lammps();
+        std::vector<std::string> lines = {
+            "units si",
+            "package omp 1",
+            "atom_style ellipsoid superellipsoid",
+            "boundary p p f",
+            "comm_modify vel yes",
+            "region box block -0.05 0.05 -0.05 0.05 -0.01 0.05 units box",
+            "create_box 1 box",
+            "create_atoms 1 single 0 0 0.0039 units box",
+            "set type 1 mass 0.0014661",
+            "set type 1 shape 0.014 0.010 0.008 block 4.0 3.0",
+            "pair_style granular/superellipsoid",
+            "pair_coeff * * hertz 1.0e6 3.0e5 tangential linear_history 7.0e5 1.0 0.5 damping "
+            "viscoelastic",
+            "fix floor all " + style(written) + model,
+        };
+        lines.insert(lines.end(), forces.begin(), forces.end());
+        for (const char *line : {"timestep 5.0e-5", "run 2000 post no"})
+            lines.emplace_back(line);
+        lines.push_back("write_restart " + file);
+        run(lmp, lines);
+        destroy(lmp);
+        lmp   = make_lammps();
+        lines = {"package omp 1", "read_restart " + file, "fix floor all " + style(read) + model};
+        lines.insert(lines.end(), forces.begin(), forces.end());
+        lines.emplace_back("run 0 post no");
+        out                           = run_capture(lmp, lines);
+        Fix *floor                    = lmp->modify->get_fix_by_id("floor");
+        const std::array<double, 2> f = {floor->compute_vector(0), floor->compute_vector(2)};
+        destroy(lmp);
+        remove(file.c_str());
+        return f;
+    };
+    std::string out;
+    const auto reference = load(false, false, out);
+    EXPECT_GT(std::fabs(reference[0]), 1e-3); // the spring holds the push, 3e-3
+    for (const bool written : {false, true})
+        for (const bool read : {false, true}) {
+            const auto f = load(written, read, out);
+            for (int k : {0, 1})
+                EXPECT_NEAR(f[k], reference[k], 1e-12 * std::fabs(reference[k]))
+                    << "written by " << style(written) << ", read by " << style(read);
+            EXPECT_EQ(out.find("Unused restart file peratom fix info"), std::string::npos)
+                << "written by " << style(written) << ", read by " << style(read);
+        }
 }
 
 } // namespace
