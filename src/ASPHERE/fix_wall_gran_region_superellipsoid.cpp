@@ -104,6 +104,24 @@ struct RegionFace {
   double cutoff;         // beyond the distance of the particle's surface points from the face
   bool flip;             // the particles' side is the region's outside (see face_of())
 
+  bool other_side = false;    // the particle sees the face from the other side (shell_side())
+
+  // a region with open faces is a shell with two sides, as LAMMPS' regions are for spheres: a
+  // particle whose centre lies off the region's side of its closed shape (outside a side-in
+  // region: a grain beside an open tube, a heap up the outside of a hopper; inside a side-out
+  // one), its nearest point on a face, not on an edge (a centre beyond an open face, leaving
+  // the tube, its nearest point on the rim, keeps the region's side), meets that face from its
+  // own side (helper-28: a grain beside an open tube was pushed in through the wall). Not by
+  // the sign of the contact's radius: LAMMPS' cone gives the outside of its side a concave one
+  bool shell_side() const
+  {
+    if (!region->openflag) return false;
+    const bool region_side = (region->interior != 0) != flip;
+    return inside(centre) != region_side && !on_rim(point, normal);
+  }
+  // the particles' side is the region's closed shape (not the rest)
+  bool particles_inside() const { return ((region->interior != 0) != flip) != other_side; }
+
   // X inside the region's closed shape (open faces closed; match() is true everywhere then)
   bool inside(const Vec3 &X) const
   {
@@ -205,7 +223,7 @@ struct RegionFace {
         const Vec3 u = del / r;
         const bool ahead = inside(out.point + probe * u), behind = inside(out.point - probe * u);
         if (ahead == behind) return out;
-        const bool particles_side = ahead == ((region->interior != 0) != flip);
+        const bool particles_side = ahead == particles_inside();
         if ((particles_side ? 1.0 : -1.0) * out.normal.dot(u) < 0.0) out.normal = -out.normal;
         // beyond the wall by the two probes: a rim all the same where the wedge holds one of
         // them (X straight beyond the open face's plane, or X - S along the face)
@@ -338,6 +356,8 @@ void FixWallGranRegionSuperellipsoid::init()
 
   Region *now = domain->get_region_by_id(idregion);
   if (!now) error->all(FLERR, "{}: region {} does not exist", command, idregion);
+  const std::string unsupported = region_unsupported(now, command);
+  if (!unsupported.empty()) error->all(FLERR, unsupported);
   if (Region *sub = rotating_subregion(now))
     error->all(FLERR,
                "{}: region {} is a union or intersect of the rotating region {}: LAMMPS' "
@@ -464,6 +484,12 @@ int FixWallGranRegionSuperellipsoid::faces_in_reach(int i, double cutoff, bool s
   // each use)
   for (int k = 0; k < found; k++)
     if (region->contact[k].radius != 0.0) return found;
+  // the same for a centre exactly at a sphere region's centre (LAMMPS reports no point there:
+  // the whole surface is nearest), asked a round-off length off it
+  if (strcmp(region->style, "sphere") == 0) {
+    const double off = 1.0e-9 * atom->radius[i];
+    return region->surface(xi[0] + off, xi[1] + 0.7 * off, xi[2] + 0.3 * off, cutoff);
+  }
   // (the first search for the axis asks the region itself: the centre's faces asked again)
   const std::size_t axes_known = axes.size();
   RegionAxis *known = region->varshape ? nullptr : known_axis(region);
@@ -993,16 +1019,17 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       int face_wall;
       bool flip;
       face_of(region, rc.iwall, face_region, face_wall, flip);
-      const RegionFace face = {face_region,
-                               face_wall,
-                               centre - del,
-                               m,
-                               centre,
-                               rc.radius,
-                               1e-12 * p.placed.body.shape->avg_radius,
-                               1e-6 * p.placed.body.shape->avg_radius,
-                               4.0 * p.placed.body.shape->bound_radius,
-                               flip};
+      RegionFace face = {face_region,
+                         face_wall,
+                         centre - del,
+                         m,
+                         centre,
+                         rc.radius,
+                         1e-12 * p.placed.body.shape->avg_radius,
+                         1e-6 * p.placed.body.shape->avg_radius,
+                         4.0 * p.placed.body.shape->bound_radius,
+                         flip};
+      face.other_side = rc.radius != 0.0 && face.shell_side();
       if (rc.radius == 0.0) {
         // a region with open faces reports the rim of an open face as a flat contact where the
         // centre lies beyond the open face (its exterior query: the rim point nearest the

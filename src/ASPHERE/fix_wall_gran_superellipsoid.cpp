@@ -185,6 +185,8 @@ FixWallGranSuperellipsoid::FixWallGranSuperellipsoid(LAMMPS *lmp, int narg, char
     if (region->tmax <= 0)
       error->all(FLERR, "{}: region {} of style {} has no surface that particles could touch",
                  command, idregion, region->style);
+    const std::string unsupported = region_unsupported(region, command);
+    if (!unsupported.empty()) error->all(FLERR, unsupported);
     tmax = region_slots(region->tmax);
   }
   nwall_vector = region_style ? 1 : 2;
@@ -356,6 +358,22 @@ void FixWallGranSuperellipsoid::parse_keywords(int narg, char **arg, int iarg)
 int FixWallGranSuperellipsoid::region_slots(int ntouch)
 {
   return 2 * ntouch + SuperEllipsoid::MAX_FACE_CONTACTS - 2;
+}
+
+/* ---------------------------------------------------------------------- */
+
+std::string FixWallGranSuperellipsoid::region_unsupported(Region *r, const std::string &command)
+{
+  if (strcmp(r->style, "ellipsoid") == 0)
+    return fmt::format("{}: region {} is an ellipsoid, whose surface LAMMPS' region reports "
+                       "without its curvature (the contact radius is left unset): it cannot be "
+                       "a wall; a sphere region can",
+                       command, r->id);
+  for (int k = 0; r->reglist && k < r->nregion; k++) {
+    const std::string why = region_unsupported(r->reglist[k], command);
+    if (!why.empty()) return why;
+  }
+  return "";
 }
 
 /* ---------------------------------------------------------------------- */

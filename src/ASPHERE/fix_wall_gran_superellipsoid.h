@@ -113,6 +113,9 @@ class FixWallGranSuperellipsoid : public Fix {
   // the rim of an open one), and MAX_FACE_CONTACTS - 2 more for one concave face that a
   // particle spans (a block in a tube at its four edges)
   static int region_slots(int ntouch);
+  // the region's error where it cannot be a wall: LAMMPS' ellipsoid region (itself or in a
+  // union or intersect) reports no curvature of its surface; empty where it can
+  static std::string region_unsupported(class Region *, const std::string &command);
   int slot_size;    // doubles per contact
   int *ncontact;
   int **walls;

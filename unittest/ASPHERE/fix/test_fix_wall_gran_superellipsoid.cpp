@@ -75,7 +75,7 @@ bool have_styles()
 // --------------------------------------------------------------------------
 
 enum class Geometry { PLANES, CYLINDER, CONE, POINTED_CONE, SPHERE_OUT, ROTATING_CYLINDER,
-                      UNION_CYLINDER, INTERSECT_CYLINDER, RIM_EDGE, RIM_FACE };
+                      UNION_CYLINDER, INTERSECT_CYLINDER, RIM_EDGE, RIM_FACE, OPEN_SHELL };
 
 // overlap of particle k with its wall at the start: -0.02 (a gap) to 0.04
 double overlap_of(int k)
@@ -131,6 +131,17 @@ std::vector<std::array<double, 3>> positions(Geometry g)
             // through the orifice (the bottom 0.05 below it)
             p.push_back({0.06, 0.0, 0.49 * sqrt(2.0) - 0.3 + 0.06});
             p.push_back({-(0.3 + 1.2 - 0.49 * sqrt(2.0)), 0.0, 1.2});
+            break;
+        case Geometry::OPEN_SHELL:
+            // a tube of radius 3 open at both ends, z from 0 to 4: on its side from outside and
+            // from inside, pressed onto it (a region with open faces is a shell with two sides,
+            // as LAMMPS' regions for spheres: helper-28 found spheres outside pushed in through
+            // the wall)
+            for (int k = 0; k < 12; k++) {
+                const double t = 2.0 * M_PI * k / 12, out = (k % 2) ? 1.0 : -1.0;
+                const double rho = 3.0 + out * (r - overlap_of(k)), z = 0.8 + 0.2 * k;
+                p.push_back({rho * cos(t), rho * sin(t), z});
+            }
             break;
         case Geometry::SPHERE_OUT:
             // outside a ball of radius 1.5 centred at (0, 0, 2): Fibonacci directions
@@ -213,6 +224,9 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
         case Geometry::SPHERE_OUT:
             c.emplace_back("region wall sphere 0 0 2.0 1.5 side out units box");
             break;
+        case Geometry::OPEN_SHELL:
+            c.emplace_back("region wall cylinder z 0 0 3.0 0.0 4.0 side in open 1 open 2 units box");
+            break;
         case Geometry::RIM_EDGE:
         case Geometry::RIM_FACE: {
             // orifice radius 0.4 or 0.3 at z = 0, half angle 45 degrees
@@ -241,6 +255,11 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
             c.emplace_back("variable fx atom 0.0");
             c.emplace_back("variable fy atom 0.0");
             c.emplace_back("variable fz atom -30.0");
+            break;
+        case Geometry::OPEN_SHELL:
+            c.emplace_back("variable fx atom 30.0*x/v_rho*(2*(v_rho<3.0)-1)");
+            c.emplace_back("variable fy atom 30.0*y/v_rho*(2*(v_rho<3.0)-1)");
+            c.emplace_back("variable fz atom 0.0");
             break;
         case Geometry::SPHERE_OUT:
             c.emplace_back("variable d atom sqrt(x*x+y*y+(z-2.0)^2)");
@@ -339,6 +358,8 @@ INSTANTIATE_TEST_SUITE_P(
         SphereCase{"cone_rim_hertz", Geometry::RIM_EDGE, HERTZ, ""},
         SphereCase{"cone_face_by_the_rim_hertz", Geometry::RIM_FACE, HERTZ, ""},
         SphereCase{"sphere_outside_rolling", Geometry::SPHERE_OUT, ROLLING, ""},
+        SphereCase{"open_shell_both_sides_hooke", Geometry::OPEN_SHELL, HOOKE, ""},
+        SphereCase{"open_shell_both_sides_hertz", Geometry::OPEN_SHELL, HERTZ, ""},
         SphereCase{"rotating_cylinder_hooke", Geometry::ROTATING_CYLINDER, HOOKE, ""},
         SphereCase{"rotating_cylinder_hertz", Geometry::ROTATING_CYLINDER, HERTZ, ""},
         SphereCase{"union_cylinder_hooke", Geometry::UNION_CYLINDER, HOOKE, ""},
@@ -1104,6 +1125,35 @@ TEST(FixWallGranSuperellipsoid, grain_centred_on_a_tube_axis_touches_it)
         }
         EXPECT_EQ(fewest, 4.0) << motion;
         EXPECT_LT(std::hypot(lmp->atom->x[0][0], lmp->atom->x[0][1]), 1e-9) << motion;
+        destroy(lmp);
+    }
+}
+
+// the same at a sphere region's centre, where LAMMPS reports no point either (helper-28: a rod
+// 2.2 long centred there, both ends 0.1 into a ball of radius 1, had no contact at all): both
+// ends touch, their pushes cancel; static and moving ball alike
+TEST(FixWallGranSuperellipsoid, grain_centred_in_a_ball_touches_it)
+{
+    if (!have_styles()) GTEST_SKIP();
+    for (const char *motion : {"", " move v_zero NULL NULL"}) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                  "boundary f f f", "region box block -3 3 -3 3 -3 3 units box", "create_box 1 box",
+                  "create_atoms 1 single 0 0 0 units box", "set atom 1 mass 1.0",
+                  "set atom 1 shape 2.2 0.4 0.4 block 2 2", "set atom 1 quat 0 1 1 30",
+                  "variable zero equal 0",
+                  std::string("region ball sphere 0 0 0 1 side in") + motion + " units box",
+                  "fix w all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+                  "linear_nohistory 0.0 0.0 region ball contacts",
+                  "fix nve all nve/asphere", "timestep 1e-4", "run 0 post no"});
+        const double *const c = lmp->modify->get_fix_by_id("w")->array_atom[0];
+        EXPECT_EQ(c[0], 2.0) << motion;
+        // the deepest contact's wall point on the ball (asked 1e-9 rb off the centre)
+        EXPECT_NEAR(std::sqrt(c[4] * c[4] + c[5] * c[5] + c[6] * c[6]), 1.0, 1e-8) << motion;
+        EXPECT_LT(std::fabs(lmp->atom->f[0][0]) + std::fabs(lmp->atom->f[0][1]) +
+                      std::fabs(lmp->atom->f[0][2]),
+                  1e-3)
+            << motion;
         destroy(lmp);
     }
 }

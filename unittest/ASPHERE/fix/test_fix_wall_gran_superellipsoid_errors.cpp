@@ -200,6 +200,27 @@ TEST_F(FixWallGranSuperellipsoidErrors, region)
     END_HIDE_OUTPUT();
     TEST_FAILURE(".*ERROR: fix wall/gran/region/superellipsoid: region ball does not exist.*",
                  command("run 0 post no"););
+    // LAMMPS' ellipsoid region leaves the curvature radius of its contacts unset (helper-28: a
+    // flat or curved face by chance), itself or in a union, also where the region is replaced
+    // by one between runs
+    BEGIN_HIDE_OUTPUT();
+    command("unfix w");
+    command("region egg ellipsoid 3 3 3 2.9 2.5 2.0 side in units box");
+    command("region both union 2 egg box");
+    END_HIDE_OUTPUT();
+    for (const char *id : {"egg", "both"})
+        TEST_FAILURE(".*ERROR: fix wall/gran/region/superellipsoid: region egg is an ellipsoid, "
+                     "whose surface LAMMPS' region reports without its curvature.*",
+                     region_fix(std::string(MODEL) + " region " + id););
+    BEGIN_HIDE_OUTPUT();
+    command("region ball sphere 3 3 3 2.9 side in units box");
+    region_fix(std::string(MODEL) + " region ball");
+    command("run 0 post no");
+    command("region ball delete");
+    command("region ball ellipsoid 3 3 3 2.9 2.5 2.0 side in units box");
+    END_HIDE_OUTPUT();
+    TEST_FAILURE(".*ERROR: fix wall/gran/region/superellipsoid: region ball is an ellipsoid.*",
+                 command("run 0 post no"););
 }
 
 // particles: the atom style, the group's shapes
