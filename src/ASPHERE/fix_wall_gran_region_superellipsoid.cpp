@@ -658,8 +658,10 @@ FixWallGranRegionSuperellipsoid::RegionAxis *FixWallGranRegionSuperellipsoid::kn
 }
 
 // the contact of a particle with the rim of an open face of cylinder or cone region r (the
-// rim whose circle is nearest to the region's point S = centre - del, space frame): the
-// circle's deepest point inside the particle (circle_contact()); with ntaken contacts taken
+// rim whose circle is nearest to the region's point S = centre - del, space frame), or with
+// the rim of a closed face where S lies on it (an edge of the closed shape seen from outside:
+// a centre beside the region's side beyond that face's plane): the circle's deepest point
+// inside the particle (circle_contact()); with ntaken contacts taken
 // (found before), the deepest maximum a quarter of the average radius or more from the wall
 // point of each (the face's further contacts, as wall_second_step() keeps them apart). False for
 // other regions and where r's axis cannot be found (the caller takes the rim point S itself)
@@ -685,6 +687,9 @@ bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoi
     off[e] = along * along + radial * radial;
     if (r->open_faces[e] && (end < 0 || off[e] < off[end])) end = e;
   }
+  const double on = 1e-20 * (1.0 + S.squaredNorm());    // S on the circle, to round-off
+  for (int e = 0; e < 2; e++)
+    if (!r->open_faces[e] && off[e] <= on && (end < 0 || off[e] < off[end])) end = e;
   if (end < 0) return false;
   const double rho = end ? known->r_hi : known->r_lo;
   if (!(rho > 0.0)) return false;
@@ -1127,14 +1132,20 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         // (none, or one that stopped at its end): the rim's contact where it cuts into the
         // particle (rim_contact(), else the rim point's, edge_contact(); for a sphere both are
         // its contact with the rim, with the face's radius as fix wall/gran/region)
+        // (the same for the rim of a closed face, an edge of the closed shape, where the ascent
+        // stopped at the face's end and the centre's nearest point is on the rim: a particle
+        // outside beside the side, beyond that face's plane)
         const bool inside_face = c.geometry && c.touching && c.converged && !c.off_face;
         SuperEllipsoid::WallContact rim;
+        rim.touching = false;
         if (!inside_face && face_region->openflag && (c.off_face || face.on_rim(centre - del, m))) {
           if (!rim_contact(face_region, p.placed.body, rdel, rim))
             rim = SuperEllipsoid::edge_contact(p.placed.body, centre - del);
           rim.wall_radius = rc.radius;
-        } else {
-          rim.touching = false;
+        } else if (!inside_face && c.off_face && face.on_rim(centre - del, m)) {
+          if (!rim_contact(face_region, p.placed.body, rdel, rim))
+            rim = SuperEllipsoid::edge_contact(p.placed.body, centre - del);
+          rim.wall_radius = rc.radius;
         }
         if (rim.touching) {
           cache[WallCache::TOUCH] = touched;

@@ -75,7 +75,8 @@ bool have_styles()
 // --------------------------------------------------------------------------
 
 enum class Geometry { PLANES, CYLINDER, CONE, POINTED_CONE, SPHERE_OUT, ROTATING_CYLINDER,
-                      UNION_CYLINDER, INTERSECT_CYLINDER, RIM_EDGE, RIM_FACE, OPEN_SHELL };
+                      UNION_CYLINDER, INTERSECT_CYLINDER, RIM_EDGE, RIM_FACE, OPEN_SHELL,
+                      POST_RIMS };
 
 // overlap of particle k with its wall at the start: -0.02 (a gap) to 0.04
 double overlap_of(int k)
@@ -140,6 +141,21 @@ std::vector<std::array<double, 3>> positions(Geometry g)
             for (int k = 0; k < 12; k++) {
                 const double t = 2.0 * M_PI * k / 12, out = (k % 2) ? 1.0 : -1.0;
                 const double rho = 3.0 + out * (r - overlap_of(k)), z = 0.8 + 0.2 * k;
+                p.push_back({rho * cos(t), rho * sin(t), z});
+            }
+            break;
+        case Geometry::POST_RIMS:
+            // over the rims of a post (a cylinder of radius 1, z from 0.5 to 3.5, side out): the
+            // centres beside the side beyond a cap's plane, the rim nearest (helper-28's centres
+            // at the rims of an obstacle got the side's push at the face's end, 2000 where fix
+            // wall/gran/region pushes off the rim with 1394); some on the side, one on a cap
+            for (int k = 0; k < 12; k++) {
+                const double t = 2.0 * M_PI * k / 12, d = r - overlap_of(k);
+                const double a   = (k % 3 == 2) ? 0.0 : 0.4 + 0.1 * (k % 4); // off the cap plane
+                const double rho = (k == 11) ? 0.4 : 1.0 + d * std::cos(a);
+                const double z0 = (k % 2) ? 3.5 : 0.5, s = (k % 2) ? 1.0 : -1.0;
+                const double z = (k == 11) ? 3.5 + d
+                                           : ((k % 3 == 2) ? 2.0 : z0 + s * d * std::sin(a));
                 p.push_back({rho * cos(t), rho * sin(t), z});
             }
             break;
@@ -227,6 +243,9 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
         case Geometry::OPEN_SHELL:
             c.emplace_back("region wall cylinder z 0 0 3.0 0.0 4.0 side in open 1 open 2 units box");
             break;
+        case Geometry::POST_RIMS:
+            c.emplace_back("region wall cylinder z 0 0 1.0 0.5 3.5 side out units box");
+            break;
         case Geometry::RIM_EDGE:
         case Geometry::RIM_FACE: {
             // orifice radius 0.4 or 0.3 at z = 0, half angle 45 degrees
@@ -255,6 +274,13 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
             c.emplace_back("variable fx atom 0.0");
             c.emplace_back("variable fy atom 0.0");
             c.emplace_back("variable fz atom -30.0");
+            break;
+        case Geometry::POST_RIMS:
+            // towards the post's middle
+            c.emplace_back("variable d atom sqrt(x*x+y*y+(z-2.0)^2)");
+            c.emplace_back("variable fx atom -30.0*x/v_d");
+            c.emplace_back("variable fy atom -30.0*y/v_d");
+            c.emplace_back("variable fz atom -30.0*(z-2.0)/v_d");
             break;
         case Geometry::OPEN_SHELL:
             c.emplace_back("variable fx atom 30.0*x/v_rho*(2*(v_rho<3.0)-1)");
@@ -360,6 +386,8 @@ INSTANTIATE_TEST_SUITE_P(
         SphereCase{"sphere_outside_rolling", Geometry::SPHERE_OUT, ROLLING, ""},
         SphereCase{"open_shell_both_sides_hooke", Geometry::OPEN_SHELL, HOOKE, ""},
         SphereCase{"open_shell_both_sides_hertz", Geometry::OPEN_SHELL, HERTZ, ""},
+        SphereCase{"post_rims_hooke", Geometry::POST_RIMS, HOOKE, ""},
+        SphereCase{"post_rims_rolling", Geometry::POST_RIMS, ROLLING, ""},
         SphereCase{"rotating_cylinder_hooke", Geometry::ROTATING_CYLINDER, HOOKE, ""},
         SphereCase{"rotating_cylinder_hertz", Geometry::ROTATING_CYLINDER, HERTZ, ""},
         SphereCase{"union_cylinder_hooke", Geometry::UNION_CYLINDER, HOOKE, ""},
