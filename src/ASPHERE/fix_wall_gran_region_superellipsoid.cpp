@@ -104,23 +104,30 @@ struct RegionFace {
   double cutoff;         // beyond the distance of the particle's surface points from the face
   bool flip;             // the particles' side is the region's outside (see face_of())
 
-  bool other_side = false;    // the particle sees the face from the other side (shell_side())
+  mutable int other_side = -1;    // the particle sees the face from the other side: 0, 1, -1
+                                  // not yet known (shell_side(), at the first query that needs it)
 
   // a region with open faces is a shell with two sides, as LAMMPS' regions are for spheres: a
-  // particle whose centre lies off the region's side of its closed shape (outside a side-in
-  // region: a grain beside an open tube, a heap up the outside of a hopper; inside a side-out
-  // one), its nearest point on a face, not on an edge (a centre beyond an open face, leaving
-  // the tube, its nearest point on the rim, keeps the region's side), meets that face from its
-  // own side (helper-28: a grain beside an open tube was pushed in through the wall). Not by
-  // the sign of the contact's radius: LAMMPS' cone gives the outside of its side a concave one
+  // particle whose centre lies off the region's side of the face at its nearest point S (the
+  // tangent plane there: beside an open tube, a heap up the outside of a hopper), S on the
+  // face, not on an edge (a centre beyond an open face, leaving the tube, its nearest point on
+  // the rim, keeps the region's side), meets that face from its own side (helper-28: a grain
+  // beside an open tube was pushed in through the wall). Not by the side of the centre itself
+  // (above an open cone's top inside its rim the centre is outside the closed shape, S on the
+  // side below the rim and the centre on its inner side; helper-29), nor by the sign of the
+  // contact's radius (LAMMPS' cone gives the outside of its side a concave one)
   bool shell_side() const
   {
     if (!region->openflag) return false;
     const bool region_side = (region->interior != 0) != flip;
-    return inside(centre) != region_side && !on_rim(point, normal);
+    return inside(point + probe * normal) != region_side && !on_rim(point, normal);
   }
   // the particles' side is the region's closed shape (not the rest)
-  bool particles_inside() const { return ((region->interior != 0) != flip) != other_side; }
+  bool particles_inside() const
+  {
+    if (other_side < 0) other_side = shell_side() ? 1 : 0;
+    return ((region->interior != 0) != flip) != (other_side != 0);
+  }
 
   // X inside the region's closed shape (open faces closed; match() is true everywhere then)
   bool inside(const Vec3 &X) const
@@ -1024,17 +1031,16 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       int face_wall;
       bool flip;
       face_of(region, rc.iwall, face_region, face_wall, flip);
-      RegionFace face = {face_region,
-                         face_wall,
-                         centre - del,
-                         m,
-                         centre,
-                         rc.radius,
-                         1e-12 * p.placed.body.shape->avg_radius,
-                         1e-6 * p.placed.body.shape->avg_radius,
-                         4.0 * p.placed.body.shape->bound_radius,
-                         flip};
-      face.other_side = rc.radius != 0.0 && face.shell_side();
+      const RegionFace face = {face_region,
+                               face_wall,
+                               centre - del,
+                               m,
+                               centre,
+                               rc.radius,
+                               1e-12 * p.placed.body.shape->avg_radius,
+                               1e-6 * p.placed.body.shape->avg_radius,
+                               4.0 * p.placed.body.shape->bound_radius,
+                               flip};
       if (rc.radius == 0.0) {
         // a region with open faces reports the rim of an open face as a flat contact where the
         // centre lies beyond the open face (its exterior query: the rim point nearest the
@@ -1136,16 +1142,17 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         // stopped at the face's end and the centre's nearest point is on the rim: a particle
         // outside beside the side, beyond that face's plane)
         const bool inside_face = c.geometry && c.touching && c.converged && !c.off_face;
+        const auto by_rim = [&]() {
+          return face_region->openflag ? (c.off_face || face.on_rim(centre - del, m))
+                                       : (c.off_face && face.on_rim(centre - del, m));
+        };
         SuperEllipsoid::WallContact rim;
-        rim.touching = false;
-        if (!inside_face && face_region->openflag && (c.off_face || face.on_rim(centre - del, m))) {
+        if (!inside_face && by_rim()) {
           if (!rim_contact(face_region, p.placed.body, rdel, rim))
             rim = SuperEllipsoid::edge_contact(p.placed.body, centre - del);
           rim.wall_radius = rc.radius;
-        } else if (!inside_face && c.off_face && face.on_rim(centre - del, m)) {
-          if (!rim_contact(face_region, p.placed.body, rdel, rim))
-            rim = SuperEllipsoid::edge_contact(p.placed.body, centre - del);
-          rim.wall_radius = rc.radius;
+        } else {
+          rim.touching = false;
         }
         if (rim.touching) {
           cache[WallCache::TOUCH] = touched;

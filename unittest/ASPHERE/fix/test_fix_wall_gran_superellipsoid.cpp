@@ -76,7 +76,7 @@ bool have_styles()
 
 enum class Geometry { PLANES, CYLINDER, CONE, POINTED_CONE, SPHERE_OUT, ROTATING_CYLINDER,
                       UNION_CYLINDER, INTERSECT_CYLINDER, RIM_EDGE, RIM_FACE, OPEN_SHELL,
-                      POST_RIMS };
+                      OPEN_HOPPER, POST_RIMS };
 
 // overlap of particle k with its wall at the start: -0.02 (a gap) to 0.04
 double overlap_of(int k)
@@ -144,6 +144,23 @@ std::vector<std::array<double, 3>> positions(Geometry g)
                 p.push_back({rho * cos(t), rho * sin(t), z});
             }
             break;
+        case Geometry::OPEN_HOPPER: {
+            // a hopper cone open at its top (radius 0.5 + 0.625 z, z from 0 to 4): spheres on the
+            // outside of its side, on its inside, and above its top inside the rim, where the
+            // centre is outside the closed shape, its nearest point on the side below the rim
+            // and on the inner side of it (helper-29: pushed out through the wall, 8315 where
+            // fix wall/gran/region pushes it in with 767)
+            const double ca = 1.0 / std::sqrt(1.0 + 0.625 * 0.625);
+            for (int k = 0; k < 12; k++) {
+                const double t = 2.0 * M_PI * k / 12, d = (r - overlap_of(k)) / ca;
+                const double z   = (k % 3 == 2) ? 4.04 : 1.0 + 0.25 * k;
+                const double rho = (k % 3 == 0)   ? 0.5 + 0.625 * z + d
+                                   : (k % 3 == 1) ? 0.5 + 0.625 * z - d
+                                                  : 2.5 + 0.01 * k;
+                p.push_back({rho * cos(t), rho * sin(t), z});
+            }
+            break;
+        }
         case Geometry::POST_RIMS:
             // over the rims of a post (a cylinder of radius 1, z from 0.5 to 3.5, side out): the
             // centres beside the side beyond a cap's plane, the rim nearest (helper-28's centres
@@ -246,6 +263,9 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
         case Geometry::POST_RIMS:
             c.emplace_back("region wall cylinder z 0 0 1.0 0.5 3.5 side out units box");
             break;
+        case Geometry::OPEN_HOPPER:
+            c.emplace_back("region wall cone z 0 0 0.5 3.0 0.0 4.0 side in open 2 units box");
+            break;
         case Geometry::RIM_EDGE:
         case Geometry::RIM_FACE: {
             // orifice radius 0.4 or 0.3 at z = 0, half angle 45 degrees
@@ -271,6 +291,11 @@ std::vector<std::string> wall_system(bool ours, Geometry g, const std::string &m
         case Geometry::RIM_EDGE:
         case Geometry::RIM_FACE:
             // pressed into the orifice
+            c.emplace_back("variable fx atom 0.0");
+            c.emplace_back("variable fy atom 0.0");
+            c.emplace_back("variable fz atom -30.0");
+            break;
+        case Geometry::OPEN_HOPPER:
             c.emplace_back("variable fx atom 0.0");
             c.emplace_back("variable fy atom 0.0");
             c.emplace_back("variable fz atom -30.0");
@@ -386,6 +411,7 @@ INSTANTIATE_TEST_SUITE_P(
         SphereCase{"sphere_outside_rolling", Geometry::SPHERE_OUT, ROLLING, ""},
         SphereCase{"open_shell_both_sides_hooke", Geometry::OPEN_SHELL, HOOKE, ""},
         SphereCase{"open_shell_both_sides_hertz", Geometry::OPEN_SHELL, HERTZ, ""},
+        SphereCase{"open_hopper_both_sides_hooke", Geometry::OPEN_HOPPER, HOOKE, ""},
         SphereCase{"post_rims_hooke", Geometry::POST_RIMS, HOOKE, ""},
         SphereCase{"post_rims_rolling", Geometry::POST_RIMS, ROLLING, ""},
         SphereCase{"rotating_cylinder_hooke", Geometry::ROTATING_CYLINDER, HOOKE, ""},
