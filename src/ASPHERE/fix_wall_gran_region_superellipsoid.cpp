@@ -723,6 +723,24 @@ bool FixWallGranRegionSuperellipsoid::spans_rim(Region *r, double rb)
   return false;
 }
 
+// the point S (space frame) lies in the plane of a closed cap of cylinder or cone region r
+// (to round-off): a flat contact there is that cap's, not an open face's rim (false for other
+// regions and where r's axis cannot be found)
+bool FixWallGranRegionSuperellipsoid::on_closed_cap(Region *r, const double *point)
+{
+  const Vec3 S(point[0], point[1], point[2]);
+  RegionAxis *known = known_axis(r);
+  if (!known) return false;
+  Vec3 origin, axis;
+  axis_in_space(r, known->axis, origin, axis);
+  const double tol = 1e-10 * (1.0 + S.norm());
+  for (int e = 0; e < 2; e++)
+    if (!r->open_faces[e] &&
+        std::fabs(axis.dot(S - known->on_axis(e ? known->hi : known->lo))) <= tol)
+      return true;
+  return false;
+}
+
 // the contact of a particle with the side of cylinder or cone region r (side in) where the
 // region does not report it (the centre beyond an open end: the region reports the rim's
 // point only), the side in closed form from its axis, warm started from the body point at
@@ -1048,7 +1066,8 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         // point's, edge_contact(); for a sphere both are the plane's), not the plane through
         // the point normal to the centre's direction, which cuts into a particle that the rim
         // does not touch (an elongated grain leaving an open tube was thrown off by it)
-        if (face_region->openflag && face.on_rim(centre - del, m)) {
+        if (face_region->openflag && face.on_rim(centre - del, m) &&
+            !on_closed_cap(face_region, Vec3(centre - del).data())) {
           const double rdel[3] = {rc.delx, rc.dely, rc.delz};
           SuperEllipsoid::WallContact rim, side;
           bool reported = false;    // the region's side itself (the curved face's rules)

@@ -57,6 +57,7 @@ class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
                    SuperEllipsoid::WallContact &,
                    const SuperEllipsoid::WallContact *taken = nullptr, int ntaken = 0);
   bool spans_rim(class Region *, double);
+  bool on_closed_cap(class Region *, const double *point);
   bool side_contact(class Region *, const SuperEllipsoid::Body &, const double *,
                     SuperEllipsoid::WallContact &);
   int round_face(class Region *, int, bool, const SuperEllipsoid::Body &, const double *, double,

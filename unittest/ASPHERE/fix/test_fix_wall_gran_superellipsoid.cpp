@@ -159,6 +159,12 @@ std::vector<std::array<double, 3>> positions(Geometry g)
                                                   : 2.5 + 0.01 * k;
                 p.push_back({rho * cos(t), rho * sin(t), z});
             }
+            // in the corner of the closed bottom cap, the centre outside the cap's radius (its
+            // flat contact was taken for an open face's rim and dropped: helper-29, 2343 where
+            // fix wall/gran/region has 5243), and one exactly over the cap's rim
+            p.push_back({0.563, 0.0, 0.21});
+            p.push_back({0.0, -0.53, 0.46});
+            p.push_back({-0.5, 0.0, -0.45});
             break;
         }
         case Geometry::POST_RIMS:
