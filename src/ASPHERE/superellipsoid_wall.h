@@ -1626,12 +1626,11 @@ namespace detail {
 
 inline bool bounds_apply(const Body &b, const CylinderFace &f)
 {
-  const double s = f.axis.dot(b.center - f.origin), r = b.shape->bound_radius;
-  return f.inside && f.R > 0.0 && s - r > f.lo && s + r < f.hi;
+  return detail::ray_applies(b, f);
 }
 inline bool bounds_apply(const Body &b, const ConeFace &f)
 {
-  return detail::ray_applies(b, f, true);
+  return detail::ray_applies(b, f);
 }
 inline SecondBounds second_contact_bounds(const Body &b, const CylinderFace &face,
                                           const Vec3 &first, double motion)

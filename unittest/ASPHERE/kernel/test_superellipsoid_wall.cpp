@@ -1431,7 +1431,10 @@ TEST(SuperellipsoidWall, inside_cone_across_an_open_rim)
       if (!detail::ray_applies(b, face)) continue;    // the radius too small for the particle
       ++cases;
       EXPECT_FALSE(detail::ray_applies(b, closed)) << sc.name << " " << t;
-      EXPECT_FALSE(bounds_apply(b, face)) << sc.name << " " << t;
+      // and so do the second-contact bounds (those of the whole cone, an upper bound for the
+      // face; second_contact_bounds_hold)
+      EXPECT_TRUE(bounds_apply(b, face)) << sc.name << " " << t;
+      EXPECT_FALSE(bounds_apply(b, closed)) << sc.name << " " << t;
       // the depth of the points nearest to the face, none elsewhere
       const auto on_face = [&](const Vec3 &X) {
         SurfacePoint q = wall(X);
@@ -1703,6 +1706,64 @@ TEST(SuperellipsoidWall, second_contact_bounds_hold)
               margins, clearances);
   EXPECT_GT(margins, cases / 10);
   EXPECT_GT(clearances, 0);
+
+  // the same for particles that span an open end of the face: the bound is the whole surface's,
+  // beyond the end as well (where the face has no points: no less an upper bound for it)
+  int open_margins = 0, open_cases = 0;
+  for (const ShapeClass &sc : shape_classes()) {
+    for (int t = 0; t < 20; ++t) {
+      const Shape s = sc.make(rng);
+      const double rb = s.bound_radius;
+      const double R = log_uniform(rng, 2.0, 20.0) * rb;
+      const Mat3 rot = rng.rotation();
+      const double delta = (t % 4 == 3) ? -rng.uniform(0.0, 0.3) * rb
+                                        : log_uniform(rng, 1e-5, 0.05) * rb;
+      const double end = rng.uniform(-0.9, 0.9) * rb;    // from the centre's axial coordinate
+      const bool lo_end = (t / 2) % 2 == 0;
+      if (t % 2 == 0) {
+        const Vec3 axis = rng.unit(), base(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+        const double sc_axial = rng.uniform(-3, 3);
+        const CylinderFace face = {base,
+                                   axis,
+                                   base,
+                                   lo_end ? sc_axial + end : -50.0 * rb,
+                                   lo_end ? 50.0 * rb : sc_axial + end,
+                                   R,
+                                   true,
+                                   lo_end,
+                                   !lo_end};
+        const Vec3 e = radial(rng, axis);
+        const double d = R - support_function(s, rot.transpose() * e) + delta;
+        const Body b = {&s, base + sc_axial * axis + d * e, rot};
+        ASSERT_TRUE(bounds_apply(b, face));
+        check_second_bounds(rng, sc.name, t, face, b, open_margins, clearances);
+      } else {
+        const double alpha = rng.uniform(5.0, 40.0) * M_PI / 180.0 * ((t % 4 == 1) ? 1 : -1);
+        const Vec3 axis = rng.unit(), point(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+        ConeFace face;
+        face.axis_point = point;
+        face.axis = axis;
+        face.R = R;
+        face.cos_a = std::cos(alpha);
+        face.sin_a = std::sin(alpha);
+        face.lo = lo_end ? end : -0.5 * R / std::fabs(std::tan(alpha));
+        face.hi = lo_end ? 0.5 * R / std::fabs(std::tan(alpha)) : end;
+        face.open_lo = lo_end;
+        face.open_hi = !lo_end;
+        face.radius = -2.0 * R;
+        const Vec3 e = radial(rng, axis), n = face.cos_a * e - face.sin_a * axis;
+        const Body b = {&s, point + R * e - (support_function(s, rot.transpose() * n) - delta) * n,
+                        rot};
+        if (!bounds_apply(b, face)) continue;
+        check_second_bounds(rng, sc.name, t, face, b, open_margins, clearances);
+      }
+      ++open_cases;
+    }
+  }
+  std::printf("[ INFO ] second-contact bounds across an open end: %d cases, margin in %d\n",
+              open_cases, open_margins);
+  EXPECT_GT(open_cases, 100);
+  EXPECT_GT(open_margins, open_cases / 10);
 
   // plates with a flat face nearly flat against a wide cylinder (10 to 50 bounding radii),
   // turned about the axis by 1e-4 to 0.5 rad: one edge touching (or short of the wall), the
