@@ -741,6 +741,23 @@ bool FixWallGranRegionSuperellipsoid::on_closed_cap(Region *r, const double *poi
   return false;
 }
 
+// the centre (space frame) lies beyond the side of cylinder or cone region r seen from the
+// particles' side (flip: that is the region's outside): outside the side's radius at its axial
+// coordinate (clamped to the side's ends) for particles inside, within it for particles
+// outside (false for other regions and where r's axis cannot be found)
+bool FixWallGranRegionSuperellipsoid::beyond_side(Region *r, bool flip, const double *centre)
+{
+  RegionAxis *known = known_axis(r);
+  if (!known) return false;
+  Vec3 origin, axis;
+  axis_in_space(r, known->axis, origin, axis);
+  const double s = known->point[known->axis];
+  const Vec3 d = Vec3(centre[0], centre[1], centre[2]) - known->on_axis(s);
+  const double along = axis.dot(d), perp = (d - along * axis).norm();
+  const double at = std::min(std::max(s + along, known->lo), known->hi);
+  return (perp > known->radius_at(at)) == ((r->interior != 0) != flip);
+}
+
 // the contact of a particle with the side of cylinder or cone region r (side in) where the
 // region does not report it (the centre beyond an open end: the region reports the rim's
 // point only), the side in closed form from its axis, warm started from the body point at
@@ -1091,7 +1108,8 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             const double *at = cache + WallCache::POINT;
             int iterations = rim.iterations;
             cut_by = &rim;
-            if (side_contact(face_region, p.placed.body, at, side)) {
+            if (!beyond_side(face_region, flip, x[i]) &&
+                side_contact(face_region, p.placed.body, at, side)) {
               iterations += side.iterations;
               if (side.touching && side.status == SuperEllipsoid::WallStatus::CONVERGED)
                 cut_by = &side;
@@ -1139,6 +1157,27 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
           }
         };
         const double rdel[3] = {rc.delx, rc.dely, rc.delz};
+        // the centre's nearest point on the rim of an open face and the centre beyond the side
+        // (a grain coming over an open tube's rim from outside, or one that sits on the rim with
+        // its centre just outside): the rim's contact alone, as for a sphere, whose contact is
+        // the rim point's. The face seen from the particles' side would take the grain's part
+        // beyond the side, beside the tube, as a penetration through the wall (helper-29: energy
+        // 3.9 to 1080-5500 for grains coming over an open tube's top rim from outside)
+        if (face_region->openflag && face.on_rim(centre - del, m) &&
+            beyond_side(face_region, flip, x[i])) {
+          SuperEllipsoid::WallContact rim;
+          if (rim_contact(face_region, p.placed.body, rdel, rim)) {
+            rim.wall_radius = rc.radius;
+            SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
+            c.solved = true;    // the ascent along the rim's circle
+            c.iterations = rim.iterations;
+            rim_further(k, face_region, rdel, c.touching ? &rim : nullptr, rc.radius, false);
+          } else {
+            SuperEllipsoid::wall_edge_step(p.placed, centre - del, rc.radius, cache, *settings, c);
+            rim_further(k, face_region, nullptr, nullptr, 0.0, false);
+          }
+          continue;
+        }
         switch (round_face(face_region, face_wall, flip, p.placed.body, rdel, rc.radius,
                            sphere_face, cylinder_face, cone_face)) {
           case 1:

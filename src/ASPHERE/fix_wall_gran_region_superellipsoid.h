@@ -58,6 +58,7 @@ class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
                    const SuperEllipsoid::WallContact *taken = nullptr, int ntaken = 0);
   bool spans_rim(class Region *, double);
   bool on_closed_cap(class Region *, const double *point);
+  bool beyond_side(class Region *, bool, const double *centre);
   bool side_contact(class Region *, const SuperEllipsoid::Body &, const double *,
                     SuperEllipsoid::WallContact &);
   int round_face(class Region *, int, bool, const SuperEllipsoid::Body &, const double *, double,

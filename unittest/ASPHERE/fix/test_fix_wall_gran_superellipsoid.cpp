@@ -1073,6 +1073,54 @@ TEST(FixWallGranSuperellipsoid, grain_bouncing_off_an_open_rim_from_outside_keep
     destroy(lmp);
 }
 
+// helper-29: grains falling onto the top rim of an open tube (radius 1, both ends open) from
+// outside, moving in (hooke, no damping, no friction, gravity 1): the centre's nearest point is
+// the rim, and the tube seen from inside took the grain's part beside the tube, below the rim,
+// for a penetration through the wall: pulled in, energy 3.9 to 1080-5500. A centre beyond the
+// side at a rim now has the rim's contact alone, as a sphere's is the rim point's: the energy
+// stays (to 1e-3) through the contacts
+TEST(FixWallGranSuperellipsoid, grains_coming_over_an_open_rim_from_outside_keep_their_energy)
+{
+    if (!have_styles()) GTEST_SKIP();
+    struct Grain {
+        const char *at, *shape, *quat, *vx;
+        int steps;
+    };
+    const Grain grains[] = {
+        {"1.7 0.1 3.8", "1 0.6 0.4 block 2 2", "0.622902 0.741787 0.795194 169.641", "-0.5", 8000},
+        {"1.7 0.1 3.8", "1 0.6 0.4 block 4 3", "0.622902 0.741787 0.795194 169.641", "-0.5", 8000},
+        {"1.5 0.1 3.8", "1 0.6 0.4 block 4 3", "0.943357 0.648975 0.9009 20.3771", "-0.3", 20000},
+        {"1.7 0.1 3.8", "2 0.4 0.4 block 2 2", "0.739899 0.922325 0.0290052 83.8121", "-0.5", 20000}};
+    for (const Grain &g : grains) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                  "boundary f f f", "region box block -20 20 -20 20 -20 20 units box",
+                  "create_box 1 box", std::string("create_atoms 1 single ") + g.at + " units box",
+                  "set atom 1 mass 1.0", std::string("set atom 1 shape ") + g.shape,
+                  std::string("set atom 1 quat ") + g.quat,
+                  std::string("velocity all set ") + g.vx + " 0 0 units box",
+                  "region R cylinder z 0 0 1 0 3 side in open 1 open 2 units box",
+                  "fix w all wall/gran/region/superellipsoid hooke 1e4 0 tangential "
+                  "linear_nohistory 0 0 region R contacts",
+                  "fix g all gravity 1.0 vector 0.0 0.0 -1.0"});
+        run(lmp, energy_lines("2e-4"));
+        run(lmp, {"variable E equal v_e+mass[1]*z[1]", "run 0 post no"});
+        const double e0 = lmp->input->variable->compute_equal("v_E");
+        double most = e0, touched = 0.0;
+        for (int done = 0; done < g.steps; done += 100) {
+            run(lmp, {"run 100 pre no post no"});
+            most = std::max(most, lmp->input->variable->compute_equal("v_E"));
+            touched = std::max(touched, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
+        }
+        if (verbose)
+            std::cout << g.shape << ": energy " << e0 << ", at most " << most << ", contacts "
+                      << touched << "\n";
+        EXPECT_GT(touched, 0.0) << g.shape;
+        EXPECT_LT(most, e0 * (1.0 + 1e-3)) << g.shape;
+        destroy(lmp);
+    }
+}
+
 // a block 1.04 x 0.6 x 0.6 with a square-ish cross-section (block 4 3 and 2 4) jammed in a tube
 // of diameter 1, started 0.005 and 0.003 off the axis at rest (hooke, no damping, no friction):
 // its four edges along the tube press on the side. With two contacts per concave face it
