@@ -758,6 +758,51 @@ bool FixWallGranRegionSuperellipsoid::beyond_side(Region *r, bool flip, const do
   return (perp > known->radius_at(at)) == ((r->interior != 0) != flip);
 }
 
+// the segment from the centre to X (space frame) passes through the inside of cylinder or cone
+// region r's closed shape (a convex body), its radius widened by slack: over the part of the
+// segment between the ends' planes where the radius is positive (t in [t0, t1]), the least of
+// q(t) = |X_perp(t)|^2 - (R(s(t)) + slack)^2, a quadratic in t, is negative (false for other
+// regions and where r's axis cannot be found)
+bool FixWallGranRegionSuperellipsoid::passes_inside(Region *r, const double *from, const double *to,
+                                                    double slack)
+{
+  const Vec3 centre(from[0], from[1], from[2]), X(to[0], to[1], to[2]);
+  RegionAxis *known = known_axis(r);
+  if (!known) return false;
+  Vec3 origin, axis;
+  axis_in_space(r, known->axis, origin, axis);
+  const double s = known->point[known->axis];
+  const Vec3 c = centre - known->on_axis(s), d = X - centre;
+  const double s0 = s + axis.dot(c), sd = axis.dot(d);
+  const Vec3 p0 = c - axis.dot(c) * axis, pd = d - sd * axis;
+  // the radius along the segment, ra + rb t; each linear bound a + b t >= 0 narrows [t0, t1]
+  const double ra = known->radius_at(s0) + slack, rb = known->slope * sd;
+  double t0 = 0.0, t1 = 1.0;
+  const auto keep = [&](double a, double b) {
+    if (b > 0.0)
+      t0 = std::max(t0, -a / b);
+    else if (b < 0.0)
+      t1 = std::min(t1, -a / b);
+    else if (a < 0.0)
+      t1 = -1.0;
+  };
+  keep(s0 - known->lo, sd);
+  keep(known->hi - s0, -sd);
+  keep(ra, rb);
+  if (!(t0 < t1)) return false;
+  const double A = pd.squaredNorm() - rb * rb, B = 2.0 * (p0.dot(pd) - ra * rb),
+               C = p0.squaredNorm() - ra * ra;
+  const auto q = [&](double t) {
+    return (A * t + B) * t + C;
+  };
+  double least = std::min(q(t0), q(t1));
+  if (A > 0.0) {
+    const double vertex = -B / (2.0 * A);
+    if (vertex > t0 && vertex < t1) least = std::min(least, q(vertex));
+  }
+  return least < 0.0;
+}
+
 // the contact of a particle with the side of cylinder or cone region r (side in) where the
 // region does not report it (the centre beyond an open end: the region reports the rim's
 // point only), the side in closed form from its axis, warm started from the body point at
@@ -1111,7 +1156,15 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             if (!beyond_side(face_region, flip, x[i]) &&
                 side_contact(face_region, p.placed.body, at, side)) {
               iterations += side.iterations;
-              if (side.touching && side.status == SuperEllipsoid::WallStatus::CONVERGED)
+              // a penetration through the side only where the segment from the centre to it
+              // passes through the tube (a grain reaching back into it), or misses it by no
+              // more than the contact's depth (at most 5% of the average radius: a contact at
+              // the rim, as of a grain wider than the tube pressed into its open end); one that
+              // misses it by more went over the rim (a rod lying across the tube's mouth, its
+              // ends hanging beside the tube: helper-29, energy 3.8 to 3846)
+              if (side.touching && side.status == SuperEllipsoid::WallStatus::CONVERGED &&
+                  passes_inside(face_region, x[i], side.point.data(),
+                                std::min(side.overlap, 0.05 * p.placed.body.shape->avg_radius)))
                 cut_by = &side;
             }
             SuperEllipsoid::wall_contact_step(p.placed, *cut_by, cache, *settings, c);

@@ -1077,9 +1077,12 @@ TEST(FixWallGranSuperellipsoid, grain_bouncing_off_an_open_rim_from_outside_keep
 // outside, moving in (hooke, no damping, no friction, gravity 1): the centre's nearest point is
 // the rim, and the tube seen from inside took the grain's part beside the tube, below the rim,
 // for a penetration through the wall: pulled in, energy 3.9 to 1080-5500. A centre beyond the
-// side at a rim now has the rim's contact alone, as a sphere's is the rim point's: the energy
-// stays (to 1e-3) through the contacts
-TEST(FixWallGranSuperellipsoid, grains_coming_over_an_open_rim_from_outside_keep_their_energy)
+// side at a rim now has the rim's contact alone, as a sphere's is the rim point's. The last, a
+// rod longer than the tube is wide, lands across its mouth with its centre just inside the
+// radius and its ends beside the tube (3.8 to 3846): the side's contact there is taken only
+// where the segment from the centre to it passes through the tube. The energy stays (to 1e-3)
+// through the contacts
+TEST(FixWallGranSuperellipsoid, grains_on_an_open_tube_rim_keep_their_energy)
 {
     if (!have_styles()) GTEST_SKIP();
     struct Grain {
@@ -1090,7 +1093,8 @@ TEST(FixWallGranSuperellipsoid, grains_coming_over_an_open_rim_from_outside_keep
         {"1.7 0.1 3.8", "1 0.6 0.4 block 2 2", "0.622902 0.741787 0.795194 169.641", "-0.5", 8000},
         {"1.7 0.1 3.8", "1 0.6 0.4 block 4 3", "0.622902 0.741787 0.795194 169.641", "-0.5", 8000},
         {"1.5 0.1 3.8", "1 0.6 0.4 block 4 3", "0.943357 0.648975 0.9009 20.3771", "-0.3", 20000},
-        {"1.7 0.1 3.8", "2 0.4 0.4 block 2 2", "0.739899 0.922325 0.0290052 83.8121", "-0.5", 20000}};
+        {"1.7 0.1 3.8", "2 0.4 0.4 block 2 2", "0.739899 0.922325 0.0290052 83.8121", "-0.5", 20000},
+        {"1.1 0.1 3.8", "2 0.4 0.4 block 2 2", "0.209456 0.215481 0.982421 157.033", "-0.1", 20000}};
     for (const Grain &g : grains) {
         LAMMPS *lmp = make_lammps();
         run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
