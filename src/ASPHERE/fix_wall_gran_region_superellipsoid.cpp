@@ -42,6 +42,7 @@
 #include "domain.h"
 #include "error.h"
 #include "region.h"
+#include "region_block.h"
 #include "update.h"
 
 #include "superellipsoid_atoms.h"
@@ -758,6 +759,58 @@ bool FixWallGranRegionSuperellipsoid::beyond_side(Region *r, bool flip, const do
   return (perp > known->radius_at(at)) == ((r->interior != 0) != flip);
 }
 
+namespace {
+// the bounds of a block region in its own frame (RegBlock keeps them protected: reached as
+// members of a class derived from it)
+struct BlockBounds : RegBlock {
+  using Bound = double RegBlock::*;
+  static constexpr Bound xlo = &BlockBounds::xlo, xhi = &BlockBounds::xhi;
+  static constexpr Bound ylo = &BlockBounds::ylo, yhi = &BlockBounds::yhi;
+  static constexpr Bound zlo = &BlockBounds::zlo, zhi = &BlockBounds::zhi;
+};
+
+// S (space frame) on an edge of block region r (two of its coordinates in the block's own frame
+// at the block's bounds, to round-off): that edge's contact with the particle, the edge's point
+// deepest inside it (segment_contact()); at a corner (three) the corner's, edge_contact(). A
+// step as wall_contact_step() makes; false for other regions and other points (a face's)
+bool block_edge_step(Region *r, const SuperEllipsoid::PlacedBody &p, const Vec3 &S, double *cache,
+                     const SuperEllipsoid::WallStepSettings &set, WallStep &c)
+{
+  auto *block = dynamic_cast<RegBlock *>(r);
+  if (!block) return false;
+  double q[3] = {S[0], S[1], S[2]};
+  if (r->dynamic) r->inverse_transform(q[0], q[1], q[2]);
+  using B = BlockBounds;
+  const double lo[3] = {block->*B::xlo, block->*B::ylo, block->*B::zlo};
+  const double hi[3] = {block->*B::xhi, block->*B::yhi, block->*B::zhi};
+  int along = -1, bounds = 0;
+  for (int d = 0; d < 3; d++) {
+    const double tol = 1e-10 * (1.0 + hi[d] - lo[d] + std::fabs(q[d]));
+    if (std::fabs(q[d] - lo[d]) <= tol || std::fabs(q[d] - hi[d]) <= tol)
+      ++bounds;
+    else
+      along = d;
+  }
+  if (bounds < 2) return false;
+  SuperEllipsoid::WallContact edge;
+  if (bounds == 3) {
+    edge = SuperEllipsoid::edge_contact(p.body, S);
+  } else {
+    double a[3] = {q[0], q[1], q[2]}, e[3] = {q[0], q[1], q[2]};
+    a[along] = lo[along];
+    e[along] = hi[along];
+    if (r->dynamic) {
+      r->forward_transform(a[0], a[1], a[2]);
+      r->forward_transform(e[0], e[1], e[2]);
+    }
+    edge = SuperEllipsoid::segment_contact(p.body, Vec3(a[0], a[1], a[2]), Vec3(e[0], e[1], e[2]));
+  }
+  edge.wall_radius = 0.0;
+  SuperEllipsoid::wall_contact_step(p, edge, cache, set, c);
+  return true;
+}
+}    // namespace
+
 // the segment from the centre to X (space frame) passes through the inside of cylinder or cone
 // region r's closed shape (a convex body), its radius widened by slack: over the part of the
 // segment between the ends' planes where the radius is positive (t in [t0, t1]), the least of
@@ -1170,7 +1223,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             SuperEllipsoid::wall_contact_step(p.placed, *cut_by, cache, *settings, c);
             c.solved = true;    // the ascents along the rim's circle and the side
             c.iterations = iterations;
-          } else {
+          } else if (!block_edge_step(face_region, p.placed, centre - del, cache, *settings, c)) {
             SuperEllipsoid::wall_edge_step(p.placed, centre - del, 0.0, cache, *settings, c);
           }
           rim_further(k, face_region, rdel, (cut_by && c.touching) ? cut_by : nullptr,

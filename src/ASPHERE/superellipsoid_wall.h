@@ -86,6 +86,9 @@ WallContact edge_contact(const Body &b, const Vec3 &point);
 // further cut). Not touching where no point of the circle lies inside the particle
 WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho,
                            const Vec3 *away = nullptr, double apart = 0.0, int naway = 1);
+// the same for a straight edge of the wall, the segment from a to e (a block's edge seen from
+// outside, the rim of its open face): the segment's point deepest inside the particle
+WallContact segment_contact(const Body &b, const Vec3 &a, const Vec3 &e);
 
 /* ----------------------------------------------------------------------
    Curved walls. The oracle is a callable  SurfacePoint surface(const Vec3 &X)  that for a
@@ -350,6 +353,10 @@ namespace detail {
   bool point_on_ray(const Shape &s, const Vec3 &y, WallPoint &p);
   bool nearest_surface_point(const Shape &s, const Vec3 &y, WallPoint &p);
   static constexpr int CIRCLE_SAMPLES = 16;
+  template <class Curve>
+  WallContact curve_contact(const Body &b, const Curve &curve, double start, double end,
+                            double middle, bool whole, double speed, const Vec3 *away, double apart,
+                            int naway);
   void point_along(const Shape &s, const Vec3 &d, WallPoint &p);
   void curvature(const Shape &s, WallPoint &p);
   template <class Surface> bool ask(const Body &b, const Surface &surface, WallPoint &p);
@@ -484,28 +491,18 @@ namespace detail {
   }
 }    // namespace detail
 
-inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho,
-                                  const Vec3 *away, double apart, int naway)
+// the deepest point of a curve of the wall inside the particle (circle_contact()): the curve's
+// point(phi) and tangent(phi) = dQ/dphi over [start, end] (its middle sample at `middle`, whole:
+// a closed curve, start and end one point; bounded: the curve ends there, else it continues
+// beyond them, outside the bounding sphere), |tangent| about speed
+template <class Curve>
+inline WallContact detail::curve_contact(const Body &b, const Curve &curve, double start,
+                                         double end, double middle, bool whole, bool bounded,
+                                         double speed, const Vec3 *away, double apart, int naway)
 {
   const Shape &s = *b.shape;
-  const WallContact none = detail::no_contact(b, 0);
-  // the circle Q(phi) = o + rho (cos phi e1 + sin phi e2), phi = 0 nearest the centre; its arc
-  // in the bounding sphere |phi| <= span (|Q - X_c|^2 = rho^2 + |d|^2 - 2 rho d1 cos phi)
-  const Vec3 d = b.center - o;
-  Vec3 e1 = d - d.dot(axis) * axis;
-  const double d1 = e1.norm(), rb = s.bound_radius;
-  double span = M_PI;
-  if (d1 > 1e-12 * rb) {
-    e1 /= d1;
-    const double c = (rho * rho + d.squaredNorm() - rb * rb) / (2.0 * rho * d1);
-    if (c > 1.0) return none;
-    if (c > -1.0) span = std::acos(c);
-  } else {
-    e1 = axis.unitOrthogonal();    // the centre on the axis: every point as near
-    if (rho * rho + d.squaredNorm() > rb * rb) return none;
-  }
-  const Vec3 e2 = axis.cross(e1);
-
+  const double rb = s.bound_radius;
+  const WallContact none = no_contact(b, 0);
   // g(phi) = d(Q(phi)) and g'(phi) = -n . Q'(phi) (grad d = -n at Q)
   struct At {
     bool ok;
@@ -516,11 +513,11 @@ inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis
   const auto at = [&](double phi) {
     At a;
     a.phi = phi;
-    a.q = o + rho * (std::cos(phi) * e1 + std::sin(phi) * e2);
+    a.q = curve.point(phi);
     const Vec3 y = b.rot.transpose() * (a.q - b.center);
     a.ok = detail::nearest_surface_point(s, y, a.p);
     a.g = (a.p.local - y).dot(a.p.local_normal);
-    a.slope = -(b.rot * a.p.local_normal).dot(rho * (std::cos(phi) * e2 - std::sin(phi) * e1));
+    a.slope = -(b.rot * a.p.local_normal).dot(curve.tangent(phi));
     return a;
   };
 
@@ -530,15 +527,14 @@ inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis
   // place), then a root of g' between its neighbours (secant steps, bisected where they leave
   // the bracket)
   constexpr int K = detail::CIRCLE_SAMPLES;
-  const double h = 2.0 * span / K;
+  const double h = (end - start) / K;
   const auto allowed = [&](const At &a) {
     return !away || !detail::near_taken(a.q, away, naway, apart);
   };
   // (the whole circle in the bounding sphere, span = pi: its samples 0 and K are one point,
   // the neighbours of each other's neighbours)
   At sample[K + 1];
-  for (int k = 0; k <= K; k++) sample[k] = at((2 * k == K) ? 0.0 : -span + k * h);
-  const bool whole = span == M_PI;
+  for (int k = 0; k <= K; k++) sample[k] = at((2 * k == K) ? middle : start + k * h);
   const auto candidate = [&](int k) {
     const At &a = sample[k];
     if (!a.ok || !allowed(a)) return false;
@@ -553,10 +549,14 @@ inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis
     if (2 * k != K && candidate(k) && (!best.ok || sample[k].g > best.g)) best = sample[k];
   if (!best.ok || !(best.g > -rb)) return none;
   double lo = best.phi - h, hi = best.phi + h;    // g' > 0 at lo, < 0 at hi, as far as known
+  if (bounded) {    // the curve ends at start and end: a maximum there is that end
+    lo = std::max(lo, start);
+    hi = std::min(hi, end);
+  }
   At cur = best, prev = best;
   bool converged = false;
   int iterations = 0;
-  const double tol = 1e-12 * s.avg_radius / rho;
+  const double tol = 1e-12 * s.avg_radius / speed;
   for (; iterations < 60; iterations++) {
     (cur.slope > 0.0 ? lo : hi) = cur.phi;
     // a root, or a bracket this narrow (a maximum where the nearest surface point changes
@@ -597,6 +597,59 @@ inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis
   c.touching = c.overlap > 0.0;
   c.wall_point = cur.q;
   return c;
+}
+
+inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, double rho,
+                                  const Vec3 *away, double apart, int naway)
+{
+  const Shape &s = *b.shape;
+  const WallContact none = detail::no_contact(b, 0);
+  // the circle Q(phi) = o + rho (cos phi e1 + sin phi e2), phi = 0 nearest the centre; its arc
+  // in the bounding sphere |phi| <= span (|Q - X_c|^2 = rho^2 + |d|^2 - 2 rho d1 cos phi)
+  const Vec3 d = b.center - o;
+  Vec3 e1 = d - d.dot(axis) * axis;
+  const double d1 = e1.norm(), rb = s.bound_radius;
+  double span = M_PI;
+  if (d1 > 1e-12 * rb) {
+    e1 /= d1;
+    const double c = (rho * rho + d.squaredNorm() - rb * rb) / (2.0 * rho * d1);
+    if (c > 1.0) return none;
+    if (c > -1.0) span = std::acos(c);
+  } else {
+    e1 = axis.unitOrthogonal();    // the centre on the axis: every point as near
+    if (rho * rho + d.squaredNorm() > rb * rb) return none;
+  }
+  const Vec3 e2 = axis.cross(e1);
+
+  struct Circle {
+    Vec3 o, e1, e2;
+    double rho;
+    Vec3 point(double phi) const { return o + rho * (std::cos(phi) * e1 + std::sin(phi) * e2); }
+    Vec3 tangent(double phi) const { return rho * (std::cos(phi) * e2 - std::sin(phi) * e1); }
+  } const circle = {o, e1, e2, rho};
+  return detail::curve_contact(b, circle, -span, span, 0.0, span == M_PI, false, rho, away, apart,
+                               naway);
+}
+
+inline WallContact segment_contact(const Body &b, const Vec3 &a, const Vec3 &e)
+{
+  // Q(t) = a + t u, t in [0, length], its part in the bounding sphere |Q - X_c| <= r_b
+  const Vec3 edge = e - a;
+  const double length = edge.norm(), rb = b.shape->bound_radius;
+  if (!(length > 0.0)) return edge_contact(b, a);
+  const Vec3 u = edge / length, d = b.center - a;
+  const double along = d.dot(u), reach2 = rb * rb - (d - along * u).squaredNorm();
+  if (!(reach2 > 0.0)) return detail::no_contact(b, 0);
+  const double reach = std::sqrt(reach2), lo = std::max(0.0, along - reach),
+               hi = std::min(length, along + reach);
+  if (!(lo < hi)) return detail::no_contact(b, 0);
+  struct Segment {
+    Vec3 a, u;
+    Vec3 point(double t) const { return a + t * u; }
+    Vec3 tangent(double) const { return u; }
+  } const segment = {a, u};
+  return detail::curve_contact(b, segment, lo, hi, 0.5 * (lo + hi), false, true, 1.0, nullptr, 0.0,
+                               1);
 }
 
 // no contact (second_surface_contact() without a second contact, circle_contact() without

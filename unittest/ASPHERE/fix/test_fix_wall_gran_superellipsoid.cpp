@@ -1125,6 +1125,47 @@ TEST(FixWallGranSuperellipsoid, grains_on_an_open_tube_rim_keep_their_energy)
     }
 }
 
+// helper-30: a rod 3.2 long, tilted by 60 degrees, moving at 1 towards the open top (open 6) of
+// a box 2 x 2 x 2 from outside, its centre above the top's plane, its lower end below the rim
+// (hooke, undamped, no gravity): it strikes the rim's edge. The edge's contact was the rim
+// point nearest the centre, its force along the centre's direction (no torque): kinetic energy
+// 0.5 to 8.5. Now the edge's point deepest inside the rod (segment_contact()): the energy
+// after the bounce is the energy before it (to 1e-3), as for the moving box (the edge in the
+// box's own frame)
+TEST(FixWallGranSuperellipsoid, rod_striking_an_open_box_rim_keeps_its_energy)
+{
+    if (!have_styles()) GTEST_SKIP();
+    for (const char *motion : {"", " move v_zero NULL NULL"}) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                  "boundary f f f", "region box block -6 6 -6 6 -40 6 units box",
+                  "create_box 1 box", "create_atoms 1 single 1.6 0.1 2.3 units box",
+                  "set atom 1 mass 1.0", "set atom 1 shape 1.6 0.3 0.3 block 2 2",
+                  "set atom 1 quat 0 1 0 -60", "velocity all set -1 0 0 units box",
+                  "variable zero equal 0", "comm_modify vel yes",
+                  std::string("region wall block -1 1 -1 1 0 2 side in open 6") + motion +
+                      " units box",
+                  "fix w all wall/gran/region/superellipsoid hooke 10000.0 0 tangential "
+                  "linear_nohistory 0 0 region wall contacts"});
+        run(lmp, energy_lines("1e-4"));
+        run(lmp, {"run 0 post no"});
+        const double e0 = lmp->input->variable->compute_equal("v_e");
+        double touched = 0.0;
+        for (int chunk = 0; chunk < 60; chunk++) {
+            run(lmp, {"run 100 pre no post no"});
+            touched = std::max(touched, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
+        }
+        const double e1 = lmp->input->variable->compute_equal("v_e");
+        if (verbose)
+            std::cout << "rod on the box's rim" << motion << ": energy " << e0 << " -> " << e1
+                      << "\n";
+        EXPECT_GT(touched, 0.0);
+        EXPECT_EQ(lmp->modify->get_fix_by_id("w")->array_atom[0][0], 0.0);    // off again
+        EXPECT_NEAR(e1, e0, 1e-3 * e0);
+        destroy(lmp);
+    }
+}
+
 // a block 1.04 x 0.6 x 0.6 with a square-ish cross-section (block 4 3 and 2 4) jammed in a tube
 // of diameter 1, started 0.005 and 0.003 off the axis at rest (hooke, no damping, no friction):
 // its four edges along the tube press on the side. With two contacts per concave face it

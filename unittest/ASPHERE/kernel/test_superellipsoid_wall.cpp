@@ -1993,6 +1993,105 @@ TEST(SuperellipsoidWall, circle_contact_brute_force)
   EXPECT_GE(cases, 25);
 }
 
+// the same for a straight edge (segment_contact(), a block's edge): the segment's points in the
+// bounding sphere scanned and refined by golden sections, against segment_contact(): overlap to
+// 1e-6 of the average radius, the wall point, the normal from the particle's nearest surface point
+// to it; segments that end inside the particle (the deepest point at an end) included
+TEST(SuperellipsoidWall, segment_contact_brute_force)
+{
+  Random rng(97);
+  int cases = 0, at_end = 0;
+  double worst = 0.0;
+  for (const ShapeClass &sc : shape_classes()) {
+    for (int t = 0; t < 8; ++t) {
+      const Shape s = sc.make(rng);
+      const Mat3 rot = rng.rotation();
+      const Vec3 u = rng.unit(), a0(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      // the edge's line through a0 along u, its deepest point at a0 + 0, the particle pressed
+      // onto it by delta along a direction n normal to it; the segment from -l0 to l1 along u
+      const Vec3 n = radial(rng, u);
+      const double delta = rng.uniform(0.0, 0.05) * s.avg_radius;
+      const Body b = {&s, a0 - delta * n - rot * support_point(s, rot.transpose() * (-n)), rot};
+      const double l0 = (t % 4 == 3) ? -0.3 * s.avg_radius : rng.uniform(0.5, 3.0) * s.bound_radius;
+      const double l1 = rng.uniform(0.5, 3.0) * s.bound_radius;
+      const Vec3 a = a0 - l0 * u, e = a0 + l1 * u;
+      const WallContact c = segment_contact(b, a, e);
+      const auto Q = [&](double t) {
+        return a + t * u;
+      };
+      const auto g = [&](double t) {
+        return brute_distance(s, rot.transpose() * (Q(t) - b.center));
+      };
+      const double length = l0 + l1;
+      double best = -HUGE_VAL, at = 0.0;
+      constexpr int SCAN = 100;
+      for (int k = 0; k <= SCAN; k++) {
+        const double t = length * k / SCAN;
+        if ((Q(t) - b.center).norm() > s.bound_radius) continue;
+        const double v = g(t);
+        if (v > best) {
+          best = v;
+          at = t;
+        }
+      }
+      double lo = std::max(0.0, at - length / SCAN), hi = std::min(length, at + length / SCAN);
+      for (int it = 0; it < 40; it++) {
+        const double m1 = lo + 0.381966 * (hi - lo), m2 = lo + 0.618034 * (hi - lo);
+        (g(m1) > g(m2) ? hi : lo) = (g(m1) > g(m2)) ? m2 : m1;
+      }
+      const double tb = 0.5 * (lo + hi), depth = g(tb);
+      if (!(depth > 0.0)) {
+        EXPECT_FALSE(c.touching && c.overlap > 1e-6 * s.avg_radius) << sc.name << " " << t;
+        continue;
+      }
+      if (depth > 0.1 * s.avg_radius) continue;    // a nearest point that may be a local one
+      if (tb < 1e-6 * length || tb > (1.0 - 1e-6) * length) ++at_end;
+      ASSERT_TRUE(c.touching) << sc.name << " case " << t;
+      const double err = std::fabs(c.overlap - depth) / s.avg_radius;
+      EXPECT_LT(err, 1e-6) << sc.name << " case " << t << ": " << c.overlap << " vs " << depth;
+      EXPECT_LT((c.wall_point - Q(tb)).norm() / s.avg_radius, 1e-4) << sc.name << " case " << t;
+      EXPECT_LT((c.normal - (c.wall_point - c.point).normalized()).norm(), 1e-6)
+          << sc.name << " case " << t;
+      worst = std::max(worst, err);
+      cases++;
+    }
+  }
+  std::printf("[ INFO ] segment_contact against brute force: %d cases (%d at an end), overlap "
+              "within %.2g of the average radius\n",
+              cases, at_end, worst);
+  EXPECT_GE(cases, 30);
+  EXPECT_GT(at_end, 0);
+}
+
+// a sphere and a segment: its point nearest the centre (fix wall/gran/region's contact of a
+// sphere with an edge), overlap r - its distance, the normal towards the centre
+TEST(SuperellipsoidWall, segment_contact_sphere_limit)
+{
+  Random rng(101);
+  for (int t = 0; t < 200; ++t) {
+    const double r = rng.uniform(0.5, 2.0);
+    const Shape s = make_shape(r, r, r, 2.0, 2.0);
+    const Vec3 u = rng.unit(), a(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const double length = rng.uniform(0.2, 4.0) * r;
+    const Vec3 e = a + length * u;
+    const Body b = {
+        &s, a + rng.uniform(-0.5, 1.5) * length * u + rng.uniform(0.0, 1.2) * r * radial(rng, u),
+        rng.rotation()};
+    const WallContact c = segment_contact(b, a, e);
+    const double along = std::min(std::max((b.center - a).dot(u), 0.0), length);
+    const Vec3 near = a + along * u;
+    const double dist = (b.center - near).norm();
+    if (dist >= r) {
+      EXPECT_FALSE(c.touching) << t;
+      continue;
+    }
+    ASSERT_TRUE(c.touching) << t;
+    EXPECT_NEAR(c.overlap, r - dist, 1e-10 * r) << t;
+    EXPECT_LT((c.wall_point - near).norm(), 1e-6 * r) << t;
+    EXPECT_LT((c.normal - (b.center - near).normalized()).norm(), 1e-6) << t;
+  }
+}
+
 // a sphere and a circle: the circle's point nearest the centre, overlap r - its distance
 // (fix wall/gran/region's contact of a sphere with an edge), the normal towards the centre;
 // also with the centre on the circle's axis, and not touching beyond reach
