@@ -1665,101 +1665,72 @@ void check_second_bounds(Random &rng, const char *name, int t, const Face &face,
 TEST(SuperellipsoidWall, second_contact_bounds_hold)
 {
   Random rng(61);
-  int margins = 0, clearances = 0, cases = 0;
-  for (const ShapeClass &sc : shape_classes()) {
+  int margins = 0, clearances = 0, cases = 0, open_margins = 0, open_cases = 0;
+  // a particle against the side of a cylinder or cone whose ends lie far (open = false), or with
+  // an open end across the particle (open = true): the bound is then the whole surface's, beyond
+  // the end as well, where the face has no points (no less an upper bound for it). Returns
+  // whether the bounds were checked
+  const auto one_case = [&](const Shape &s, const char *name, int t, bool open, int &count) {
+    const double rb = s.bound_radius;
+    const double R = log_uniform(rng, 2.0, 20.0) * rb;
+    const Mat3 rot = rng.rotation();
+    // overlaps 1e-5 to 0.05 bounding radii, or a gap up to 0.3 (a quarter of the cases)
+    const double delta = (t % 4 == 3) ? -rng.uniform(0.0, 0.3) * rb
+                                      : log_uniform(rng, 1e-5, 0.05) * rb;
+    // the open end's axial coordinate from the centre's, at the low or the high end
+    const double end = open ? rng.uniform(-0.9, 0.9) * rb : 0.0;
+    const bool open_lo = open && (t / 2) % 2 == 0, open_hi = open && !open_lo;
+    if (t % 2 == 0) {
+      const Vec3 axis = rng.unit(), base(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+      const Vec3 e = radial(rng, axis);
+      const double d = R - support_function(s, rot.transpose() * e) + delta;
+      const double along = rng.uniform(-3, 3);
+      const CylinderFace face = {base,
+                                 axis,
+                                 base,
+                                 open_lo ? along + end : -50.0 * rb,
+                                 open_hi ? along + end : 50.0 * rb,
+                                 R,
+                                 true,
+                                 open_lo,
+                                 open_hi};
+      const Body b = {&s, base + along * axis + d * e, rot};
+      EXPECT_TRUE(bounds_apply(b, face)) << name << " " << t;
+      check_second_bounds(rng, name, t, face, b, count, clearances);
+      return true;
+    }
+    const double alpha = rng.uniform(5.0, 40.0) * M_PI / 180.0 * ((t % 4 == 1) ? 1 : -1);
+    const Vec3 axis = rng.unit(), point(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
+    ConeFace face;
+    face.axis_point = point;
+    face.axis = axis;
+    face.R = R;
+    face.cos_a = std::cos(alpha);
+    face.sin_a = std::sin(alpha);
+    face.lo = open_lo ? end : -0.5 * R / std::fabs(std::tan(alpha));
+    face.hi = open_hi ? end : 0.5 * R / std::fabs(std::tan(alpha));
+    face.open_lo = open_lo;
+    face.open_hi = open_hi;
+    face.radius = -2.0 * R;
+    const Vec3 e = radial(rng, axis), n = face.cos_a * e - face.sin_a * axis;
+    const Body b = {&s, point + R * e - (support_function(s, rot.transpose() * n) - delta) * n,
+                    rot};
+    if (open && !bounds_apply(b, face)) return false;    // the radius too small for the particle
+    check_second_bounds(rng, name, t, face, b, count, clearances);
+    return true;
+  };
+  for (const ShapeClass &sc : shape_classes())
     for (int t = 0; t < 40; ++t) {
-      const Shape s = sc.make(rng);
-      const double rb = s.bound_radius;
-      const double R = log_uniform(rng, 2.0, 20.0) * rb;
-      const Mat3 rot = rng.rotation();
-      // overlaps 1e-5 to 0.05 bounding radii, or a gap up to 0.3 (a quarter of the cases)
-      const double delta = (t % 4 == 3) ? -rng.uniform(0.0, 0.3) * rb
-                                        : log_uniform(rng, 1e-5, 0.05) * rb;
-      if (t % 2 == 0) {
-        const Vec3 axis = rng.unit(), base(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
-        const CylinderFace face = {base, axis, base, -50.0 * rb, 50.0 * rb, R, true, false, false};
-        const Vec3 e = radial(rng, axis);
-        const double d = R - support_function(s, rot.transpose() * e) + delta;
-        const Body b = {&s, base + rng.uniform(-3, 3) * axis + d * e, rot};
-        check_second_bounds(rng, sc.name, t, face, b, margins, clearances);
-      } else {
-        const double alpha = rng.uniform(5.0, 40.0) * M_PI / 180.0 * ((t % 4 == 1) ? 1 : -1);
-        const Vec3 axis = rng.unit(), point(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
-        ConeFace face;
-        face.axis_point = point;
-        face.axis = axis;
-        face.R = R;
-        face.cos_a = std::cos(alpha);
-        face.sin_a = std::sin(alpha);
-        face.lo = -0.5 * R / std::fabs(std::tan(alpha));
-        face.hi = 0.5 * R / std::fabs(std::tan(alpha));
-        face.radius = -2.0 * R;
-        const Vec3 e = radial(rng, axis), n = face.cos_a * e - face.sin_a * axis;
-        const Body b = {&s, point + R * e - (support_function(s, rot.transpose() * n) - delta) * n,
-                        rot};
-        check_second_bounds(rng, sc.name, t, face, b, margins, clearances);
-      }
+      one_case(sc.make(rng), sc.name, t, false, margins);
       ++cases;
     }
-  }
   std::printf("[ INFO ] second-contact bounds: %d cases, margin in %d, clearance in %d\n", cases,
               margins, clearances);
   EXPECT_GT(margins, cases / 10);
   EXPECT_GT(clearances, 0);
-
-  // the same for particles that span an open end of the face: the bound is the whole surface's,
-  // beyond the end as well (where the face has no points: no less an upper bound for it)
-  int open_margins = 0, open_cases = 0;
-  for (const ShapeClass &sc : shape_classes()) {
-    for (int t = 0; t < 20; ++t) {
-      const Shape s = sc.make(rng);
-      const double rb = s.bound_radius;
-      const double R = log_uniform(rng, 2.0, 20.0) * rb;
-      const Mat3 rot = rng.rotation();
-      const double delta = (t % 4 == 3) ? -rng.uniform(0.0, 0.3) * rb
-                                        : log_uniform(rng, 1e-5, 0.05) * rb;
-      const double end = rng.uniform(-0.9, 0.9) * rb;    // from the centre's axial coordinate
-      const bool lo_end = (t / 2) % 2 == 0;
-      if (t % 2 == 0) {
-        const Vec3 axis = rng.unit(), base(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
-        const double sc_axial = rng.uniform(-3, 3);
-        const CylinderFace face = {base,
-                                   axis,
-                                   base,
-                                   lo_end ? sc_axial + end : -50.0 * rb,
-                                   lo_end ? 50.0 * rb : sc_axial + end,
-                                   R,
-                                   true,
-                                   lo_end,
-                                   !lo_end};
-        const Vec3 e = radial(rng, axis);
-        const double d = R - support_function(s, rot.transpose() * e) + delta;
-        const Body b = {&s, base + sc_axial * axis + d * e, rot};
-        ASSERT_TRUE(bounds_apply(b, face));
-        check_second_bounds(rng, sc.name, t, face, b, open_margins, clearances);
-      } else {
-        const double alpha = rng.uniform(5.0, 40.0) * M_PI / 180.0 * ((t % 4 == 1) ? 1 : -1);
-        const Vec3 axis = rng.unit(), point(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
-        ConeFace face;
-        face.axis_point = point;
-        face.axis = axis;
-        face.R = R;
-        face.cos_a = std::cos(alpha);
-        face.sin_a = std::sin(alpha);
-        face.lo = lo_end ? end : -0.5 * R / std::fabs(std::tan(alpha));
-        face.hi = lo_end ? 0.5 * R / std::fabs(std::tan(alpha)) : end;
-        face.open_lo = lo_end;
-        face.open_hi = !lo_end;
-        face.radius = -2.0 * R;
-        const Vec3 e = radial(rng, axis), n = face.cos_a * e - face.sin_a * axis;
-        const Body b = {&s, point + R * e - (support_function(s, rot.transpose() * n) - delta) * n,
-                        rot};
-        if (!bounds_apply(b, face)) continue;
-        check_second_bounds(rng, sc.name, t, face, b, open_margins, clearances);
-      }
-      ++open_cases;
-    }
-  }
+  for (const ShapeClass &sc : shape_classes())
+    for (int t = 0; t < 20; ++t)
+      if (one_case(sc.make(rng), sc.name, t, true, open_margins)) ++open_cases;
   std::printf("[ INFO ] second-contact bounds across an open end: %d cases, margin in %d\n",
               open_cases, open_margins);
   EXPECT_GT(open_cases, 100);
