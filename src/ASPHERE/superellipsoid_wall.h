@@ -355,8 +355,8 @@ namespace detail {
   static constexpr int CIRCLE_SAMPLES = 16;
   template <class Curve>
   WallContact curve_contact(const Body &b, const Curve &curve, double start, double end,
-                            double middle, bool whole, double speed, const Vec3 *away, double apart,
-                            int naway);
+                            double middle, bool whole, bool bounded, double speed, const Vec3 *away,
+                            double apart, int naway);
   void point_along(const Shape &s, const Vec3 &d, WallPoint &p);
   void curvature(const Shape &s, WallPoint &p);
   template <class Surface> bool ask(const Body &b, const Surface &surface, WallPoint &p);
