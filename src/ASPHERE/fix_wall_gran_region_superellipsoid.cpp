@@ -65,6 +65,16 @@ using SuperEllipsoid::WallStep;
 namespace {
 
 constexpr double BIG = 1.0e20;
+
+// the bounds of a block region in its own frame (RegBlock keeps them protected: reached as
+// members of a class derived from it)
+struct BlockBounds : RegBlock {
+  using Bound = double RegBlock::*;
+  static constexpr Bound xlo = &BlockBounds::xlo, xhi = &BlockBounds::xhi;
+  static constexpr Bound ylo = &BlockBounds::ylo, yhi = &BlockBounds::yhi;
+  static constexpr Bound zlo = &BlockBounds::zlo, zhi = &BlockBounds::zhi;
+};
+
 // history key of the second contact of a concave face: its iwall + SECOND_KEY (beyond any
 // region's face numbers)
 constexpr int SECOND_KEY = 1 << 20;
@@ -679,6 +689,45 @@ bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoi
                                                   const SuperEllipsoid::WallContact *taken,
                                                   int ntaken)
 {
+  Vec3 away[SuperEllipsoid::MAX_FACE_CONTACTS];
+  ntaken = std::min(ntaken, SuperEllipsoid::MAX_FACE_CONTACTS);
+  for (int k = 0; k < ntaken; k++) away[k] = taken[k].wall_point;
+  const double apart = 0.25 * body.shape->avg_radius;
+  if (auto *block = dynamic_cast<RegBlock *>(r)) {
+    // the rim of a block's open faces: its edges between an open and a closed face (faces
+    // 2 a + side normal to the own frame's axis a), each along the third axis c; the deepest
+    // point of any of them inside the particle (segment_contact()), its further cuts those of
+    // the others or of the same edge apart from the contacts taken (a grain across a corner of
+    // the rim touches both edges; the region reports one point of the rim for its centre)
+    using B = BlockBounds;
+    const double lo[3] = {block->*B::xlo, block->*B::ylo, block->*B::zlo};
+    const double hi[3] = {block->*B::xhi, block->*B::yhi, block->*B::zhi};
+    bool found = false;
+    for (int a = 0; a < 3; a++)
+      for (int b = a + 1; b < 3; b++)
+        for (int sa = 0; sa < 2; sa++)
+          for (int sb = 0; sb < 2; sb++) {
+            if ((r->open_faces[2 * a + sa] != 0) == (r->open_faces[2 * b + sb] != 0)) continue;
+            const int c = 3 - a - b;
+            double q0[3], q1[3];
+            q0[a] = q1[a] = sa ? hi[a] : lo[a];
+            q0[b] = q1[b] = sb ? hi[b] : lo[b];
+            q0[c] = lo[c];
+            q1[c] = hi[c];
+            if (r->dynamic) {
+              r->forward_transform(q0[0], q0[1], q0[2]);
+              r->forward_transform(q1[0], q1[1], q1[2]);
+            }
+            const SuperEllipsoid::WallContact edge = SuperEllipsoid::segment_contact(
+                body, Vec3(q0[0], q0[1], q0[2]), Vec3(q1[0], q1[1], q1[2]),
+                (ntaken > 0) ? away : nullptr, apart, ntaken);
+            if (edge.status == SuperEllipsoid::WallStatus::NO_SURFACE) continue;
+            if (!found || edge.overlap > contact.overlap) contact = edge;
+            found = true;
+          }
+    if (!found) contact = SuperEllipsoid::detail::no_contact(body, 0);
+    return true;
+  }
   RegionAxis *known = known_axis(r);
   if (!known) return false;
   Vec3 origin, axis;
@@ -701,12 +750,8 @@ bool FixWallGranRegionSuperellipsoid::rim_contact(Region *r, const SuperEllipsoi
   if (end < 0) return false;
   const double rho = end ? known->r_hi : known->r_lo;
   if (!(rho > 0.0)) return false;
-  Vec3 away[SuperEllipsoid::MAX_FACE_CONTACTS];
-  ntaken = std::min(ntaken, SuperEllipsoid::MAX_FACE_CONTACTS);
-  for (int k = 0; k < ntaken; k++) away[k] = taken[k].wall_point;
   if (ntaken > 0)
-    contact = SuperEllipsoid::circle_contact(body, centre[end], axis, rho, away,
-                                             0.25 * body.shape->avg_radius, ntaken);
+    contact = SuperEllipsoid::circle_contact(body, centre[end], axis, rho, away, apart, ntaken);
   else
     contact = SuperEllipsoid::circle_contact(body, centre[end], axis, rho);
   return true;
@@ -758,58 +803,6 @@ bool FixWallGranRegionSuperellipsoid::beyond_side(Region *r, bool flip, const do
   const double at = std::min(std::max(s + along, known->lo), known->hi);
   return (perp > known->radius_at(at)) == ((r->interior != 0) != flip);
 }
-
-namespace {
-// the bounds of a block region in its own frame (RegBlock keeps them protected: reached as
-// members of a class derived from it)
-struct BlockBounds : RegBlock {
-  using Bound = double RegBlock::*;
-  static constexpr Bound xlo = &BlockBounds::xlo, xhi = &BlockBounds::xhi;
-  static constexpr Bound ylo = &BlockBounds::ylo, yhi = &BlockBounds::yhi;
-  static constexpr Bound zlo = &BlockBounds::zlo, zhi = &BlockBounds::zhi;
-};
-
-// S (space frame) on an edge of block region r (two of its coordinates in the block's own frame
-// at the block's bounds, to round-off): that edge's contact with the particle, the edge's point
-// deepest inside it (segment_contact()); at a corner (three) the corner's, edge_contact(). A
-// step as wall_contact_step() makes; false for other regions and other points (a face's)
-bool block_edge_step(Region *r, const SuperEllipsoid::PlacedBody &p, const Vec3 &S, double *cache,
-                     const SuperEllipsoid::WallStepSettings &set, WallStep &c)
-{
-  auto *block = dynamic_cast<RegBlock *>(r);
-  if (!block) return false;
-  double q[3] = {S[0], S[1], S[2]};
-  if (r->dynamic) r->inverse_transform(q[0], q[1], q[2]);
-  using B = BlockBounds;
-  const double lo[3] = {block->*B::xlo, block->*B::ylo, block->*B::zlo};
-  const double hi[3] = {block->*B::xhi, block->*B::yhi, block->*B::zhi};
-  int along = -1, bounds = 0;
-  for (int d = 0; d < 3; d++) {
-    const double tol = 1e-10 * (1.0 + hi[d] - lo[d] + std::fabs(q[d]));
-    if (std::fabs(q[d] - lo[d]) <= tol || std::fabs(q[d] - hi[d]) <= tol)
-      ++bounds;
-    else
-      along = d;
-  }
-  if (bounds < 2) return false;
-  SuperEllipsoid::WallContact edge;
-  if (bounds == 3) {
-    edge = SuperEllipsoid::edge_contact(p.body, S);
-  } else {
-    double a[3] = {q[0], q[1], q[2]}, e[3] = {q[0], q[1], q[2]};
-    a[along] = lo[along];
-    e[along] = hi[along];
-    if (r->dynamic) {
-      r->forward_transform(a[0], a[1], a[2]);
-      r->forward_transform(e[0], e[1], e[2]);
-    }
-    edge = SuperEllipsoid::segment_contact(p.body, Vec3(a[0], a[1], a[2]), Vec3(e[0], e[1], e[2]));
-  }
-  edge.wall_radius = 0.0;
-  SuperEllipsoid::wall_contact_step(p, edge, cache, set, c);
-  return true;
-}
-}    // namespace
 
 // the segment from the centre to X (space frame) passes through the inside of cylinder or cone
 // region r's closed shape (a convex body), its radius widened by slack: over the part of the
@@ -1223,7 +1216,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             SuperEllipsoid::wall_contact_step(p.placed, *cut_by, cache, *settings, c);
             c.solved = true;    // the ascents along the rim's circle and the side
             c.iterations = iterations;
-          } else if (!block_edge_step(face_region, p.placed, centre - del, cache, *settings, c)) {
+          } else {
             SuperEllipsoid::wall_edge_step(p.placed, centre - del, 0.0, cache, *settings, c);
           }
           rim_further(k, face_region, rdel, (cut_by && c.touching) ? cut_by : nullptr,

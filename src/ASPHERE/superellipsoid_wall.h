@@ -88,7 +88,8 @@ WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis, doubl
                            const Vec3 *away = nullptr, double apart = 0.0, int naway = 1);
 // the same for a straight edge of the wall, the segment from a to e (a block's edge seen from
 // outside, the rim of its open face): the segment's point deepest inside the particle
-WallContact segment_contact(const Body &b, const Vec3 &a, const Vec3 &e);
+WallContact segment_contact(const Body &b, const Vec3 &a, const Vec3 &e, const Vec3 *away = nullptr,
+                            double apart = 0.0, int naway = 1);
 
 /* ----------------------------------------------------------------------
    Curved walls. The oracle is a callable  SurfacePoint surface(const Vec3 &X)  that for a
@@ -631,7 +632,8 @@ inline WallContact circle_contact(const Body &b, const Vec3 &o, const Vec3 &axis
                                naway);
 }
 
-inline WallContact segment_contact(const Body &b, const Vec3 &a, const Vec3 &e)
+inline WallContact segment_contact(const Body &b, const Vec3 &a, const Vec3 &e, const Vec3 *away,
+                                   double apart, int naway)
 {
   // Q(t) = a + t u, t in [0, length], its part in the bounding sphere |Q - X_c| <= r_b
   const Vec3 edge = e - a;
@@ -648,8 +650,8 @@ inline WallContact segment_contact(const Body &b, const Vec3 &a, const Vec3 &e)
     Vec3 point(double t) const { return a + t * u; }
     Vec3 tangent(double) const { return u; }
   } const segment = {a, u};
-  return detail::curve_contact(b, segment, lo, hi, 0.5 * (lo + hi), false, true, 1.0, nullptr, 0.0,
-                               1);
+  return detail::curve_contact(b, segment, lo, hi, 0.5 * (lo + hi), false, true, 1.0, away, apart,
+                               naway);
 }
 
 // no contact (second_surface_contact() without a second contact, circle_contact() without

@@ -1166,6 +1166,51 @@ TEST(FixWallGranSuperellipsoid, rod_striking_an_open_box_rim_keeps_its_energy)
     }
 }
 
+// helper-31: grains dropped onto the corner of an open box (2 x 2 x 2, open 6; hooke 1e5,
+// undamped, no friction, gravity 10): a disc 1 x 1 x 0.2 and a rod 1.6 x 0.3 x 0.3 lying across
+// the corner's two rim edges. With the contact of the one edge the rim point nearest the centre
+// lies on, the other edge sank in unseen and came in at its full depth as the centre crossed the
+// corner's diagonal (the disc 9 to 12.8 and, edge by edge, 555; the rod 23 to 3191). Now the rim
+// is all the block's edges between an open and a closed face, searched as a circle's rim, with
+// its further cuts: ke + erotate + m g z never exceeds its start by 1e-3
+TEST(FixWallGranSuperellipsoid, grains_on_an_open_box_corner_keep_their_energy)
+{
+    if (!have_styles()) GTEST_SKIP();
+    struct Grain {
+        const char *at, *shape, *quat;
+        int steps;
+    };
+    const Grain grains[] = {{"0.95 0.93 2.4", "1 1 0.2 block 2 2", "1 0 0 3", 12000},
+                            {"0.85 0.85 2.3", "1.6 0.3 0.3 block 2 2", "0 0 1 -45", 30000}};
+    for (const Grain &g : grains) {
+        LAMMPS *lmp = make_lammps();
+        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+                  "boundary f f f", "region box block -6 6 -6 6 -6 6 units box",
+                  "create_box 1 box", std::string("create_atoms 1 single ") + g.at + " units box",
+                  "set atom 1 mass 1.0", std::string("set atom 1 shape ") + g.shape,
+                  std::string("set atom 1 quat ") + g.quat,
+                  "region wall block -1 1 -1 1 0 2 side in open 6 units box",
+                  "fix w all wall/gran/region/superellipsoid hooke 1e5 0 tangential "
+                  "linear_nohistory 0 0 region wall contacts",
+                  "fix g all gravity 10.0 vector 0 0 -1"});
+        run(lmp, energy_lines("5e-5"));
+        run(lmp, {"variable E equal v_e+10.0*mass[1]*z[1]", "run 0 post no"});
+        const double e0 = lmp->input->variable->compute_equal("v_E");
+        double most = e0, touched = 0.0;
+        for (int done = 0; done < g.steps; done += 100) {
+            run(lmp, {"run 100 pre no post no"});
+            most = std::max(most, lmp->input->variable->compute_equal("v_E"));
+            touched = std::max(touched, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
+        }
+        if (verbose)
+            std::cout << g.shape << " on the corner: energy " << e0 << ", at most " << most
+                      << ", contacts " << touched << "\n";
+        EXPECT_GT(touched, 0.0) << g.shape;
+        EXPECT_LT(most, e0 + 1e-3 * std::fabs(e0)) << g.shape;
+        destroy(lmp);
+    }
+}
+
 // a block 1.04 x 0.6 x 0.6 with a square-ish cross-section (block 4 3 and 2 4) jammed in a tube
 // of diameter 1, started 0.005 and 0.003 off the axis at rest (hooke, no damping, no friction):
 // its four edges along the tube press on the side. With two contacts per concave face it
