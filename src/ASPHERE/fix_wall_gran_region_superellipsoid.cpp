@@ -804,6 +804,22 @@ bool FixWallGranRegionSuperellipsoid::beyond_side(Region *r, bool flip, const do
   return (perp > known->radius_at(at)) == ((r->interior != 0) != flip);
 }
 
+// X (space frame) lies beyond an open face's plane of block region r, outside the block's slab
+// normal to that face (false for other regions)
+bool FixWallGranRegionSuperellipsoid::beyond_open_face(Region *r, const double *X)
+{
+  auto *block = dynamic_cast<RegBlock *>(r);
+  if (!block) return false;
+  double q[3] = {X[0], X[1], X[2]};
+  if (r->dynamic) r->inverse_transform(q[0], q[1], q[2]);
+  using B = BlockBounds;
+  const double lo[3] = {block->*B::xlo, block->*B::ylo, block->*B::zlo};
+  const double hi[3] = {block->*B::xhi, block->*B::yhi, block->*B::zhi};
+  for (int f = 0; f < 6; f++)
+    if (r->open_faces[f] && ((f % 2) ? q[f / 2] > hi[f / 2] : q[f / 2] < lo[f / 2])) return true;
+  return false;
+}
+
 // the segment from the centre to X (space frame) passes through the inside of cylinder or cone
 // region r's closed shape (a convex body), its radius widened by slack: over the part of the
 // segment between the ends' planes where the radius is positive (t in [t0, t1]), the least of
@@ -1142,6 +1158,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         }
       }
     };
+    bool block_rim = false;    // a block's rim contact taken for a face (once per particle)
     for (int k = 0; k < nc; k++) {
       const Region::Contact &rc = faces[k].contact;
       WallStep &c = faces[k].step;
@@ -1193,7 +1210,8 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             SuperEllipsoid::wall_contact_step(p.placed,
                                               SuperEllipsoid::detail::no_contact(p.placed.body, 0),
                                               cache, *settings, c);
-          } else if (rim_contact(face_region, p.placed.body, rdel, rim)) {
+          } else if (!block_rim && rim_contact(face_region, p.placed.body, rdel, rim)) {
+            block_rim = dynamic_cast<RegBlock *>(face_region) != nullptr;
             // the side's contact where it lies inside the side (a grain reaching back into the
             // tube), else the rim's: the rules of a curved face's contact by its rim
             const double *at = cache + WallCache::POINT;
@@ -1221,6 +1239,25 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
           }
           rim_further(k, face_region, rdel, (cut_by && c.touching) ? cut_by : nullptr,
                       rim.wall_radius, false);
+        } else if (face_region->openflag &&
+                   beyond_open_face(face_region,
+                                    SuperEllipsoid::plane_contact(p.placed.body, centre - del, m)
+                                        .point.data())) {
+          // a closed face of a block whose plane meets the particle beyond an open face (in the
+          // air past the rim: a rod leaning over the rim, its tip above it): the rim's contact,
+          // once for the particle (the faces that report so would each give it)
+          const double rdel[3] = {rc.delx, rc.dely, rc.delz};
+          SuperEllipsoid::WallContact rim;
+          if (!block_rim && rim_contact(face_region, p.placed.body, rdel, rim)) {
+            block_rim = true;
+            SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
+            rim_further(k, face_region, rdel, c.touching ? &rim : nullptr, 0.0, false);
+          } else {
+            SuperEllipsoid::wall_contact_step(p.placed,
+                                              SuperEllipsoid::detail::no_contact(p.placed.body, 0),
+                                              cache, *settings, c);
+            rim_further(k, face_region, nullptr, nullptr, 0.0, false);
+          }
         } else {
           SuperEllipsoid::wall_plane_step(p.placed, centre - del, m, cache, *settings, c);
           rim_further(k, face_region, nullptr, nullptr, 0.0, false);

@@ -1166,14 +1166,17 @@ TEST(FixWallGranSuperellipsoid, rod_striking_an_open_box_rim_keeps_its_energy)
     }
 }
 
-// helper-31: grains dropped onto the corner of an open box (2 x 2 x 2, open 6; hooke 1e5,
-// undamped, no friction, gravity 10): a disc 1 x 1 x 0.2 and a rod 1.6 x 0.3 x 0.3 lying across
-// the corner's two rim edges. With the contact of the one edge the rim point nearest the centre
-// lies on, the other edge sank in unseen and came in at its full depth as the centre crossed the
-// corner's diagonal (the disc 9 to 12.8 and, edge by edge, 555; the rod 23 to 3191). Now the rim
+// helper-31: grains dropped onto the rim of an open box (2 x 2 x 2, open 6; hooke 1e5, undamped,
+// no friction, gravity 10): a disc 1 x 1 x 0.2 and a rod 1.6 x 0.3 x 0.3 lying across a corner's
+// two rim edges, and the rod across one edge with its centre inside. With the contact of the
+// one edge the rim point nearest the centre lies on, the other edge sank in unseen and came in
+// at its full depth as the centre crossed the corner's diagonal (the disc 9 to 12.8 and, edge by
+// edge, 555; the rod 23 to 3191); the rod with its centre inside met the side face's plane above
+// the rim, in the air, once its centre came below the top (23 to 551, thrown out). Now the rim
 // is all the block's edges between an open and a closed face, searched as a circle's rim, with
-// its further cuts: ke + erotate + m g z never exceeds its start by 1e-3
-TEST(FixWallGranSuperellipsoid, grains_on_an_open_box_corner_keep_their_energy)
+// its further cuts, and a closed face whose plane meets the grain beyond the open face gives
+// the rim's contact: ke + erotate + m g z never exceeds its start by 1e-3
+TEST(FixWallGranSuperellipsoid, grains_on_an_open_box_rim_keep_their_energy)
 {
     if (!have_styles()) GTEST_SKIP();
     struct Grain {
@@ -1181,7 +1184,8 @@ TEST(FixWallGranSuperellipsoid, grains_on_an_open_box_corner_keep_their_energy)
         int steps;
     };
     const Grain grains[] = {{"0.95 0.93 2.4", "1 1 0.2 block 2 2", "1 0 0 3", 12000},
-                            {"0.85 0.85 2.3", "1.6 0.3 0.3 block 2 2", "0 0 1 -45", 30000}};
+                            {"0.85 0.85 2.3", "1.6 0.3 0.3 block 2 2", "0 0 1 -45", 30000},
+                            {"0.7 0 2.3", "1.6 0.3 0.3 block 2 2", "0 0 1 0", 30000}};
     for (const Grain &g : grains) {
         LAMMPS *lmp = make_lammps();
         run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
@@ -1203,7 +1207,7 @@ TEST(FixWallGranSuperellipsoid, grains_on_an_open_box_corner_keep_their_energy)
             touched = std::max(touched, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
         }
         if (verbose)
-            std::cout << g.shape << " on the corner: energy " << e0 << ", at most " << most
+            std::cout << g.shape << " at " << g.at << ": energy " << e0 << ", at most " << most
                       << ", contacts " << touched << "\n";
         EXPECT_GT(touched, 0.0) << g.shape;
         EXPECT_LT(most, e0 + 1e-3 * std::fabs(e0)) << g.shape;
