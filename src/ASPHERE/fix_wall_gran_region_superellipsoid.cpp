@@ -804,6 +804,19 @@ bool FixWallGranRegionSuperellipsoid::beyond_side(Region *r, bool flip, const do
   return (perp > known->radius_at(at)) == ((r->interior != 0) != flip);
 }
 
+// X (space frame) lies beyond an open end's plane of cylinder or cone region r (false for other
+// regions and where r's axis cannot be found)
+bool FixWallGranRegionSuperellipsoid::beyond_open_end(Region *r, const double *X)
+{
+  RegionAxis *known = known_axis(r);
+  if (!known) return false;
+  Vec3 origin, axis;
+  axis_in_space(r, known->axis, origin, axis);
+  const double s = known->point[known->axis];
+  const double sx = s + axis.dot(Vec3(X[0], X[1], X[2]) - known->on_axis(s));
+  return (r->open_faces[0] && sx < known->lo) || (r->open_faces[1] && sx > known->hi);
+}
+
 // X (space frame) lies beyond an open face's plane of block region r, outside the block's slab
 // normal to that face (false for other regions)
 bool FixWallGranRegionSuperellipsoid::beyond_open_face(Region *r, const double *X)
@@ -1335,7 +1348,13 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         // (the same for the rim of a closed face, an edge of the closed shape, where the ascent
         // stopped at the face's end and the centre's nearest point is on the rim: a particle
         // outside beside the side, beyond that face's plane)
-        const bool inside_face = c.geometry && c.touching && c.converged && !c.off_face;
+        // a contact beyond an open end's plane of a cylinder or cone is no point of the face
+        // (its continuation there, in the air over the open end: a rod hovering over a cone's
+        // narrow open top, helper-31): the rim's, if any
+        const bool past_end = c.geometry && c.touching && face_region->openflag &&
+            beyond_open_end(face_region, c.contact.point.data());
+        const bool inside_face =
+            c.geometry && c.touching && c.converged && !c.off_face && !past_end;
         const auto by_rim = [&]() {
           return face_region->openflag ? (c.off_face || face.on_rim(centre - del, m))
                                        : (c.off_face && face.on_rim(centre - del, m));
@@ -1357,6 +1376,10 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
           c.iterations = face_step.iterations + rim.iterations;
           c.off_face = face_step.off_face;
           rim_further(k, face_region, rdel, &rim, rc.radius, true);
+        } else if (past_end) {
+          cache[WallCache::TOUCH] = touched;
+          SuperEllipsoid::wall_contact_step(
+              p.placed, SuperEllipsoid::detail::no_contact(p.placed.body, 0), cache, *settings, c);
         } else if (inside_face && face_region->openflag) {
           // the face's contact inside it, a further one stopped at an open end (a tilted grain
           // with one end beyond it): that one the rim's cut apart from the contacts kept

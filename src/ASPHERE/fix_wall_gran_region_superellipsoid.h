@@ -60,6 +60,7 @@ class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
   bool on_closed_cap(class Region *, const double *point);
   bool beyond_side(class Region *, bool, const double *centre);
   bool beyond_open_face(class Region *, const double *X);
+  bool beyond_open_end(class Region *, const double *X);
   bool passes_inside(class Region *, const double *centre, const double *X, double slack);
   bool side_contact(class Region *, const SuperEllipsoid::Body &, const double *,
                     SuperEllipsoid::WallContact &);

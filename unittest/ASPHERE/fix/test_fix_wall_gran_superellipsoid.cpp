@@ -1215,6 +1215,37 @@ TEST(FixWallGranSuperellipsoid, grains_on_an_open_box_rim_keep_their_energy)
     }
 }
 
+// helper-31: a rod 1.6 x 0.3 x 0.3 tilted by 5 degrees sinking slowly (no gravity) over the
+// narrow open top of a cone (radius 1.5 at z = 0, 0.5 at z = 2), its lowest point 0.06 above the
+// orifice's plane at the end: the cone's side continued beyond the open end, in the air, gave it
+// a force of 3.8e4 (energy 0.02 to 1.2e4, thrown out); a contact beyond an open end's plane is no
+// point of the face: no force, the energy as it was
+TEST(FixWallGranSuperellipsoid, rod_hovering_over_a_cone_orifice_feels_nothing)
+{
+    if (!have_styles()) GTEST_SKIP();
+    LAMMPS *lmp = make_lammps();
+    run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+              "boundary f f f", "region box block -6 6 -6 6 -6 6 units box", "create_box 1 box",
+              "create_atoms 1 single 0.1 0 2.35 units box", "set atom 1 mass 1.0",
+              "set atom 1 shape 1.6 0.3 0.3 block 2 2", "set atom 1 quat 0 1 0 5",
+              "velocity all set 0 0 -0.2 units box",
+              "region wall cone z 0 0 1.5 0.5 0 2 side in open 2 units box",
+              "fix w all wall/gran/region/superellipsoid hooke 1e5 0 tangential "
+              "linear_nohistory 0 0 region wall contacts"});
+    run(lmp, energy_lines("5e-5"));
+    run(lmp, {"run 0 post no"});
+    const double e0 = lmp->input->variable->compute_equal("v_e");
+    double touched = 0.0;
+    for (int chunk = 0; chunk < 120; chunk++) {
+        run(lmp, {"run 100 pre no post no"});
+        touched = std::max(touched, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
+    }
+    EXPECT_EQ(touched, 0.0);
+    EXPECT_NEAR(lmp->input->variable->compute_equal("v_e"), e0, 1e-12);
+    EXPECT_LT(lmp->atom->x[0][2], 2.3);    // it sank over the orifice
+    destroy(lmp);
+}
+
 // a block 1.04 x 0.6 x 0.6 with a square-ish cross-section (block 4 3 and 2 4) jammed in a tube
 // of diameter 1, started 0.005 and 0.003 off the axis at rest (hooke, no damping, no friction):
 // its four edges along the tube press on the side. With two contacts per concave face it
