@@ -1073,6 +1073,30 @@ TEST(FixWallGranSuperellipsoid, grain_bouncing_off_an_open_rim_from_outside_keep
     destroy(lmp);
 }
 
+// one grain (mass 1) set up by `lines` (its wall fix "w" with the contacts keyword, its gravity g
+// along -z), run in chunks of 100 steps of dt: the largest total energy ke + erotate + m g z met
+// (from its start) and the most contacts it had at once
+struct FallingGrain {
+    double start, most, touched;
+};
+static FallingGrain fall(const std::vector<std::string> &lines, const char *dt, double g, int steps)
+{
+    LAMMPS *lmp = make_lammps();
+    run(lmp, lines);
+    run(lmp, energy_lines(dt));
+    run(lmp, {"variable E equal v_e+" + std::to_string(g) + "*mass[1]*z[1]", "run 0 post no"});
+    FallingGrain out;
+    out.start = out.most = lmp->input->variable->compute_equal("v_E");
+    out.touched          = 0.0;
+    for (int done = 0; done < steps; done += 100) {
+        run(lmp, {"run 100 pre no post no"});
+        out.most    = std::max(out.most, lmp->input->variable->compute_equal("v_E"));
+        out.touched = std::max(out.touched, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
+    }
+    destroy(lmp);
+    return out;
+}
+
 // helper-29: grains falling onto the top rim of an open tube (radius 1, both ends open) from
 // outside, moving in (hooke, no damping, no friction, gravity 1): the centre's nearest point is
 // the rim, and the tube seen from inside took the grain's part beside the tube, below the rim,
@@ -1093,11 +1117,13 @@ TEST(FixWallGranSuperellipsoid, grains_on_an_open_tube_rim_keep_their_energy)
         {"1.7 0.1 3.8", "1 0.6 0.4 block 2 2", "0.622902 0.741787 0.795194 169.641", "-0.5", 8000},
         {"1.7 0.1 3.8", "1 0.6 0.4 block 4 3", "0.622902 0.741787 0.795194 169.641", "-0.5", 8000},
         {"1.5 0.1 3.8", "1 0.6 0.4 block 4 3", "0.943357 0.648975 0.9009 20.3771", "-0.3", 20000},
-        {"1.7 0.1 3.8", "2 0.4 0.4 block 2 2", "0.739899 0.922325 0.0290052 83.8121", "-0.5", 20000},
-        {"1.1 0.1 3.8", "2 0.4 0.4 block 2 2", "0.209456 0.215481 0.982421 157.033", "-0.1", 20000}};
+        {"1.7 0.1 3.8", "2 0.4 0.4 block 2 2", "0.739899 0.922325 0.0290052 83.8121", "-0.5",
+         20000},
+        {"1.1 0.1 3.8", "2 0.4 0.4 block 2 2", "0.209456 0.215481 0.982421 157.033", "-0.1",
+         20000}};
     for (const Grain &g : grains) {
-        LAMMPS *lmp = make_lammps();
-        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+        const FallingGrain r =
+            fall({"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
                   "boundary f f f", "region box block -20 20 -20 20 -20 20 units box",
                   "create_box 1 box", std::string("create_atoms 1 single ") + g.at + " units box",
                   "set atom 1 mass 1.0", std::string("set atom 1 shape ") + g.shape,
@@ -1106,22 +1132,13 @@ TEST(FixWallGranSuperellipsoid, grains_on_an_open_tube_rim_keep_their_energy)
                   "region R cylinder z 0 0 1 0 3 side in open 1 open 2 units box",
                   "fix w all wall/gran/region/superellipsoid hooke 1e4 0 tangential "
                   "linear_nohistory 0 0 region R contacts",
-                  "fix g all gravity 1.0 vector 0.0 0.0 -1.0"});
-        run(lmp, energy_lines("2e-4"));
-        run(lmp, {"variable E equal v_e+mass[1]*z[1]", "run 0 post no"});
-        const double e0 = lmp->input->variable->compute_equal("v_E");
-        double most = e0, touched = 0.0;
-        for (int done = 0; done < g.steps; done += 100) {
-            run(lmp, {"run 100 pre no post no"});
-            most = std::max(most, lmp->input->variable->compute_equal("v_E"));
-            touched = std::max(touched, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
-        }
+                  "fix g all gravity 1.0 vector 0.0 0.0 -1.0"},
+                 "2e-4", 1.0, g.steps);
         if (verbose)
-            std::cout << g.shape << ": energy " << e0 << ", at most " << most << ", contacts "
-                      << touched << "\n";
-        EXPECT_GT(touched, 0.0) << g.shape;
-        EXPECT_LT(most, e0 * (1.0 + 1e-3)) << g.shape;
-        destroy(lmp);
+            std::cout << g.shape << ": energy " << r.start << ", at most " << r.most
+                      << ", contacts " << r.touched << "\n";
+        EXPECT_GT(r.touched, 0.0) << g.shape;
+        EXPECT_LT(r.most, r.start * (1.0 + 1e-3)) << g.shape;
     }
 }
 
@@ -1137,20 +1154,19 @@ TEST(FixWallGranSuperellipsoid, rod_striking_an_open_box_rim_keeps_its_energy)
     if (!have_styles()) GTEST_SKIP();
     for (const char *motion : {"", " move v_zero NULL NULL"}) {
         LAMMPS *lmp = make_lammps();
-        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-                  "boundary f f f", "region box block -6 6 -6 6 -40 6 units box",
-                  "create_box 1 box", "create_atoms 1 single 1.6 0.1 2.3 units box",
-                  "set atom 1 mass 1.0", "set atom 1 shape 1.6 0.3 0.3 block 2 2",
-                  "set atom 1 quat 0 1 0 -60", "velocity all set -1 0 0 units box",
-                  "variable zero equal 0", "comm_modify vel yes",
-                  std::string("region wall block -1 1 -1 1 0 2 side in open 6") + motion +
-                      " units box",
-                  "fix w all wall/gran/region/superellipsoid hooke 10000.0 0 tangential "
-                  "linear_nohistory 0 0 region wall contacts"});
+        run(lmp,
+            {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+             "boundary f f f", "region box block -6 6 -6 6 -40 6 units box", "create_box 1 box",
+             "create_atoms 1 single 1.6 0.1 2.3 units box", "set atom 1 mass 1.0",
+             "set atom 1 shape 1.6 0.3 0.3 block 2 2", "set atom 1 quat 0 1 0 -60",
+             "velocity all set -1 0 0 units box", "variable zero equal 0", "comm_modify vel yes",
+             std::string("region wall block -1 1 -1 1 0 2 side in open 6") + motion + " units box",
+             "fix w all wall/gran/region/superellipsoid hooke 10000.0 0 tangential "
+             "linear_nohistory 0 0 region wall contacts"});
         run(lmp, energy_lines("1e-4"));
         run(lmp, {"run 0 post no"});
         const double e0 = lmp->input->variable->compute_equal("v_e");
-        double touched = 0.0;
+        double touched  = 0.0;
         for (int chunk = 0; chunk < 60; chunk++) {
             run(lmp, {"run 100 pre no post no"});
             touched = std::max(touched, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
@@ -1160,7 +1176,7 @@ TEST(FixWallGranSuperellipsoid, rod_striking_an_open_box_rim_keeps_its_energy)
             std::cout << "rod on the box's rim" << motion << ": energy " << e0 << " -> " << e1
                       << "\n";
         EXPECT_GT(touched, 0.0);
-        EXPECT_EQ(lmp->modify->get_fix_by_id("w")->array_atom[0][0], 0.0);    // off again
+        EXPECT_EQ(lmp->modify->get_fix_by_id("w")->array_atom[0][0], 0.0); // off again
         EXPECT_NEAR(e1, e0, 1e-3 * e0);
         destroy(lmp);
     }
@@ -1187,31 +1203,21 @@ TEST(FixWallGranSuperellipsoid, grains_on_an_open_box_rim_keep_their_energy)
                             {"0.85 0.85 2.3", "1.6 0.3 0.3 block 2 2", "0 0 1 -45", 30000},
                             {"0.7 0 2.3", "1.6 0.3 0.3 block 2 2", "0 0 1 0", 30000}};
     for (const Grain &g : grains) {
-        LAMMPS *lmp = make_lammps();
-        run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-                  "boundary f f f", "region box block -6 6 -6 6 -6 6 units box",
-                  "create_box 1 box", std::string("create_atoms 1 single ") + g.at + " units box",
-                  "set atom 1 mass 1.0", std::string("set atom 1 shape ") + g.shape,
-                  std::string("set atom 1 quat ") + g.quat,
-                  "region wall block -1 1 -1 1 0 2 side in open 6 units box",
-                  "fix w all wall/gran/region/superellipsoid hooke 1e5 0 tangential "
-                  "linear_nohistory 0 0 region wall contacts",
-                  "fix g all gravity 10.0 vector 0 0 -1"});
-        run(lmp, energy_lines("5e-5"));
-        run(lmp, {"variable E equal v_e+10.0*mass[1]*z[1]", "run 0 post no"});
-        const double e0 = lmp->input->variable->compute_equal("v_E");
-        double most = e0, touched = 0.0;
-        for (int done = 0; done < g.steps; done += 100) {
-            run(lmp, {"run 100 pre no post no"});
-            most = std::max(most, lmp->input->variable->compute_equal("v_E"));
-            touched = std::max(touched, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
-        }
+        const FallingGrain r = fall(
+            {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+             "boundary f f f", "region box block -6 6 -6 6 -6 6 units box", "create_box 1 box",
+             std::string("create_atoms 1 single ") + g.at + " units box", "set atom 1 mass 1.0",
+             std::string("set atom 1 shape ") + g.shape, std::string("set atom 1 quat ") + g.quat,
+             "region wall block -1 1 -1 1 0 2 side in open 6 units box",
+             "fix w all wall/gran/region/superellipsoid hooke 1e5 0 tangential "
+             "linear_nohistory 0 0 region wall contacts",
+             "fix g all gravity 10.0 vector 0 0 -1"},
+            "5e-5", 10.0, g.steps);
         if (verbose)
-            std::cout << g.shape << " at " << g.at << ": energy " << e0 << ", at most " << most
-                      << ", contacts " << touched << "\n";
-        EXPECT_GT(touched, 0.0) << g.shape;
-        EXPECT_LT(most, e0 + 1e-3 * std::fabs(e0)) << g.shape;
-        destroy(lmp);
+            std::cout << g.shape << " at " << g.at << ": energy " << r.start << ", at most "
+                      << r.most << ", contacts " << r.touched << "\n";
+        EXPECT_GT(r.touched, 0.0) << g.shape;
+        EXPECT_LT(r.most, r.start + 1e-3 * std::fabs(r.start)) << g.shape;
     }
 }
 
@@ -1235,14 +1241,14 @@ TEST(FixWallGranSuperellipsoid, rod_hovering_over_a_cone_orifice_feels_nothing)
     run(lmp, energy_lines("5e-5"));
     run(lmp, {"run 0 post no"});
     const double e0 = lmp->input->variable->compute_equal("v_e");
-    double touched = 0.0;
+    double touched  = 0.0;
     for (int chunk = 0; chunk < 120; chunk++) {
         run(lmp, {"run 100 pre no post no"});
         touched = std::max(touched, lmp->modify->get_fix_by_id("w")->array_atom[0][0]);
     }
     EXPECT_EQ(touched, 0.0);
     EXPECT_NEAR(lmp->input->variable->compute_equal("v_e"), e0, 1e-12);
-    EXPECT_LT(lmp->atom->x[0][2], 2.3);    // it sank over the orifice
+    EXPECT_LT(lmp->atom->x[0][2], 2.3); // it sank over the orifice
     destroy(lmp);
 }
 
