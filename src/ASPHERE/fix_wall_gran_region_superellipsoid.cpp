@@ -1252,16 +1252,19 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
           }
           rim_further(k, face_region, rdel, (cut_by && c.touching) ? cut_by : nullptr,
                       rim.wall_radius, false);
-        } else if (face_region->openflag &&
-                   beyond_open_face(face_region,
-                                    SuperEllipsoid::plane_contact(p.placed.body, centre - del, m)
-                                        .point.data())) {
-          // a closed face of a block whose plane meets the particle beyond an open face (in the
-          // air past the rim: a rod leaning over the rim, its tip above it): the rim's contact,
-          // once for the particle (the faces that report so would each give it)
+        } else {
+          // the face's plane; for a closed face of a block whose plane meets the particle beyond
+          // an open face (in the air past the rim: a rod leaning over the rim, its tip above it)
+          // the rim's contact instead, once for the particle (the faces that report so would
+          // each give it)
+          const SuperEllipsoid::WallContact plane =
+              SuperEllipsoid::plane_contact(p.placed.body, centre - del, m);
           const double rdel[3] = {rc.delx, rc.dely, rc.delz};
           SuperEllipsoid::WallContact rim;
-          if (!block_rim && rim_contact(face_region, p.placed.body, rdel, rim)) {
+          if (!face_region->openflag || !beyond_open_face(face_region, plane.point.data())) {
+            SuperEllipsoid::wall_contact_step(p.placed, plane, cache, *settings, c);
+            rim_further(k, face_region, nullptr, nullptr, 0.0, false);
+          } else if (!block_rim && rim_contact(face_region, p.placed.body, rdel, rim)) {
             block_rim = true;
             SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
             rim_further(k, face_region, rdel, c.touching ? &rim : nullptr, 0.0, false);
@@ -1271,9 +1274,6 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                                               cache, *settings, c);
             rim_further(k, face_region, nullptr, nullptr, 0.0, false);
           }
-        } else {
-          SuperEllipsoid::wall_plane_step(p.placed, centre - del, m, cache, *settings, c);
-          rim_further(k, face_region, nullptr, nullptr, 0.0, false);
         }
       } else {
         const double touched = cache[WallCache::TOUCH];
