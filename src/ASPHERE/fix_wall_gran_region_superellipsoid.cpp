@@ -787,6 +787,24 @@ bool FixWallGranRegionSuperellipsoid::on_closed_cap(Region *r, const double *poi
   return false;
 }
 
+// X (space frame) about the axis of cylinder or cone region r (known its axis): the unit axis in
+// space, X's offset from the axis point at the own frame's axial coordinate s0 of known->point,
+// and X's axial coordinate in the own frame, s0 + axis.offset (Axis: RegionAxis)
+struct AxialPoint {
+  Vec3 axis, offset;
+  double s0, s;
+};
+template <class Axis> static AxialPoint about_axis(Region *r, const Axis &known, const Vec3 &X)
+{
+  AxialPoint a;
+  Vec3 origin;
+  axis_in_space(r, known.axis, origin, a.axis);
+  a.s0 = known.point[known.axis];
+  a.offset = X - known.on_axis(a.s0);
+  a.s = a.s0 + a.axis.dot(a.offset);
+  return a;
+}
+
 // the centre (space frame) lies beyond the side of cylinder or cone region r seen from the
 // particles' side (flip: that is the region's outside): outside the side's radius at its axial
 // coordinate (clamped to the side's ends) for particles inside, within it for particles
@@ -795,12 +813,9 @@ bool FixWallGranRegionSuperellipsoid::beyond_side(Region *r, bool flip, const do
 {
   RegionAxis *known = known_axis(r);
   if (!known) return false;
-  Vec3 origin, axis;
-  axis_in_space(r, known->axis, origin, axis);
-  const double s = known->point[known->axis];
-  const Vec3 d = Vec3(centre[0], centre[1], centre[2]) - known->on_axis(s);
-  const double along = axis.dot(d), perp = (d - along * axis).norm();
-  const double at = std::min(std::max(s + along, known->lo), known->hi);
+  const AxialPoint c = about_axis(r, *known, Vec3(centre[0], centre[1], centre[2]));
+  const double perp = (c.offset - c.axis.dot(c.offset) * c.axis).norm();
+  const double at = std::min(std::max(c.s, known->lo), known->hi);
   return (perp > known->radius_at(at)) == ((r->interior != 0) != flip);
 }
 
@@ -810,10 +825,7 @@ bool FixWallGranRegionSuperellipsoid::beyond_open_end(Region *r, const double *X
 {
   RegionAxis *known = known_axis(r);
   if (!known) return false;
-  Vec3 origin, axis;
-  axis_in_space(r, known->axis, origin, axis);
-  const double s = known->point[known->axis];
-  const double sx = s + axis.dot(Vec3(X[0], X[1], X[2]) - known->on_axis(s));
+  const double sx = about_axis(r, *known, Vec3(X[0], X[1], X[2])).s;
   return (r->open_faces[0] && sx < known->lo) || (r->open_faces[1] && sx > known->hi);
 }
 
@@ -844,11 +856,9 @@ bool FixWallGranRegionSuperellipsoid::passes_inside(Region *r, const double *fro
   const Vec3 centre(from[0], from[1], from[2]), X(to[0], to[1], to[2]);
   RegionAxis *known = known_axis(r);
   if (!known) return false;
-  Vec3 origin, axis;
-  axis_in_space(r, known->axis, origin, axis);
-  const double s = known->point[known->axis];
-  const Vec3 c = centre - known->on_axis(s), d = X - centre;
-  const double s0 = s + axis.dot(c), sd = axis.dot(d);
+  const AxialPoint from_centre = about_axis(r, *known, centre);
+  const Vec3 &axis = from_centre.axis, &c = from_centre.offset, d = X - centre;
+  const double s0 = from_centre.s, sd = axis.dot(d);
   const Vec3 p0 = c - axis.dot(c) * axis, pd = d - sd * axis;
   // the radius along the segment, ra + rb t; each linear bound a + b t >= 0 narrows [t0, t1]
   const double ra = known->radius_at(s0) + slack, rb = known->slope * sd;
