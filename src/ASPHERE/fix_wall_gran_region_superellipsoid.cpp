@@ -1288,9 +1288,12 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       } else {
         const double touched = cache[WallCache::TOUCH];
         // the face's contact and that of its second contact, if any, with the oracle
-        // (a third and fourth searched while the ones before are in touch, apart from those in
-        // touch, and followed while they are: a further contact in touch stays when the first
-        // lets go)
+        // (a third and fourth searched while one before is in touch, apart from the first and
+        // those in touch, and followed while they are: a further contact in touch stays when
+        // the first lets go). Warm, each contact follows its own maximum of the depth, the
+        // first not always the deepest: a plate across a funnel's orifice touching at one
+        // corner while its first contact followed another, out of touch, kept its deepest
+        // corner unsearched until that one let go (helper-31: energy 1.61 times its start)
         const auto solve = [&](const auto &oracle) {
           SuperEllipsoid::wall_surface_step(p.placed, oracle, cache, *settings, c);
           Vec3 also[SuperEllipsoid::MAX_FACE_CONTACTS];
@@ -1310,7 +1313,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
               forget(j);
             }
             const bool in_touch = further.geometry && further.touching;
-            chain = chain && in_touch;
+            chain = chain || in_touch;
             if (in_touch && nalso < SuperEllipsoid::MAX_FACE_CONTACTS - 2)
               also[nalso++] = further.contact.point;
           }

@@ -1221,6 +1221,34 @@ TEST(FixWallGranSuperellipsoid, grains_on_an_open_box_rim_keep_their_energy)
     }
 }
 
+// helper-31: a square plate 1.4 x 1.4 x 0.2 (4, 3) tilted by 4 degrees dropped into a funnel
+// (a cone, radius 0.5 at its open bottom, 1.5 at z = 2; hooke 1e5, undamped, no friction,
+// gravity 10) lands on the side with its corners, up to four contacts with the concave face.
+// Warm, the first contact followed a corner out of touch, the second one in touch, and the
+// third, its deepest corner, was searched only while the first was in touch: unseen until the
+// second let go, it came in at its full depth (energy 43 to 68). The third and fourth are now
+// searched while any contact before them is in touch: ke + erotate + m g z never exceeds its
+// start by 1e-3, and the plate touches at two corners or more at once
+TEST(FixWallGranSuperellipsoid, plate_in_a_funnel_keeps_its_energy)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const FallingGrain r =
+        fall({"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+              "boundary f f f", "region box block -6 6 -6 6 -6 6 units box", "create_box 1 box",
+              "create_atoms 1 single 0.05 0 1.3 units box", "set atom 1 mass 1.0",
+              "set atom 1 shape 1.4 1.4 0.2 block 4 3", "set atom 1 quat 0 1 0 4",
+              "region wall cone z 0 0 0.5 1.5 0 2 side in open 1 units box",
+              "fix w all wall/gran/region/superellipsoid hooke 1e5 0 tangential "
+              "linear_nohistory 0 0 region wall contacts",
+              "fix g all gravity 10.0 vector 0 0 -1"},
+             "5e-5", 10.0, 12000);
+    if (verbose)
+        std::cout << "plate in a funnel: energy " << r.start << ", at most " << r.most
+                  << ", contacts " << r.touched << "\n";
+    EXPECT_GE(r.touched, 2.0);
+    EXPECT_LT(r.most, r.start + 1e-3 * std::fabs(r.start));
+}
+
 // helper-31: a rod 1.6 x 0.3 x 0.3 tilted by 5 degrees sinking slowly (no gravity) over the
 // narrow open top of a cone (radius 1.5 at z = 0, 0.5 at z = 2), its lowest point 0.06 above the
 // orifice's plane at the end: the cone's side continued beyond the open end, in the air, gave it
