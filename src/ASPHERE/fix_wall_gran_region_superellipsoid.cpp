@@ -1294,6 +1294,20 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         // first not always the deepest: a plate across a funnel's orifice touching at one
         // corner while its first contact followed another, out of touch, kept its deepest
         // corner unsearched until that one let go (helper-31: energy 1.61 times its start)
+        // a contact of a cylinder's or cone's side that is no point of it: beyond an open end's
+        // plane (the side continued in the air over the open end: a rod hovering over a cone's
+        // narrow open top, helper-31), or, with the centre beyond an open end, one that the
+        // segment from the centre does not reach through the tube (passes_inside(), the slack
+        // of the rim's rule below: the grain's part beside the tube, reached over the rim; a rod
+        // lying across a cone's narrow open top, its end beside the cone at the top's plane, 0.37
+        // deep, helper-31: energy 9 to 1130)
+        const auto off_open_end = [&](const SuperEllipsoid::WallContact &wc) {
+          if (!face_region->openflag) return false;
+          if (beyond_open_end(face_region, wc.point.data())) return true;
+          return beyond_open_end(face_region, x[i]) &&
+              !passes_inside(face_region, x[i], wc.point.data(),
+                             std::min(wc.overlap, 0.05 * p.placed.body.shape->avg_radius));
+        };
         const auto solve = [&](const auto &oracle) {
           SuperEllipsoid::wall_surface_step(p.placed, oracle, cache, *settings, c);
           Vec3 also[SuperEllipsoid::MAX_FACE_CONTACTS];
@@ -1308,6 +1322,18 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             if (rank[j] == 1 || chain || cache_j[WallCache::TOUCH] != 0.0) {
               SuperEllipsoid::wall_second_step(p.placed, oracle, c, cache_j, further_set, approach,
                                                further, also, nalso);
+              // beyond an open end's plane no point of the face, as for the first contact (a rod
+              // across a cone's narrow open top whose end hangs beside the cone: its second
+              // contact in the air above the rim, 0.19 deep, helper-31: energy 9 to 1130)
+              if (further.geometry && further.touching && off_open_end(further.contact)) {
+                const WallStep searched = further;
+                cache_j[WallCache::TOUCH] = searched.was_touching ? 1.0 : 0.0;
+                SuperEllipsoid::wall_contact_step(
+                    p.placed, SuperEllipsoid::detail::no_contact(p.placed.body, 0), cache_j,
+                    *settings, further);
+                further.solved = searched.solved;
+                further.iterations = searched.iterations;
+              }
             } else {
               further.was_touching = false;
               forget(j);
@@ -1364,8 +1390,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         // a contact beyond an open end's plane of a cylinder or cone is no point of the face
         // (its continuation there, in the air over the open end: a rod hovering over a cone's
         // narrow open top, helper-31): the rim's, if any
-        const bool past_end = c.geometry && c.touching && face_region->openflag &&
-            beyond_open_end(face_region, c.contact.point.data());
+        const bool past_end = c.geometry && c.touching && off_open_end(c.contact);
         const bool inside_face =
             c.geometry && c.touching && c.converged && !c.off_face && !past_end;
         const auto by_rim = [&]() {

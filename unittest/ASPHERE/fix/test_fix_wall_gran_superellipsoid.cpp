@@ -1249,6 +1249,45 @@ TEST(FixWallGranSuperellipsoid, plate_in_a_funnel_keeps_its_energy)
     EXPECT_LT(r.most, r.start + 1e-3 * std::fabs(r.start));
 }
 
+// helper-31: rods 1.6 x 0.3 x 0.3 (an ellipsoid, n = 2, and a block, n = 8) tilted by 5 degrees
+// dropped across the narrow open top of a cone (radius 1.5 at z = 0, 0.5 at z = 2; hooke 1e5,
+// undamped, no friction, gravity 10) land on its rim with their ends beside the cone. The
+// side's second contact lay in the air above the rim (the side continued beyond the open end,
+// refused for the first contact only), and later, the rod turned, its first contact at the
+// top's plane where its end hangs beside the cone (0.37 deep): energy 9 to 1130 and 1.4e4, the
+// atom lost. Now a contact beyond an open end's plane is no point of the face for any contact,
+// nor, with the centre beyond the open end, one the segment from the centre does not reach
+// through the cone: ke + erotate + m g z never exceeds its start by 1e-3
+TEST(FixWallGranSuperellipsoid, rods_across_a_cone_orifice_keep_their_energy)
+{
+    if (!have_styles()) GTEST_SKIP();
+    // each far enough for what it met: the block's energy went at step 1780 (its first true
+    // contact is at 4080), the ellipsoid's at 4858 and again at 12030
+    struct Grain {
+        const char *at, *shape, *quat;
+        int steps;
+    };
+    const Grain grains[] = {{"0.1 0 2.4", "1.6 0.3 0.3 block 2 2", "0 1 0 5", 14000},
+                            {"0.1 0.05 2.4", "1.6 0.3 0.3 block 8 8", "1 1 0 5", 5000}};
+    for (const Grain &g : grains) {
+        const FallingGrain r = fall(
+            {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+             "boundary f f f", "region box block -6 6 -6 6 -6 6 units box", "create_box 1 box",
+             std::string("create_atoms 1 single ") + g.at + " units box", "set atom 1 mass 1.0",
+             std::string("set atom 1 shape ") + g.shape, std::string("set atom 1 quat ") + g.quat,
+             "region wall cone z 0 0 1.5 0.5 0 2 side in open 2 units box",
+             "fix w all wall/gran/region/superellipsoid hooke 1e5 0 tangential "
+             "linear_nohistory 0 0 region wall contacts",
+             "fix g all gravity 10.0 vector 0 0 -1"},
+            "5e-5", 10.0, g.steps);
+        if (verbose)
+            std::cout << g.shape << " across a cone's orifice: energy " << r.start << ", at most "
+                      << r.most << ", contacts " << r.touched << "\n";
+        EXPECT_GT(r.touched, 0.0) << g.shape;
+        EXPECT_LT(r.most, r.start + 1e-3 * std::fabs(r.start)) << g.shape;
+    }
+}
+
 // helper-31: a rod 1.6 x 0.3 x 0.3 tilted by 5 degrees sinking slowly (no gravity) over the
 // narrow open top of a cone (radius 1.5 at z = 0, 0.5 at z = 2), its lowest point 0.06 above the
 // orifice's plane at the end: the cone's side continued beyond the open end, in the air, gave it
