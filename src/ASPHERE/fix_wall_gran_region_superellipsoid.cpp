@@ -1207,6 +1207,22 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                                1e-6 * p.placed.body.shape->avg_radius,
                                4.0 * p.placed.body.shape->bound_radius,
                                flip};
+      // a contact of a cylinder's or cone's side that is no point of it: beyond an open end's
+      // plane (the side continued in the air over the open end: a rod hovering over a cone's
+      // narrow open top, helper-31), or, with the centre beyond an open end, one where the
+      // segment from the centre to it does not pass through the tube, missing it by more than
+      // the contact's depth (at most 5% of the average radius: a contact at the rim, as of a
+      // grain wider than the tube pressed into its open end): the grain's part beside the tube,
+      // reached over the rim (a rod lying across a tube's mouth, its ends hanging beside it,
+      // helper-29: energy 3.8 to 3846; one across a cone's narrow open top, its end beside the
+      // cone at the top's plane 0.37 deep, helper-31: energy 9 to 1130)
+      const auto off_open_end = [&](const SuperEllipsoid::WallContact &wc) {
+        if (!face_region->openflag) return false;
+        if (beyond_open_end(face_region, wc.point.data())) return true;
+        return beyond_open_end(face_region, x[i]) &&
+            !passes_inside(face_region, x[i], wc.point.data(),
+                           std::min(wc.overlap, 0.05 * p.placed.body.shape->avg_radius));
+      };
       if (rc.radius == 0.0) {
         // a region with open faces reports the rim of an open face as a flat contact where the
         // centre lies beyond the open face (its exterior query: the rim point nearest the
@@ -1243,15 +1259,10 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             if (!beyond_side(face_region, flip, x[i]) &&
                 side_contact(face_region, p.placed.body, at, side)) {
               iterations += side.iterations;
-              // a penetration through the side only where the segment from the centre to it
-              // passes through the tube (a grain reaching back into it), or misses it by no
-              // more than the contact's depth (at most 5% of the average radius: a contact at
-              // the rim, as of a grain wider than the tube pressed into its open end); one that
-              // misses it by more went over the rim (a rod lying across the tube's mouth, its
-              // ends hanging beside the tube: helper-29, energy 3.8 to 3846)
+              // a penetration through the side only where it is a point of the side (a grain
+              // reaching back into the tube), not its part beside the tube (off_open_end())
               if (side.touching && side.status == SuperEllipsoid::WallStatus::CONVERGED &&
-                  passes_inside(face_region, x[i], side.point.data(),
-                                std::min(side.overlap, 0.05 * p.placed.body.shape->avg_radius)))
+                  !off_open_end(side))
                 cut_by = &side;
             }
             SuperEllipsoid::wall_contact_step(p.placed, *cut_by, cache, *settings, c);
@@ -1294,20 +1305,6 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         // first not always the deepest: a plate across a funnel's orifice touching at one
         // corner while its first contact followed another, out of touch, kept its deepest
         // corner unsearched until that one let go (helper-31: energy 1.61 times its start)
-        // a contact of a cylinder's or cone's side that is no point of it: beyond an open end's
-        // plane (the side continued in the air over the open end: a rod hovering over a cone's
-        // narrow open top, helper-31), or, with the centre beyond an open end, one that the
-        // segment from the centre does not reach through the tube (passes_inside(), the slack
-        // of the rim's rule below: the grain's part beside the tube, reached over the rim; a rod
-        // lying across a cone's narrow open top, its end beside the cone at the top's plane, 0.37
-        // deep, helper-31: energy 9 to 1130)
-        const auto off_open_end = [&](const SuperEllipsoid::WallContact &wc) {
-          if (!face_region->openflag) return false;
-          if (beyond_open_end(face_region, wc.point.data())) return true;
-          return beyond_open_end(face_region, x[i]) &&
-              !passes_inside(face_region, x[i], wc.point.data(),
-                             std::min(wc.overlap, 0.05 * p.placed.body.shape->avg_radius));
-        };
         const auto solve = [&](const auto &oracle) {
           SuperEllipsoid::wall_surface_step(p.placed, oracle, cache, *settings, c);
           Vec3 also[SuperEllipsoid::MAX_FACE_CONTACTS];
