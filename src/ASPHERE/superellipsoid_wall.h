@@ -541,8 +541,13 @@ inline WallContact detail::curve_contact(const Body &b, const Curve &curve, doub
     if (!a.ok || !allowed(a)) return false;
     if (!away) return true;
     if (!whole && (k == 0 || k == K)) return false;
+    // a neighbour whose nearest surface point did not settle lies below it: the foot-point
+    // iteration fails far from the particle, not next to it (a flat rod 3 x 0.6 x 0.2 across
+    // a tube's mouth: the samples beside the far cut, 0.3 to 0.75 from the rod, failed, and
+    // the far cut, 0.02 to 0.04 deep, was found only at some steps; the rod sank over the far
+    // rim, energy 25 to 235, lost, helper-30)
     const At &left = sample[(k == 0) ? K - 1 : k - 1], &right = sample[(k == K) ? 1 : k + 1];
-    return left.ok && right.ok && a.g >= left.g && a.g >= right.g;
+    return (!left.ok || a.g >= left.g) && (!right.ok || a.g >= right.g);
   };
   At best = sample[K / 2];
   best.ok = candidate(K / 2);

@@ -1142,6 +1142,33 @@ TEST(FixWallGranSuperellipsoid, grains_on_an_open_tube_rim_keep_their_energy)
     }
 }
 
+// helper-30: a flat rod 3 x 0.6 x 0.2 (an ellipsoid) dropped across the open top of a tube
+// (radius 1; hooke 1e4, undamped, no friction, gravity 10) lands on both rims. The far rim's
+// cut was found only at some steps: the samples of the rim's circle beside it, 0.3 to 0.75 from
+// the rod, lay too far for their nearest surface points to settle, and such a neighbour
+// disqualified the sample next to the cut. The rod sank over the far rim (energy 25 to 235,
+// thrown out). A neighbour whose nearest point did not settle now counts as lower: the rod
+// rests on both rims, ke + erotate + m g z never above its start by 1e-3, two contacts at once
+TEST(FixWallGranSuperellipsoid, flat_rod_across_a_tube_mouth_rests_on_both_rims)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const FallingGrain r = fall(
+        {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+         "boundary f f f", "region box block -6 6 -6 6 -40 6 units box", "create_box 1 box",
+         "create_atoms 1 single 0.3 0.0 2.5 units box", "set atom 1 mass 1.0",
+         "set atom 1 shape 3.0 0.6 0.2 block 2 2", "set atom 1 quat 0 0 1 10",
+         "region wall cylinder z 0 0 1 0 2 side in open 2 units box",
+         "fix w all wall/gran/region/superellipsoid hooke 1e4 0 tangential linear_nohistory 0 0 "
+         "region wall contacts",
+         "fix g all gravity 10.0 vector 0 0 -1"},
+        "1e-4", 10.0, 6000);
+    if (verbose)
+        std::cout << "flat rod across a tube's mouth: energy " << r.start << ", at most " << r.most
+                  << ", contacts " << r.touched << "\n";
+    EXPECT_GE(r.touched, 2.0);
+    EXPECT_LT(r.most, r.start + 1e-3 * std::fabs(r.start));
+}
+
 // helper-30: a rod 3.2 long, tilted by 60 degrees, moving at 1 towards the open top (open 6) of
 // a box 2 x 2 x 2 from outside, its centre above the top's plane, its lower end below the rim
 // (hooke, undamped, no gravity): it strikes the rim's edge. The edge's contact was the rim
