@@ -1156,6 +1156,11 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
                                  bool stepped) {
       SuperEllipsoid::WallContact taken[SuperEllipsoid::MAX_FACE_CONTACTS];
       int ntaken = 0;
+      // a first cut out of touch still has further cuts: the circle's deepest sample, refined,
+      // can be the shallower of two cuts (a rod across a tube's mouth lifting off the near rim
+      // while it sinks into the far one, found again 0.05 deep, helper-32: energy +13%); a rim
+      // with no point in the bounding sphere has none
+      if (rim && rim->status == SuperEllipsoid::WallStatus::NO_SURFACE) rim = nullptr;
       if (rim) taken[ntaken++] = *rim;
       const double apart = 0.25 * p.placed.body.shape->avg_radius;
       for (int j = nc; j < n; j++) {
@@ -1271,8 +1276,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
           } else {
             SuperEllipsoid::wall_edge_step(p.placed, centre - del, 0.0, cache, *settings, c);
           }
-          rim_further(k, face_region, rdel, (cut_by && c.touching) ? cut_by : nullptr,
-                      rim.wall_radius, false);
+          rim_further(k, face_region, rdel, cut_by, rim.wall_radius, false);
         } else {
           // the face's plane; for a closed face of a block whose plane meets the particle beyond
           // an open face (in the air past the rim: a rod leaning over the rim, its tip above it)
@@ -1288,7 +1292,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
           } else if (!block_rim && rim_contact(face_region, p.placed.body, rdel, rim)) {
             block_rim = true;
             SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
-            rim_further(k, face_region, rdel, c.touching ? &rim : nullptr, 0.0, false);
+            rim_further(k, face_region, rdel, &rim, 0.0, false);
           } else {
             SuperEllipsoid::wall_contact_step(p.placed,
                                               SuperEllipsoid::detail::no_contact(p.placed.body, 0),
@@ -1356,7 +1360,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             SuperEllipsoid::wall_contact_step(p.placed, rim, cache, *settings, c);
             c.solved = true;    // the ascent along the rim's circle
             c.iterations = rim.iterations;
-            rim_further(k, face_region, rdel, c.touching ? &rim : nullptr, rc.radius, false);
+            rim_further(k, face_region, rdel, &rim, rc.radius, false);
           } else {
             SuperEllipsoid::wall_edge_step(p.placed, centre - del, rc.radius, cache, *settings, c);
             rim_further(k, face_region, nullptr, nullptr, 0.0, false);

@@ -369,6 +369,14 @@ std::string FixWallGranSuperellipsoid::region_unsupported(Region *r, const std::
                        "without its curvature (the contact radius is left unset): it cannot be "
                        "a wall; a sphere region can",
                        command, r->id);
+  // every face open: no surface at all (LAMMPS' rim points of such a cylinder are found on its
+  // axis, a particle there met its open cap as a plane, helper-32)
+  int nfaces = 0;
+  if (strcmp(r->style, "cylinder") == 0 || strcmp(r->style, "cone") == 0) nfaces = 3;
+  if (strcmp(r->style, "block") == 0 || strcmp(r->style, "prism") == 0) nfaces = 6;
+  if (nfaces > 0 && std::count(r->open_faces, r->open_faces + nfaces, 1) == nfaces)
+    return fmt::format("{}: every face of region {} is open: it has no surface to be a wall",
+                       command, r->id);
   for (int k = 0; r->reglist && k < r->nregion; k++) {
     const std::string why = region_unsupported(r->reglist[k], command);
     if (!why.empty()) return why;

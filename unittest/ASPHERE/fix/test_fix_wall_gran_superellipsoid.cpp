@@ -1169,6 +1169,33 @@ TEST(FixWallGranSuperellipsoid, flat_rod_across_a_tube_mouth_rests_on_both_rims)
     EXPECT_LT(r.most, r.start + 1e-3 * std::fabs(r.start));
 }
 
+// helper-32: a rod 2 x 0.3 x 0.3 (an ellipsoid, tilted by 15 degrees) dropped across the top of
+// a tube of radius 0.5 open at both ends (hooke 1e5, undamped, no friction, gravity 10) rests on
+// both rim cuts. As it lifted off the near cut, the rim's circle (its deepest sample, refined)
+// gave that cut out of touch, and the further cuts were looked for only apart from a cut in
+// touch: the far cut, sinking, was found again 0.05 deep (energy 180.1 to 204.4). Now the
+// further cuts are looked for apart from the first cut in touch or not: ke + erotate + m g z
+// never above its start by 1e-3
+TEST(FixWallGranSuperellipsoid, rod_lifting_off_a_tube_rim_keeps_the_far_cut)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const FallingGrain r = fall(
+        {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+         "boundary f f f", "region box block -8 8 -8 8 -8 8 units box", "create_box 1 box",
+         "create_atoms 1 single 0.3 0.05 4.3 units box", "set atom 1 shape 2.0 0.3 0.3 block 2 2",
+         "set atom 1 density 1.0", "set atom 1 quat 1 0.4 0.1 15",
+         "region R cylinder z 0 0 0.5 0 3 side in open 1 open 2 units box",
+         "fix w all wall/gran/region/superellipsoid hooke 1e5 0 tangential linear_nohistory 0 0 "
+         "region R contacts",
+         "fix g all gravity 10.0 vector 0 0 -1"},
+        "1e-4", 10.0, 6000);
+    if (verbose)
+        std::cout << "rod lifting off a tube's rim: energy " << r.start << ", at most " << r.most
+                  << ", contacts " << r.touched << "\n";
+    EXPECT_GE(r.touched, 1.0);
+    EXPECT_LT(r.most, r.start + 1e-3 * std::fabs(r.start));
+}
+
 // helper-30: a rod 3.2 long, tilted by 60 degrees, moving at 1 towards the open top (open 6) of
 // a box 2 x 2 x 2 from outside, its centre above the top's plane, its lower end below the rim
 // (hooke, undamped, no gravity): it strikes the rim's edge. The edge's contact was the rim

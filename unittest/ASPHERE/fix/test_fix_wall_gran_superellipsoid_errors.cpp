@@ -221,6 +221,22 @@ TEST_F(FixWallGranSuperellipsoidErrors, region)
     END_HIDE_OUTPUT();
     TEST_FAILURE(".*ERROR: fix wall/gran/region/superellipsoid: region ball is an ellipsoid.*",
                  command("run 0 post no"););
+    // every face open: no surface (helper-32: a sphere on the axis of such a cylinder met its
+    // open cap as a plane, energy 0.65 to 3114), itself or in a union
+    BEGIN_HIDE_OUTPUT();
+    command("unfix w");
+    command("region void cylinder z 3 3 2 0 6 side in open 1 open 2 open 3 units box");
+    command("region hollow block 0 6 0 6 0 6 side in open 1 open 2 open 3 open 4 open 5 open 6 "
+            "units box");
+    command("region some union 2 void box");
+    END_HIDE_OUTPUT();
+    for (const char *id : {"void", "some"})
+        TEST_FAILURE(".*ERROR: fix wall/gran/region/superellipsoid: every face of region void "
+                     "is open: it has no surface to be a wall.*",
+                     region_fix(std::string(MODEL) + " region " + id););
+    TEST_FAILURE(".*ERROR: fix wall/gran/region/superellipsoid: every face of region hollow is "
+                 "open.*",
+                 region_fix(std::string(MODEL) + " region hollow"););
 }
 
 // particles: the atom style, the group's shapes
