@@ -1164,22 +1164,22 @@ namespace detail {
 
   constexpr double MAX_NEWTON_TURN = 0.5;    // radians
 
-  // cold: a start that is already stationary is tested for a maximum (a start on a symmetry
-  // line of the particle, the middle of a face across the wall, can be a minimum of D, D' = 0
-  // there exactly: a block centred in a tube started from its end face's middle, between the
-  // corners that touch); at a minimum the ascent turns by a step and goes on
+  // a start that is already stationary is tested for a maximum, at a minimum the ascent turns by
+  // a step and goes on. Cold: a start on a symmetry line of the particle, the middle of a face
+  // across the wall, can be a minimum of D, D' = 0 there exactly (a block centred in a tube
+  // started from its end face's middle, between the corners that touch). Warm: where D is
+  // nearly constant along a ring (a sphere seated in a cone, its curvature the cone's), the
+  // last step's maximum becomes a minimum as the particle crosses the axis (helper-32: a
+  // sphere kept its contact there and got a second at the deepest, energy +17%)
   template <class Face>
   inline WallStatus ray_ascend(const Body &b, const Face &f, const RayFrame &fr,
-                               const WallSettings &set, RayPoint &cur, int &iterations,
-                               bool cold = false)
+                               const WallSettings &set, RayPoint &cur, int &iterations)
   {
     const double max_turn = set.max_step * b.shape->avg_radius / f.R;
     if (std::isnan(cur.theta)) cur.theta = fr.angle(cur.u);
     for (int it = 0; it < set.max_iterations; ++it, ++iterations) {
-      const double D2 =
-          (cur.residual <= set.angle_tol && !(cold && it == 0)) ? 0.0 : ray_curvature(b, f, cur);
-      if (cur.residual <= set.angle_tol && !(cold && it == 0 && D2 > 0.0))
-        return WallStatus::CONVERGED;
+      const double D2 = (cur.residual <= set.angle_tol && it > 0) ? 0.0 : ray_curvature(b, f, cur);
+      if (cur.residual <= set.angle_tol && !(it == 0 && D2 > 0.0)) return WallStatus::CONVERGED;
       double step = std::copysign(max_turn, cur.D1);
       if (D2 < 0.0) step = std::max(-MAX_NEWTON_TURN, std::min(MAX_NEWTON_TURN, -cur.D1 / D2));
       const double slack = 1e-14 * (cur.x.norm() + f.axis_point.norm() + f.R);
@@ -1361,7 +1361,7 @@ namespace detail {
     for (int k = 0; k < count; ++k) {
       detail::RayPoint p;
       detail::ray_start(b, f, seed[k], p);
-      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations, true);
+      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
       const double slack = 1e-14 * (p.x.norm() + f.axis_point.norm() + b.shape->avg_radius);
       if ((k == 0 && !warm) || p.D > cur.D + slack ||
           (p.D >= cur.D - slack && p.residual < cur.residual)) {
@@ -1396,7 +1396,7 @@ namespace detail {
       detail::RayPoint p;
       detail::ray_start(b, f, seed[k], p);
       if (near_taken(p.x, taken, ntaken, apart)) continue;    // its first step is at a contact
-      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations, true);
+      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
       if (!detail::ray_on_face(f, p))
         return second_surface_contact<Face>(b, f, taken, ntaken, apart, set);
       if (near_taken(p.x, taken, ntaken, apart)) continue;

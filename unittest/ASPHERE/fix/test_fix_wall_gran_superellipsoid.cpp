@@ -1342,6 +1342,55 @@ TEST(FixWallGranSuperellipsoid, rods_across_a_cone_orifice_keep_their_energy)
     }
 }
 
+// helper-32: a sphere of diameter 0.6 dropped 1e-3 off the axis of a funnel (a cone, radius 0.1
+// at its open bottom, 2 at z = 3; hooke 1e5, undamped, no friction, gravity 10) seats in it,
+// touching along a ring whose curvature is its own: the depth is nearly constant along the ring.
+// As the sphere crossed the axis, the first contact, warm, stayed where the deepest point had
+// been, now a minimum of the depth along the ring (stationary: converged), and the second
+// contact took the deepest: two contacts, energy +17% against fix wall/gran/region. A warm start
+// that is already stationary is now tested for a maximum, as a cold one is: the trajectory of
+// fix wall/gran/region after 10000 steps (0.3 apart before) to 2.5e-9 in x, 1.6e-7 in v (asserted
+// with a margin of 40 and 60): along a ridge this flat the ascent's residual of 1e-10 places the
+// deepest point only to about 3e-7 rad around the ring (the depth varies there as 1e-3 of the
+// offset times the cosine of the angle), which turns the normal by as much; LAMMPS takes the
+// sphere's nearest point exactly
+TEST(FixWallGranSuperellipsoid, sphere_seated_in_a_funnel_as_fix_wall_gran_region)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const auto system = [](bool ours) {
+        std::vector<std::string> c = {
+            "units lj",
+            ours ? "atom_style ellipsoid superellipsoid" : "atom_style sphere",
+            "atom_modify map array",
+            "boundary f f f",
+            "region box block -8 8 -8 8 -8 8 units box",
+            "create_box 1 box",
+            "create_atoms 1 single 0.001 0 1.0 units box",
+            ours ? "set atom 1 shape 0.6 0.6 0.6 block 2 2" : "set atom 1 diameter 0.6",
+            "set atom 1 density 1.0",
+            "region R cone z 0 0 0.1 2 0 3 side in open 1 open 2 units box",
+            std::string("fix w all wall/gran/region") + (ours ? "/superellipsoid " : " granular ") +
+                "hooke 1e5 0 tangential linear_nohistory 0 0 region R",
+            "fix g all gravity 10.0 vector 0 0 -1",
+            ours ? "fix nve all nve/asphere" : "fix nve all nve/sphere",
+            "timestep 1e-4",
+            "run 10000 post no"};
+        return c;
+    };
+    LAMMPS *sph = make_lammps();
+    LAMMPS *ell = make_lammps();
+    run(sph, system(false));
+    run(ell, system(true));
+    const double dx = max_diff(gather(sph, "x"), gather(ell, "x"));
+    const double dv = max_diff(gather(sph, "v"), gather(ell, "v"));
+    if (verbose) std::cout << "sphere seated in a funnel: dx " << dx << " dv " << dv << "\n";
+    EXPECT_GT(std::fabs(sph->atom->v[0][2]), 0.1); // bouncing
+    EXPECT_LT(dx, 1e-7);
+    EXPECT_LT(dv, 1e-5);
+    destroy(sph);
+    destroy(ell);
+}
+
 // helper-31: a rod 1.6 x 0.3 x 0.3 tilted by 5 degrees sinking slowly (no gravity) over the
 // narrow open top of a cone (radius 1.5 at z = 0, 0.5 at z = 2), its lowest point 0.06 above the
 // orifice's plane at the end: the cone's side continued beyond the open end, in the air, gave it
