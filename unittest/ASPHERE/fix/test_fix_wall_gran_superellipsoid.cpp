@@ -1097,6 +1097,30 @@ static FallingGrain fall(const std::vector<std::string> &lines, const char *dt, 
     return out;
 }
 
+// the lines of fall() for one grain at `at` (shape, quat: LAMMPS' set arguments; `mass`: "mass 1.0"
+// or "density 1.0") in the box block `box`, region `region` (its arguments, units box) its wall
+// "w" (hooke kn, undamped, frictionless, with the contacts keyword), gravity 10 along -z
+static std::vector<std::string> grain_in(const std::string &box, const std::string &at,
+                                         const std::string &shape, const std::string &mass,
+                                         const std::string &quat, const std::string &region,
+                                         const std::string &kn)
+{
+    return {"units lj",
+            "atom_style ellipsoid superellipsoid",
+            "atom_modify map array",
+            "boundary f f f",
+            "region box block " + box + " units box",
+            "create_box 1 box",
+            "create_atoms 1 single " + at + " units box",
+            "set atom 1 shape " + shape,
+            "set atom 1 " + mass,
+            "set atom 1 quat " + quat,
+            "region wall " + region + " units box",
+            "fix w all wall/gran/region/superellipsoid hooke " + kn +
+                " 0 tangential linear_nohistory 0 0 region wall contacts",
+            "fix g all gravity 10.0 vector 0 0 -1"};
+}
+
 // helper-29: grains falling onto the top rim of an open tube (radius 1, both ends open) from
 // outside, moving in (hooke, no damping, no friction, gravity 1): the centre's nearest point is
 // the rim, and the tube seen from inside took the grain's part beside the tube, below the rim,
@@ -1152,16 +1176,10 @@ TEST(FixWallGranSuperellipsoid, grains_on_an_open_tube_rim_keep_their_energy)
 TEST(FixWallGranSuperellipsoid, flat_rod_across_a_tube_mouth_rests_on_both_rims)
 {
     if (!have_styles()) GTEST_SKIP();
-    const FallingGrain r = fall(
-        {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-         "boundary f f f", "region box block -6 6 -6 6 -40 6 units box", "create_box 1 box",
-         "create_atoms 1 single 0.3 0.0 2.5 units box", "set atom 1 mass 1.0",
-         "set atom 1 shape 3.0 0.6 0.2 block 2 2", "set atom 1 quat 0 0 1 10",
-         "region wall cylinder z 0 0 1 0 2 side in open 2 units box",
-         "fix w all wall/gran/region/superellipsoid hooke 1e4 0 tangential linear_nohistory 0 0 "
-         "region wall contacts",
-         "fix g all gravity 10.0 vector 0 0 -1"},
-        "1e-4", 10.0, 6000);
+    const FallingGrain r =
+        fall(grain_in("-6 6 -6 6 -40 6", "0.3 0.0 2.5", "3.0 0.6 0.2 block 2 2", "mass 1.0",
+                      "0 0 1 10", "cylinder z 0 0 1 0 2 side in open 2", "1e4"),
+             "1e-4", 10.0, 6000);
     if (verbose)
         std::cout << "flat rod across a tube's mouth: energy " << r.start << ", at most " << r.most
                   << ", contacts " << r.touched << "\n";
@@ -1179,16 +1197,10 @@ TEST(FixWallGranSuperellipsoid, flat_rod_across_a_tube_mouth_rests_on_both_rims)
 TEST(FixWallGranSuperellipsoid, rod_lifting_off_a_tube_rim_keeps_the_far_cut)
 {
     if (!have_styles()) GTEST_SKIP();
-    const FallingGrain r = fall(
-        {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-         "boundary f f f", "region box block -8 8 -8 8 -8 8 units box", "create_box 1 box",
-         "create_atoms 1 single 0.3 0.05 4.3 units box", "set atom 1 shape 2.0 0.3 0.3 block 2 2",
-         "set atom 1 density 1.0", "set atom 1 quat 1 0.4 0.1 15",
-         "region R cylinder z 0 0 0.5 0 3 side in open 1 open 2 units box",
-         "fix w all wall/gran/region/superellipsoid hooke 1e5 0 tangential linear_nohistory 0 0 "
-         "region R contacts",
-         "fix g all gravity 10.0 vector 0 0 -1"},
-        "1e-4", 10.0, 6000);
+    const FallingGrain r =
+        fall(grain_in("-8 8 -8 8 -8 8", "0.3 0.05 4.3", "2.0 0.3 0.3 block 2 2", "density 1.0",
+                      "1 0.4 0.1 15", "cylinder z 0 0 0.5 0 3 side in open 1 open 2", "1e5"),
+             "1e-4", 10.0, 6000);
     if (verbose)
         std::cout << "rod lifting off a tube's rim: energy " << r.start << ", at most " << r.most
                   << ", contacts " << r.touched << "\n";
@@ -1287,14 +1299,8 @@ TEST(FixWallGranSuperellipsoid, plate_in_a_funnel_keeps_its_energy)
 {
     if (!have_styles()) GTEST_SKIP();
     const FallingGrain r =
-        fall({"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-              "boundary f f f", "region box block -6 6 -6 6 -6 6 units box", "create_box 1 box",
-              "create_atoms 1 single 0.05 0 1.3 units box", "set atom 1 mass 1.0",
-              "set atom 1 shape 1.4 1.4 0.2 block 4 3", "set atom 1 quat 0 1 0 4",
-              "region wall cone z 0 0 0.5 1.5 0 2 side in open 1 units box",
-              "fix w all wall/gran/region/superellipsoid hooke 1e5 0 tangential "
-              "linear_nohistory 0 0 region wall contacts",
-              "fix g all gravity 10.0 vector 0 0 -1"},
+        fall(grain_in("-6 6 -6 6 -6 6", "0.05 0 1.3", "1.4 1.4 0.2 block 4 3", "mass 1.0",
+                      "0 1 0 4", "cone z 0 0 0.5 1.5 0 2 side in open 1", "1e5"),
              "5e-5", 10.0, 12000);
     if (verbose)
         std::cout << "plate in a funnel: energy " << r.start << ", at most " << r.most
@@ -1324,16 +1330,9 @@ TEST(FixWallGranSuperellipsoid, rods_across_a_cone_orifice_keep_their_energy)
     const Grain grains[] = {{"0.1 0 2.4", "1.6 0.3 0.3 block 2 2", "0 1 0 5", 14000},
                             {"0.1 0.05 2.4", "1.6 0.3 0.3 block 8 8", "1 1 0 5", 5000}};
     for (const Grain &g : grains) {
-        const FallingGrain r = fall(
-            {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
-             "boundary f f f", "region box block -6 6 -6 6 -6 6 units box", "create_box 1 box",
-             std::string("create_atoms 1 single ") + g.at + " units box", "set atom 1 mass 1.0",
-             std::string("set atom 1 shape ") + g.shape, std::string("set atom 1 quat ") + g.quat,
-             "region wall cone z 0 0 1.5 0.5 0 2 side in open 2 units box",
-             "fix w all wall/gran/region/superellipsoid hooke 1e5 0 tangential "
-             "linear_nohistory 0 0 region wall contacts",
-             "fix g all gravity 10.0 vector 0 0 -1"},
-            "5e-5", 10.0, g.steps);
+        const FallingGrain r = fall(grain_in("-6 6 -6 6 -6 6", g.at, g.shape, "mass 1.0", g.quat,
+                                             "cone z 0 0 1.5 0.5 0 2 side in open 2", "1e5"),
+                                    "5e-5", 10.0, g.steps);
         if (verbose)
             std::cout << g.shape << " across a cone's orifice: energy " << r.start << ", at most "
                       << r.most << ", contacts " << r.touched << "\n";
