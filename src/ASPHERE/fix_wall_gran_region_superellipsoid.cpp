@@ -66,6 +66,9 @@ namespace {
 
 constexpr double BIG = 1.0e20;
 
+// the region styles whose faces have closed forms (RegionAxis::style)
+enum RegionStyle { OTHER_STYLE, SPHERE_STYLE, CYLINDER_STYLE, CONE_STYLE };
+
 // the bounds of a block region in its own frame (RegBlock keeps them protected: reached as
 // members of a class derived from it)
 struct BlockBounds : RegBlock {
@@ -104,6 +107,24 @@ constexpr int SECOND_KEY = 1 << 20;
    1 of the centre), so that the region skips its far faces.
 ------------------------------------------------------------------------- */
 
+// the rims of a cylinder or cone region whose axis is known, in space where its motion took
+// them now: circles about the axis through `base` (its axial coordinate s0, own frame) along
+// `axis`, at the axial coordinates ends[e] with the radii radii[e]
+struct RimCircles {
+  bool known = false;
+  Vec3 base, axis;
+  double s0, ends[2], radii[2];
+  // X within tol of either circle (in its meridian plane)
+  bool near(const Vec3 &X, double tol) const
+  {
+    const Vec3 d = X - base;
+    const double along = axis.dot(d), s = s0 + along, r = (d - along * axis).norm();
+    for (int e = 0; e < 2; e++)
+      if (std::hypot(s - ends[e], r - radii[e]) <= tol) return true;
+    return false;
+  }
+};
+
 struct RegionFace {
   Region *region;
   int iwall;
@@ -114,9 +135,19 @@ struct RegionFace {
   double probe;          // a small length of the particle: the sides of a face point
   double cutoff;         // beyond the distance of the particle's surface points from the face
   bool flip;             // the particles' side is the region's outside (see face_of())
+  RimCircles rims;       // of a cylinder or cone region with open faces (else not known)
 
   mutable int other_side = -1;    // the particle sees the face from the other side: 0, 1, -1
                                   // not yet known (shell_side(), at the first query that needs it)
+  mutable int rim = -1;           // S_c on a rim (on_rim(point, normal)): 0, 1, -1 not yet known
+
+  // on_rim(point, normal); where the rims are known, S_c within half a probe length of one (the
+  // probes' test in closed form: the edges of a cylinder's or cone's closed shape are its rims)
+  bool centre_on_rim() const
+  {
+    if (rim < 0) rim = (rims.known ? rims.near(point, 0.5 * probe) : on_rim(point, normal)) ? 1 : 0;
+    return rim != 0;
+  }
 
   // a region with open faces is a shell with two sides, as LAMMPS' regions are for spheres: a
   // particle whose centre lies off the region's side of the face at its nearest point S (the
@@ -131,7 +162,7 @@ struct RegionFace {
   {
     if (!region->openflag) return false;
     const bool region_side = (region->interior != 0) != flip;
-    return inside(point + probe * normal) != region_side && !on_rim(point, normal);
+    return inside(point + probe * normal) != region_side && !centre_on_rim();
   }
   // the particles' side is the region's closed shape (not the rest)
   bool particles_inside() const
@@ -331,6 +362,7 @@ struct FixWallGranRegionSuperellipsoid::RegionAxis {
   int axis;
   double lo, hi, slope;
   double point[3], r_lo, r_hi;
+  int style;    // the region's RegionStyle (find_axis() for cylinders and cones)
   // the side's radius at the axial coordinate s (own frame)
   double radius_at(double s) const { return r_lo + slope * (s - lo); }
   // the axis' point at the axial coordinate s (own frame), in space where the motion took it
@@ -502,16 +534,18 @@ int FixWallGranRegionSuperellipsoid::faces_in_reach(int i, double cutoff, bool s
   // each use)
   for (int k = 0; k < found; k++)
     if (region->contact[k].radius != 0.0) return found;
+  // (the region's entry made at its first use: the search for the axis asks the region itself,
+  // the centre's faces asked again)
+  const std::size_t axes_known = axes.size();
+  const int style = region_entry(region).style;
+  if (axes.size() != axes_known) found = region->surface(xi[0], xi[1], xi[2], cutoff);
   // the same for a centre exactly at a sphere region's centre (LAMMPS reports no point there:
   // the whole surface is nearest), asked a round-off length off it
-  if (strcmp(region->style, "sphere") == 0) {
+  if (style == SPHERE_STYLE) {
     const double off = 1.0e-9 * atom->radius[i];
     return region->surface(xi[0] + off, xi[1] + 0.7 * off, xi[2] + 0.3 * off, cutoff);
   }
-  // (the first search for the axis asks the region itself: the centre's faces asked again)
-  const std::size_t axes_known = axes.size();
   RegionAxis *known = region->varshape ? nullptr : known_axis(region);
-  if (axes.size() != axes_known) found = region->surface(xi[0], xi[1], xi[2], cutoff);
   if (!known) return found;
   Vec3 origin, axis;
   axis_in_space(region, known->axis, origin, axis);
@@ -637,7 +671,8 @@ void FixWallGranRegionSuperellipsoid::find_axis(Region *r, RegionAxis &c)
        slope,
        {q[0], q[1], q[2]},
        radius + slope * (ends[0] - s_radius),
-       radius + slope * (ends[1] - s_radius)};
+       radius + slope * (ends[1] - s_radius),
+       c.style};
 }
 
 // the origin of region r's own frame and its unit axis `axis` (0, 1, 2) in space, where the
@@ -661,18 +696,27 @@ static void axis_in_space(Region *r, int along, Vec3 &origin, Vec3 &axis)
 // every call, for its radii now); nullptr for other regions and where it cannot be found
 FixWallGranRegionSuperellipsoid::RegionAxis *FixWallGranRegionSuperellipsoid::known_axis(Region *r)
 {
-  if (strcmp(r->style, "cone") != 0 && strcmp(r->style, "cylinder") != 0) return nullptr;
-  RegionAxis *known = nullptr;
+  RegionAxis &known = region_entry(r);
+  if (known.style != CYLINDER_STYLE && known.style != CONE_STYLE) return nullptr;
+  if (r->varshape) find_axis(r, known);
+  return known.found ? &known : nullptr;
+}
+
+// the entry of region r, made at its first use: its style, and its axis where it has one (asked
+// at every contact: the region's style compared once)
+FixWallGranRegionSuperellipsoid::RegionAxis &
+FixWallGranRegionSuperellipsoid::region_entry(Region *r)
+{
   for (RegionAxis &c : axes)
-    if (c.region == r) known = &c;
-  if (!known) {
-    axes.push_back({r, false, 0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0}, 0.0, 0.0});
-    known = &axes.back();
-    find_axis(r, *known);
-  } else if (r->varshape) {
-    find_axis(r, *known);
-  }
-  return known->found ? known : nullptr;
+    if (c.region == r) return c;
+  int style = OTHER_STYLE;
+  if (strcmp(r->style, "sphere") == 0) style = SPHERE_STYLE;
+  if (strcmp(r->style, "cylinder") == 0) style = CYLINDER_STYLE;
+  if (strcmp(r->style, "cone") == 0) style = CONE_STYLE;
+  axes.push_back({r, false, 0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0}, 0.0, 0.0, style});
+  RegionAxis &known = axes.back();
+  if ((style == CYLINDER_STYLE || style == CONE_STYLE) && !r->varshape) find_axis(r, known);
+  return known;
 }
 
 // the contact of a particle with the rim of an open face of cylinder or cone region r (the
@@ -803,6 +847,24 @@ template <class Axis> static AxialPoint about_axis(Region *r, const Axis &known,
   a.offset = X - known.on_axis(a.s0);
   a.s = a.s0 + a.axis.dot(a.offset);
   return a;
+}
+
+// the rims of cylinder or cone region r, its axis `known` (not known for a null axis: other
+// regions, and where r's axis cannot be found)
+template <class Axis> static RimCircles rim_circles(Region *r, const Axis *known)
+{
+  RimCircles c;
+  if (!known) return c;
+  Vec3 origin;
+  axis_in_space(r, known->axis, origin, c.axis);
+  c.s0 = known->point[known->axis];
+  c.base = known->on_axis(c.s0);
+  c.ends[0] = known->lo;
+  c.ends[1] = known->hi;
+  c.radii[0] = known->r_lo;
+  c.radii[1] = known->r_hi;
+  c.known = true;
+  return c;
 }
 
 // the centre (space frame) lies beyond the side of cylinder or cone region r seen from the
@@ -976,13 +1038,14 @@ int FixWallGranRegionSuperellipsoid::round_face(Region *r, int wall, bool flip,
   const double dist = d.norm();
   if (!(dist > 0.0)) return 0;
   const Vec3 S = body.center - d, m = d / dist;
-  if (strcmp(r->style, "sphere") == 0) {
+  const int style = region_entry(r).style;
+  if (style == SPHERE_STYLE) {
     sphere.R = std::fabs(radius);
     sphere.inside = inside;
     sphere.centre = S + (inside ? sphere.R : -sphere.R) * m;
     return 1;
   }
-  const bool is_cone = strcmp(r->style, "cone") == 0;
+  const bool is_cone = style == CONE_STYLE;
   if (!inside || wall != 2 || (is_cone && r->varshape)) return 0;
   RegionAxis *known = known_axis(r);
   if (!known) return 0;
@@ -1202,16 +1265,18 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       int face_wall;
       bool flip;
       face_of(region, rc.iwall, face_region, face_wall, flip);
-      const RegionFace face = {face_region,
-                               face_wall,
-                               centre - del,
-                               m,
-                               centre,
-                               rc.radius,
-                               1e-12 * p.placed.body.shape->avg_radius,
-                               1e-6 * p.placed.body.shape->avg_radius,
-                               4.0 * p.placed.body.shape->bound_radius,
-                               flip};
+      const RegionFace face = {
+          face_region,
+          face_wall,
+          centre - del,
+          m,
+          centre,
+          rc.radius,
+          1e-12 * p.placed.body.shape->avg_radius,
+          1e-6 * p.placed.body.shape->avg_radius,
+          4.0 * p.placed.body.shape->bound_radius,
+          flip,
+          face_region->openflag ? rim_circles(face_region, known_axis(face_region)) : RimCircles()};
       // a contact of a cylinder's or cone's side that is no point of it: beyond an open end's
       // plane (the side continued in the air over the open end: a rod hovering over a cone's
       // narrow open top, helper-31), or, with the centre beyond an open end, one where the
@@ -1235,7 +1300,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         // point's, edge_contact(); for a sphere both are the plane's), not the plane through
         // the point normal to the centre's direction, which cuts into a particle that the rim
         // does not touch (an elongated grain leaving an open tube was thrown off by it)
-        if (face_region->openflag && face.on_rim(centre - del, m) &&
+        if (face_region->openflag && face.centre_on_rim() &&
             !on_closed_cap(face_region, Vec3(centre - del).data())) {
           const double rdel[3] = {rc.delx, rc.dely, rc.delz};
           SuperEllipsoid::WallContact rim, side;
@@ -1352,8 +1417,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         // the rim point's. The face seen from the particles' side would take the grain's part
         // beyond the side, beside the tube, as a penetration through the wall (helper-29: energy
         // 3.9 to 1080-5500 for grains coming over an open tube's top rim from outside)
-        if (face_region->openflag && face.on_rim(centre - del, m) &&
-            beyond_side(face_region, flip, x[i])) {
+        if (face_region->openflag && face.centre_on_rim() && beyond_side(face_region, flip, x[i])) {
           SuperEllipsoid::WallContact rim;
           if (rim_contact(face_region, p.placed.body, rdel, rim)) {
             rim.wall_radius = rc.radius;
@@ -1395,8 +1459,8 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
         const bool inside_face =
             c.geometry && c.touching && c.converged && !c.off_face && !past_end;
         const auto by_rim = [&]() {
-          return face_region->openflag ? (c.off_face || face.on_rim(centre - del, m))
-                                       : (c.off_face && face.on_rim(centre - del, m));
+          return face_region->openflag ? (c.off_face || face.centre_on_rim())
+                                       : (c.off_face && face.centre_on_rim());
         };
         SuperEllipsoid::WallContact rim;
         if (!inside_face && by_rim()) {

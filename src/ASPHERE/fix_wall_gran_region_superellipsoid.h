@@ -53,6 +53,7 @@ class FixWallGranRegionSuperellipsoid : public FixWallGranSuperellipsoid {
   int faces_in_reach(int, double, bool);
   void find_axis(class Region *, RegionAxis &);
   RegionAxis *known_axis(class Region *);
+  RegionAxis &region_entry(class Region *);
   bool rim_contact(class Region *, const SuperEllipsoid::Body &, const double *,
                    SuperEllipsoid::WallContact &,
                    const SuperEllipsoid::WallContact *taken = nullptr, int ntaken = 0);
