@@ -1163,6 +1163,9 @@ namespace detail {
   }
 
   constexpr double MAX_NEWTON_TURN = 0.5;    // radians
+  // a Newton step of a search for a further contact that lands within an arc of this fraction of
+  // the particle's average radius at the wall of a maximum taken ends there (ray_ascend())
+  constexpr double ABANDON_ARC = 1e-3;
 
   // a start that is already stationary is tested for a maximum, at a minimum the ascent turns by
   // a step and goes on. Cold: a start on a symmetry line of the particle, the middle of a face
@@ -1173,15 +1176,29 @@ namespace detail {
   // sphere kept its contact there and got a second at the deepest, energy +17%)
   template <class Face>
   inline WallStatus ray_ascend(const Body &b, const Face &f, const RayFrame &fr,
-                               const WallSettings &set, RayPoint &cur, int &iterations)
+                               const WallSettings &set, RayPoint &cur, int &iterations,
+                               const double *taken = nullptr, int ntaken = 0,
+                               bool *abandoned = nullptr)
   {
     const double max_turn = set.max_step * b.shape->avg_radius / f.R;
+    const double abandon_turn = ABANDON_ARC * b.shape->avg_radius / f.R;
     if (std::isnan(cur.theta)) cur.theta = fr.angle(cur.u);
     for (int it = 0; it < set.max_iterations; ++it, ++iterations) {
       const double D2 = (cur.residual <= set.angle_tol && it > 0) ? 0.0 : ray_curvature(b, f, cur);
       if (cur.residual <= set.angle_tol && !(it == 0 && D2 > 0.0)) return WallStatus::CONVERGED;
       double step = std::copysign(max_turn, cur.D1);
       if (D2 < 0.0) step = std::max(-MAX_NEWTON_TURN, std::min(MAX_NEWTON_TURN, -cur.D1 / D2));
+      // taken: the directions of the maxima of D taken (a search for a further contact). A Newton
+      // step that lands on one, where D is concave (D'' < 0 at a strict maximum), ends there: the
+      // search drops the ascent as it would at its end (the particle's point moves by about its
+      // radius of curvature, at most R + D there, times the turn: 1e-3 of its average radius)
+      if (D2 < 0.0)
+        for (int k = 0; k < ntaken; ++k)
+          if (std::fabs(std::remainder(cur.theta + step - taken[k], 2.0 * M_PI)) <= abandon_turn) {
+            *abandoned = true;
+            ++iterations;
+            return WallStatus::NOT_CONVERGED;
+          }
       const double slack = 1e-14 * (cur.x.norm() + f.axis_point.norm() + f.R);
       RayPoint trial;
       bool accepted = false;
@@ -1390,13 +1407,21 @@ namespace detail {
     int iterations = 0;
     const double gain = 0.25 * b.shape->bound_radius;
     detail::RayPoint best;
+    // the directions of the contacts taken from the axis (their maxima of D, converged)
+    constexpr int MAX_TAKEN = 8;
+    double taken_theta[MAX_TAKEN];
+    const int nangles = std::min(ntaken, MAX_TAKEN);
+    for (int k = 0; k < nangles; ++k) taken_theta[k] = fr.angle(taken[k] - f.axis_point);
     for (int k = 0; k < count; ++k) {
       if (seed[k].depth < -gain) break;
       if (near_taken(seed[k].x, taken, ntaken, apart)) continue;
       detail::RayPoint p;
       detail::ray_start(b, f, seed[k], p);
       if (near_taken(p.x, taken, ntaken, apart)) continue;    // its first step is at a contact
-      const WallStatus st = detail::ray_ascend(b, f, fr, set, p, iterations);
+      bool abandoned = false;
+      const WallStatus st =
+          detail::ray_ascend(b, f, fr, set, p, iterations, taken_theta, nangles, &abandoned);
+      if (abandoned) continue;
       if (!detail::ray_on_face(f, p))
         return second_surface_contact<Face>(b, f, taken, ntaken, apart, set);
       if (near_taken(p.x, taken, ntaken, apart)) continue;
