@@ -136,6 +136,9 @@ struct RegionFace {
   double cutoff;         // beyond the distance of the particle's surface points from the face
   bool flip;             // the particles' side is the region's outside (see face_of())
   RimCircles rims;       // of a cylinder or cone region with open faces (else not known)
+  // the closed form of a cone's side where the region's queries answer by its rims (round_face()
+  // 4): its clearance bounds the face's (second_contact_bounds() below)
+  const ConeFace *closed_cone = nullptr;
 
   mutable int other_side = -1;    // the particle sees the face from the other side: 0, 1, -1
                                   // not yet known (shell_side(), at the first query that needs it)
@@ -287,6 +290,25 @@ struct RegionFace {
     return out;
   }
 };
+
+// the clearance of a cone's side answered by the region's queries (wall_second_step(), found
+// by argument-dependent lookup), from its closed form: the queries report a particle point in
+// contact only beyond the side itself, outside the infinite cone whose depth the closed form
+// bounds. Beyond an open end's plane within the cone a point is off the face: the probes about
+// the rim (wedge()) find the closed shape's wedge there, 90 degrees plus or minus the half angle
+// wide, for wedges up to 150 degrees: taken for half angles below 53 degrees. The closed form's
+// margin and depth (a single maximum of its depth) are not the queries' and are not taken
+SuperEllipsoid::SecondBounds second_contact_bounds(const SuperEllipsoid::Body &b,
+                                                   const RegionFace &face, const Vec3 &first,
+                                                   double motion)
+{
+  SuperEllipsoid::SecondBounds out;
+  const ConeFace *cone = face.closed_cone;
+  if (!cone || !(std::fabs(cone->sin_a) < 0.8) || !SuperEllipsoid::bounds_apply(b, *cone))
+    return out;
+  out.clearance = SuperEllipsoid::second_contact_bounds(b, *cone, first, motion).clearance;
+  return out;
+}
 
 /* ----------------------------------------------------------------------
    the simple region whose face is face iwall of region r, and that face:
@@ -1015,8 +1037,9 @@ bool FixWallGranRegionSuperellipsoid::side_contact(Region *r, const SuperEllipso
    with the particles inside, CylinderFace), 3 (the side of a cone with the
    particles inside, ConeFace, where the particle's bounding sphere is clear
    of its rims, or reaches past an open one but not its circle, and the
-   cone's radii, ends and centre are not variables), 0
-   where the region oracle answers (other regions, cylinders and cones with
+   cone's radii, ends and centre are not variables; 4 where its circle cuts
+   into that sphere: the region oracle answers, cone filled for the bounds of
+   its second contact), 0 where the region oracle answers (other regions, cylinders and cones with
    the particles outside, a face seen from its other side (flip), a cylinder
    or cone whose axis find_axis() could not find, S_c not on a cone's side
    but on a rim). The centre of a sphere is S_c -+ R m_c, m_c = del/|del|; a
@@ -1091,7 +1114,7 @@ int FixWallGranRegionSuperellipsoid::round_face(Region *r, int wall, bool flip,
   const double sc = axis.dot(dc), rc = (dc - sc * axis).norm(), rb = body.shape->bound_radius;
   for (const double end : {cone.lo, cone.hi}) {
     const double r_end = cone.radius_at(end);
-    if ((sc - end) * (sc - end) + (rc - r_end) * (rc - r_end) <= rb * rb) return 0;
+    if ((sc - end) * (sc - end) + (rc - r_end) * (rc - r_end) <= rb * rb) return 4;
   }
   return 3;
 }
@@ -1265,18 +1288,18 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       int face_wall;
       bool flip;
       face_of(region, rc.iwall, face_region, face_wall, flip);
-      const RegionFace face = {
-          face_region,
-          face_wall,
-          centre - del,
-          m,
-          centre,
-          rc.radius,
-          1e-12 * p.placed.body.shape->avg_radius,
-          1e-6 * p.placed.body.shape->avg_radius,
-          4.0 * p.placed.body.shape->bound_radius,
-          flip,
-          face_region->openflag ? rim_circles(face_region, known_axis(face_region)) : RimCircles()};
+      RegionFace face = {face_region,
+                         face_wall,
+                         centre - del,
+                         m,
+                         centre,
+                         rc.radius,
+                         1e-12 * p.placed.body.shape->avg_radius,
+                         1e-6 * p.placed.body.shape->avg_radius,
+                         4.0 * p.placed.body.shape->bound_radius,
+                         flip,
+                         face_region->openflag ? rim_circles(face_region, known_axis(face_region))
+                                               : RimCircles()};
       // a contact of a cylinder's or cone's side that is no point of it: beyond an open end's
       // plane (the side continued in the air over the open end: a rod hovering over a cone's
       // narrow open top, helper-31), or, with the centre beyond an open end, one where the
@@ -1441,6 +1464,10 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             break;
           case 3:
             solve(cone_face);
+            break;
+          case 4:
+            face.closed_cone = &cone_face;
+            solve(face);
             break;
           default:
             solve(face);

@@ -1957,8 +1957,9 @@ TEST(FixWallGranSuperellipsoid, static_region_screening_changes_nothing)
 // --------------------------------------------------------------------------
 
 PerAtom grains_in_silo(bool dynamic, double &side_load,
-                       const std::string &silo = "cylinder z 0 0 0.03 0.0 0.09",
-                       const std::string &inlet = "cylinder z 0 0 0.027 0.005 0.08")
+                       const std::string &silo  = "cylinder z 0 0 0.03 0.0 0.09",
+                       const std::string &inlet = "cylinder z 0 0 0.027 0.005 0.08",
+                       bool ball                = true)
 {
     const std::string motion = dynamic ? " move v_zero NULL NULL" : "";
     const std::string model =
@@ -1986,7 +1987,7 @@ PerAtom grains_in_silo(bool dynamic, double &side_load,
               "region silo " + silo + " side in open 1 units box" + motion,
               "region ball sphere 0 0 0.012 0.009 side out units box" + motion,
               "fix side all wall/gran/region/superellipsoid " + model + " region silo",
-              "fix obst all wall/gran/region/superellipsoid " + model + " region ball",
+              ball ? "fix obst all wall/gran/region/superellipsoid " + model + " region ball" : "",
               "fix floor all wall/gran/superellipsoid " + model + " zplane 0.0 NULL",
               "fix grav all gravity 9.81 vector 0 0 -1",
               "fix integrate all nve/asphere",
@@ -2022,6 +2023,24 @@ TEST(FixWallGranSuperellipsoid, cone_second_contacts_static_equals_dynamic)
     const PerAtom skipped = grains_in_silo(false, load_static, cone, inlet);
     const PerAtom every   = grains_in_silo(true, load_dynamic, cone, inlet);
     ASSERT_EQ(skipped.size(), 32u);
+    EXPECT_EQ(max_diff(skipped, every), 0.0);
+    EXPECT_EQ(load_static, load_dynamic);
+    EXPECT_NE(load_static, 0.0);
+}
+
+// the same in a hopper narrowing to an orifice of radius 0.014 at the floor, 8 grains poured from
+// just above it: grains by the orifice reach its rim's circle with their bounding spheres, where
+// the region's queries answer, and the closed form's clearance lets the searches for their second
+// contacts be skipped (found at 324 of its 930 computations, instrumented), bit for bit
+TEST(FixWallGranSuperellipsoid, orifice_second_contacts_static_equals_dynamic)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const std::string cone  = "cone z 0 0 0.014 0.04 0.0 0.09",
+                      inlet = "cylinder z 0 0 0.016 0.003 0.03";
+    double load_static = 0.0, load_dynamic = 0.0;
+    const PerAtom skipped = grains_in_silo(false, load_static, cone, inlet, false);
+    const PerAtom every   = grains_in_silo(true, load_dynamic, cone, inlet, false);
+    ASSERT_EQ(skipped.size(), 16u);
     EXPECT_EQ(max_diff(skipped, every), 0.0);
     EXPECT_EQ(load_static, load_dynamic);
     EXPECT_NE(load_static, 0.0);
