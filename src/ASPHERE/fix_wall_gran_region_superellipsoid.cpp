@@ -114,6 +114,13 @@ struct RimCircles {
   bool known = false;
   Vec3 base, axis;
   double s0, ends[2], radii[2];
+  bool open[2];    // the ends' faces open
+  // X beyond an open end's plane (beyond_open_end() with the same arithmetic)
+  bool beyond_open_end(const Vec3 &X) const
+  {
+    const double s = s0 + axis.dot(X - base);
+    return (open[0] && s < ends[0]) || (open[1] && s > ends[1]);
+  }
   // X within tol of either circle (in its meridian plane)
   bool near(const Vec3 &X, double tol) const
   {
@@ -885,6 +892,8 @@ template <class Axis> static RimCircles rim_circles(Region *r, const Axis *known
   c.ends[1] = known->hi;
   c.radii[0] = known->r_lo;
   c.radii[1] = known->r_hi;
+  c.open[0] = r->open_faces[0] != 0;
+  c.open[1] = r->open_faces[1] != 0;
   c.known = true;
   return c;
 }
@@ -1311,8 +1320,12 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
       // cone at the top's plane 0.37 deep, helper-31: energy 9 to 1130)
       const auto off_open_end = [&](const SuperEllipsoid::WallContact &wc) {
         if (!face_region->openflag) return false;
-        if (beyond_open_end(face_region, wc.point.data())) return true;
-        return beyond_open_end(face_region, x[i]) &&
+        const auto beyond = [&](const Vec3 &X) {
+          return face.rims.known ? face.rims.beyond_open_end(X)
+                                 : beyond_open_end(face_region, X.data());
+        };
+        if (beyond(wc.point)) return true;
+        return beyond(centre) &&
             !passes_inside(face_region, x[i], wc.point.data(),
                            std::min(wc.overlap, 0.05 * p.placed.body.shape->avg_radius));
       };
