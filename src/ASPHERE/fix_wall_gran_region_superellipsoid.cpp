@@ -311,9 +311,8 @@ SuperEllipsoid::SecondBounds second_contact_bounds(const SuperEllipsoid::Body &b
 {
   SuperEllipsoid::SecondBounds out;
   const ConeFace *cone = face.closed_cone;
-  if (!cone || !(std::fabs(cone->sin_a) < 0.8) || !SuperEllipsoid::bounds_apply(b, *cone))
-    return out;
-  out.clearance = SuperEllipsoid::second_contact_bounds(b, *cone, first, motion).clearance;
+  if (cone && std::fabs(cone->sin_a) < 0.8)
+    out.clearance = SuperEllipsoid::second_contact_clearance(b, *cone, first, motion);
   return out;
 }
 

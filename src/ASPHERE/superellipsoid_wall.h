@@ -324,6 +324,10 @@ SecondBounds second_contact_bounds(const Body &b, const CylinderFace &face, cons
                                    double motion = -1.0);
 SecondBounds second_contact_bounds(const Body &b, const ConeFace &face, const Vec3 &first,
                                    double motion = -1.0);
+// its clearance alone (where the first contact lies at least the margin's target out of touch:
+// not the concavity bound, for a caller that takes no margin)
+double second_contact_clearance(const Body &b, const ConeFace &face, const Vec3 &first,
+                                double motion = -1.0);
 bool bounds_apply(const Body &b, const CylinderFace &face);
 bool bounds_apply(const Body &b, const ConeFace &face);
 
@@ -1571,8 +1575,12 @@ namespace detail {
     return inner + outer;
   }
 
+  // clearance_only: without the concavity on I (no margin nor depth), the clearance where the
+  // first contact lies at least the margin's target out of touch (the full bounds give it there
+  // too, and also where D is shown concave on I with the first contact nearer)
   template <class Face>
-  inline SecondBounds ray_bounds(const Body &b, const Face &f, const Vec3 &first, double motion)
+  inline SecondBounds ray_bounds(const Body &b, const Face &f, const Vec3 &first, double motion,
+                                 bool clearance_only = false)
   {
     SecondBounds out;
     const Shape &s = *b.shape;
@@ -1596,27 +1604,30 @@ namespace detail {
     if (!(delta < 0.25 * M_PI)) return out;
 
     // 1. concavity on I
-    const double psi = target / rb, cd = std::cos(delta), sd = std::sin(delta);
-    const Vec3 U = b.rot.transpose() * u1, T = b.rot.transpose() * t1,
-               Ax = b.rot.transpose() * f.axis;
-    Vec3 dlo, dhi, thi;
-    for (int k = 0; k < 3; ++k) {
-      double lo, hi;
-      sinusoid_range(cos_a * U[k], cos_a * T[k], cd, sd, lo, hi);    // d_k + sin(alpha) A_k
-      lo -= sin_a * Ax[k] + psi;
-      hi -= sin_a * Ax[k] - psi;
-      dlo[k] = (lo > 0.0) ? lo : ((hi < 0.0) ? -hi : 0.0);
-      dhi[k] = std::min(std::max(std::fabs(lo), std::fabs(hi)), 1.0);
-      sinusoid_range(T[k], -U[k], cd, sd, lo, hi);    // t_k
-      thi[k] = std::min(std::max(std::fabs(lo), std::fabs(hi)) + psi, 1.0);
-    }
-    const double Q = support_curvature_bound(s, dlo, dhi, thi);
-    double wlo, whi;
-    sinusoid_range(cos_a * u1.dot(d1), cos_a * t1.dot(d1), cd, sd, wlo, whi);
-    const double s_lo = (sin_a >= 0.0) ? sin_a * (sc - rb) : sin_a * (sc + rb);
-    const double radial = (wlo - sin_a * f.axis.dot(d1) + s_lo) / cos_a;    // u.(X - A)
-    const double room = radial - (1.0 + std::fabs(sin_a)) * target / cos_a - cos_a * Q;
-    const bool single = room > 1e-3 * radial;
+    const auto concave = [&]() {
+      const double psi = target / rb, cd = std::cos(delta), sd = std::sin(delta);
+      const Vec3 U = b.rot.transpose() * u1, T = b.rot.transpose() * t1,
+                 Ax = b.rot.transpose() * f.axis;
+      Vec3 dlo, dhi, thi;
+      for (int k = 0; k < 3; ++k) {
+        double lo, hi;
+        sinusoid_range(cos_a * U[k], cos_a * T[k], cd, sd, lo, hi);    // d_k + sin(alpha) A_k
+        lo -= sin_a * Ax[k] + psi;
+        hi -= sin_a * Ax[k] - psi;
+        dlo[k] = (lo > 0.0) ? lo : ((hi < 0.0) ? -hi : 0.0);
+        dhi[k] = std::min(std::max(std::fabs(lo), std::fabs(hi)), 1.0);
+        sinusoid_range(T[k], -U[k], cd, sd, lo, hi);    // t_k
+        thi[k] = std::min(std::max(std::fabs(lo), std::fabs(hi)) + psi, 1.0);
+      }
+      const double Q = support_curvature_bound(s, dlo, dhi, thi);
+      double wlo, whi;
+      sinusoid_range(cos_a * u1.dot(d1), cos_a * t1.dot(d1), cd, sd, wlo, whi);
+      const double s_lo = (sin_a >= 0.0) ? sin_a * (sc - rb) : sin_a * (sc + rb);
+      const double radial = (wlo - sin_a * f.axis.dot(d1) + s_lo) / cos_a;    // u.(X - A)
+      const double room = radial - (1.0 + std::fabs(sin_a)) * target / cos_a - cos_a * Q;
+      return room > 1e-3 * radial;
+    };
+    const bool single = !clearance_only && concave();
     // touching without a single maximum: no bound (the clearance needs no contact)
     if (!single && D1 > -target) return out;
 
@@ -1726,6 +1737,11 @@ inline SecondBounds second_contact_bounds(const Body &b, const ConeFace &face, c
                                           double motion)
 {
   return bounds_apply(b, face) ? detail::ray_bounds(b, face, first, motion) : SecondBounds();
+}
+inline double second_contact_clearance(const Body &b, const ConeFace &face, const Vec3 &first,
+                                       double motion)
+{
+  return bounds_apply(b, face) ? detail::ray_bounds(b, face, first, motion, true).clearance : 0.0;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -34,6 +34,7 @@
 #include <cstdio>
 #include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 using namespace SuperEllipsoid;
@@ -1610,6 +1611,9 @@ bool single_maximum_above(const std::vector<double> &D, double level, double sla
 // motion: the margin's target 64 times it, down to 1e-6 of the average radius), the others
 // with the fixed target (2% of the average radius)
 int step_margins = 0;
+// cone cases where the clearance alone (second_contact_clearance()) is positive: it must be the
+// full bounds' clearance, or 0 where that came with a margin (the first contact nearer)
+int clearances_alone = 0;
 
 template <class Face>
 void check_second_bounds(Random &rng, const char *name, int t, const Face &face, const Body &b,
@@ -1621,6 +1625,12 @@ void check_second_bounds(Random &rng, const char *name, int t, const Face &face,
   if (first.status != WallStatus::CONVERGED || !bounds_apply(b, face)) return;
   const double motion = (t % 3 == 2) ? log_uniform(rng, 1e-10, 1e-3) * rb : -1.0;
   const SecondBounds bounds = second_contact_bounds(b, face, first.point, motion);
+  if constexpr (std::is_same_v<Face, ConeFace>) {
+    const double alone = second_contact_clearance(b, face, first.point, motion);
+    EXPECT_TRUE(alone == bounds.clearance || (alone == 0.0 && bounds.margin > 0.0))
+        << name << " " << t << ": " << alone << " against " << bounds.clearance;
+    if (alone > 0.0) ++clearances_alone;
+  }
   EXPECT_GE(bounds.clearance, 0.0);
   EXPECT_GE(bounds.margin, 0.0);
   if (bounds.margin > 0.0) EXPECT_LE(bounds.margin, bounds.depth) << name << " " << t;
@@ -1724,10 +1734,12 @@ TEST(SuperellipsoidWall, second_contact_bounds_hold)
       one_case(sc.make(rng), sc.name, t, false, margins);
       ++cases;
     }
-  std::printf("[ INFO ] second-contact bounds: %d cases, margin in %d, clearance in %d\n", cases,
-              margins, clearances);
+  std::printf("[ INFO ] second-contact bounds: %d cases, margin in %d, clearance in %d (cones, by "
+              "second_contact_clearance() alone: %d)\n",
+              cases, margins, clearances, clearances_alone);
   EXPECT_GT(margins, cases / 10);
   EXPECT_GT(clearances, 0);
+  EXPECT_GT(clearances_alone, 0);
   for (const ShapeClass &sc : shape_classes())
     for (int t = 0; t < 20; ++t)
       if (one_case(sc.make(rng), sc.name, t, true, open_margins)) ++open_cases;
