@@ -373,7 +373,11 @@ namespace detail {
                  const WallSettings &set, Vec3 &dx, Vec3 &du, bool &point_space);
   template <class Surface>
   WallStatus ascend(const Body &b, const Surface &surface, const WallSettings &set, WallPoint &cur,
-                    int &iterations);
+                    int &iterations, const Vec3 *taken = nullptr, int ntaken = 0,
+                    bool *abandoned = nullptr);
+  // a step of a search for a further contact that lands within this fraction of the particle's
+  // average radius of a maximum taken (within an arc of it at the wall: ray_ascend()) ends there
+  static constexpr double ABANDON_ARC = 1e-3;
   static constexpr int MAX_STARTS = 4;
   // all seeds (the centre's support point, 6 tips, 8 corners): the starts of the search for a
   // third or fourth contact, whose seeds may all lie at the contacts taken
@@ -832,7 +836,8 @@ inline void detail::wall_step(const Body &b, const WallPoint &p, const Mat3 *D, 
 
 template <class Surface>
 inline WallStatus detail::ascend(const Body &b, const Surface &surface, const WallSettings &set,
-                                 WallPoint &cur, int &iterations)
+                                 WallPoint &cur, int &iterations, const Vec3 *taken, int ntaken,
+                                 bool *abandoned)
 {
   const Shape &s = *b.shape;
   const double L = s.avg_radius;
@@ -861,6 +866,15 @@ inline WallStatus detail::ascend(const Body &b, const Surface &surface, const Wa
         if (!point_on_ray(s, cur.local + alpha * (b.rot.transpose() * dx), trial)) continue;
       } else {
         point_along(s, b.rot.transpose() * (cur.normal + alpha * du), trial);
+      }
+      // taken: the contacts taken (a search for a further contact). A full step that lands
+      // within 1e-3 average radii of one, a strict maximum of the depth, ends there: the
+      // search drops the ascent as it would at its end (as ray_ascend())
+      if (ls == 0 && ntaken > 0 &&
+          near_taken(b.center + b.rot * trial.local, taken, ntaken, ABANDON_ARC * L)) {
+        *abandoned = true;
+        ++iterations;
+        return WallStatus::NOT_CONVERGED;
       }
       if (!ask(b, surface, trial)) {
         off_face = off_face || !trial.wall.found;
@@ -1012,8 +1026,9 @@ inline WallContact second_surface_contact(const Body &b, const Surface &surface,
     if (p.depth < -gain) break;    // deepest first: none of the rest touches after its ascent
     // its ascent would end at a contact taken
     if (detail::near_taken(p.x, taken, count, apart)) continue;
-    const WallStatus st = detail::ascend(b, surface, all, p, iterations);
-    if (detail::near_taken(p.x, taken, count, apart)) continue;
+    bool abandoned = false;
+    const WallStatus st = detail::ascend(b, surface, all, p, iterations, taken, count, &abandoned);
+    if (abandoned || detail::near_taken(p.x, taken, count, apart)) continue;
     if (status == WallStatus::NO_SURFACE || p.depth > best.depth) {
       best = p;
       status = st;
@@ -1167,9 +1182,6 @@ namespace detail {
   }
 
   constexpr double MAX_NEWTON_TURN = 0.5;    // radians
-  // a Newton step of a search for a further contact that lands within an arc of this fraction of
-  // the particle's average radius at the wall of a maximum taken ends there (ray_ascend())
-  constexpr double ABANDON_ARC = 1e-3;
 
   // a start that is already stationary is tested for a maximum, at a minimum the ascent turns by
   // a step and goes on. Cold: a start on a symmetry line of the particle, the middle of a face
