@@ -51,6 +51,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -314,6 +315,23 @@ SuperEllipsoid::SecondBounds second_contact_bounds(const SuperEllipsoid::Body &b
   if (cone && std::fabs(cone->sin_a) < 0.8)
     out.clearance = SuperEllipsoid::second_contact_clearance(b, *cone, first, motion);
   return out;
+}
+
+// an upper bound of the depth the region's queries give a particle point X of a cone's side,
+// from its closed form (cold_starts()): the closed form's depth, the signed distance from the
+// side's line in X's meridian plane, where X lies within the cone (the queries' distance from
+// the side's segment is no less) or its foot on that line lies on the side (the same distance);
+// the queries report no deeper point beyond an open end's plane (second_contact_bounds() above)
+double depth_bound(const RegionFace &face, const Vec3 &X)
+{
+  const ConeFace *cone = face.closed_cone;
+  if (!cone || !(std::fabs(cone->sin_a) < 0.8)) return std::numeric_limits<double>::infinity();
+  const Vec3 d = X - cone->axis_point;
+  const double s = cone->axis.dot(d), r = (d - s * cone->axis).norm();
+  const double D = SuperEllipsoid::detail::ray_depth(*cone, d, r), t = cone->generator(r, s);
+  if (!(D < 0.0) && !(t >= 0.0 && t <= cone->length()))
+    return std::numeric_limits<double>::infinity();
+  return D + 1e-9 * (r + std::fabs(s) + cone->R);
 }
 
 /* ----------------------------------------------------------------------
