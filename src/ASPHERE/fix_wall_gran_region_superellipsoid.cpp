@@ -317,16 +317,17 @@ SuperEllipsoid::SecondBounds second_contact_bounds(const SuperEllipsoid::Body &b
   return out;
 }
 
-// an upper bound of the depth the region's queries give a particle point X of a cone's side,
-// from its closed form (cold_starts()): the closed form's depth, the signed distance from the
-// side's line in X's meridian plane, where X lies within the cone (the queries' distance from
-// the side's segment is no less) or its foot on that line lies on the side (the same distance);
-// the queries report no deeper point beyond an open end's plane (second_contact_bounds() above)
-double depth_bound(const RegionFace &face, const Vec3 &X)
+// an upper bound of the depth the region's queries give a particle point X (at local in the body
+// frame) of a cone's side, from its closed form (cold_starts()): the closed form's depth, the
+// signed distance from the side's line in X's meridian plane, where X lies within the cone (the
+// queries' distance from the side's segment is no less) or its foot on that line lies on the
+// side (the same distance); the queries report no deeper point beyond an open end's plane
+// (second_contact_bounds() above)
+double depth_bound(const RegionFace &face, const SuperEllipsoid::Body &b, const Vec3 &local)
 {
   const ConeFace *cone = face.closed_cone;
   if (!cone || !(std::fabs(cone->sin_a) < 0.8)) return std::numeric_limits<double>::infinity();
-  const Vec3 d = X - cone->axis_point;
+  const Vec3 d = b.center + b.rot * local - cone->axis_point;
   const double s = cone->axis.dot(d), r = (d - s * cone->axis).norm();
   const double D = SuperEllipsoid::detail::ray_depth(*cone, d, r), t = cone->generator(r, s);
   if (!(D < 0.0) && !(t >= 0.0 && t <= cone->length()))

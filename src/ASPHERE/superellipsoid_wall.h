@@ -375,10 +375,11 @@ namespace detail {
   WallStatus ascend(const Body &b, const Surface &surface, const WallSettings &set, WallPoint &cur,
                     int &iterations, const Vec3 *taken = nullptr, int ntaken = 0,
                     bool *abandoned = nullptr);
-  // an upper bound of the depth that the oracle gives a particle point X, for cold_starts() to
-  // skip the query of a seed that cannot be among the deepest; an oracle that knows one provides
-  // an overload (found by argument-dependent lookup), none known in general
-  template <class Surface> double depth_bound(const Surface &, const Vec3 &)
+  // an upper bound of the depth that the oracle gives the particle's point at local (body
+  // frame), for cold_starts() to skip the query of a seed that cannot be among the deepest; an
+  // oracle that knows one provides an overload (found by argument-dependent lookup), none known
+  // in general
+  template <class Surface> double depth_bound(const Surface &, const Body &, const Vec3 &)
   {
     return std::numeric_limits<double>::infinity();
   }
@@ -931,8 +932,7 @@ inline int detail::cold_starts(const Body &b, const Surface &surface, const Wall
   const int wanted = set.seeds ? std::min(std::max(set.starts, 1), capacity) : 1;
   // local: support_point(s, d)
   const auto consider = [&](const Vec3 &d, const Vec3 &local) {
-    if (count == wanted &&
-        depth_bound(surface, Vec3(b.center + b.rot * local)) <= start[count - 1].depth)
+    if (count == wanted && depth_bound(surface, b, local) <= start[count - 1].depth)
       return;    // not deeper than the deepest `wanted` so far (the insertion's test below)
     WallPoint p;
     p.local = local;
