@@ -2046,6 +2046,38 @@ TEST(FixWallGranSuperellipsoid, orifice_second_contacts_static_equals_dynamic)
     EXPECT_NE(load_static, 0.0);
 }
 
+// a rod 0.96 x 0.15 x 0.15 (block 2 8) spinning about z (angular momentum 0.5) in the orifice of
+// a hopper (radius 0.5 at its open bottom z = 0), its centre 0.05 off the axis: its ends touch the
+// side in turns, each the further contact while the other is the first, and its bounding sphere
+// reaches the rim's circle, where the region's queries answer. The static cone, whose second
+// contacts' searches may be skipped, gives what the cone with a zero motion (searched at every
+// step) gives, bit for bit, after 10,000 steps (a clearance taken as always large skips the
+// other end's contacts: 619 contact-steps against 658, tried)
+PerAtom rod_spinning_in_orifice(bool dynamic)
+{
+    const std::string motion = dynamic ? " move v_zero NULL NULL" : "";
+    LAMMPS *lmp              = make_lammps();
+    run(lmp, {"units lj", "atom_style ellipsoid superellipsoid", "atom_modify map array",
+              "boundary f f f", "comm_modify vel yes", "region box block -3 3 -3 3 -3 4 units box",
+              "create_box 1 box", "create_atoms 1 single 0.05 0 0.08 units box",
+              "set atom 1 mass 1.0", "set atom 1 shape 0.96 0.15 0.15 block 2 8",
+              "set atom 1 angmom 0 0 0.5", "variable zero equal 0.0",
+              "region hopper cone z 0 0 0.5 1.5 0 3 side in open 1 units box" + motion,
+              "fix side all wall/gran/region/superellipsoid hooke 1.0e4 0.0 tangential "
+              "linear_nohistory 0.0 0.0 region hopper",
+              "fix integrate all nve/asphere", "timestep 1e-4", "run 10000 post no"});
+    return final_state(lmp);
+}
+
+TEST(FixWallGranSuperellipsoid, rod_spinning_in_orifice_static_equals_dynamic)
+{
+    if (!have_styles()) GTEST_SKIP();
+    const PerAtom skipped = rod_spinning_in_orifice(false);
+    const PerAtom every   = rod_spinning_in_orifice(true);
+    ASSERT_EQ(skipped.size(), 2u);
+    EXPECT_EQ(max_diff(skipped, every), 0.0);
+}
+
 // --------------------------------------------------------------------------
 // the curved sides of cylinders and cones in closed form (CylinderFace, ConeFace, their deepest
 // points in one dimension) give the contacts the region's queries give: the same cylinder or
