@@ -145,7 +145,11 @@ struct RegionFace {
   bool flip;             // the particles' side is the region's outside (see face_of())
   RimCircles rims;       // of a cylinder or cone region with open faces (else not known)
   // the closed form of a cone's side where the region's queries answer by its rims (round_face()
-  // 4): its clearance bounds the face's (second_contact_bounds() below)
+  // 4), where it bounds the queries (second_contact_bounds() and depth_bound() below): they
+  // report a particle point in contact only beyond the side itself, outside the infinite cone
+  // the closed form measures; beyond an open end's plane within the cone a point is off the face,
+  // the probes about the rim (wedge()) finding the closed shape's wedge there, 90 degrees plus or
+  // minus the half angle wide, for wedges up to 150 degrees: set for half angles below 53 degrees
   const ConeFace *closed_cone = nullptr;
 
   mutable int other_side = -1;    // the particle sees the face from the other side: 0, 1, -1
@@ -300,20 +304,15 @@ struct RegionFace {
 };
 
 // the clearance of a cone's side answered by the region's queries (wall_second_step(), found
-// by argument-dependent lookup), from its closed form: the queries report a particle point in
-// contact only beyond the side itself, outside the infinite cone whose depth the closed form
-// bounds. Beyond an open end's plane within the cone a point is off the face: the probes about
-// the rim (wedge()) find the closed shape's wedge there, 90 degrees plus or minus the half angle
-// wide, for wedges up to 150 degrees: taken for half angles below 53 degrees. The closed form's
-// margin and depth (a single maximum of its depth) are not the queries' and are not taken
+// by argument-dependent lookup), from its closed form (RegionFace::closed_cone); the closed
+// form's margin and depth (a single maximum of its depth) are not the queries' and are not taken
 SuperEllipsoid::SecondBounds second_contact_bounds(const SuperEllipsoid::Body &b,
                                                    const RegionFace &face, const Vec3 &first,
                                                    double motion)
 {
   SuperEllipsoid::SecondBounds out;
   const ConeFace *cone = face.closed_cone;
-  if (cone && std::fabs(cone->sin_a) < 0.8)
-    out.clearance = SuperEllipsoid::second_contact_clearance(b, *cone, first, motion);
+  if (cone) out.clearance = SuperEllipsoid::second_contact_clearance(b, *cone, first, motion);
   return out;
 }
 
@@ -321,12 +320,11 @@ SuperEllipsoid::SecondBounds second_contact_bounds(const SuperEllipsoid::Body &b
 // frame) of a cone's side, from its closed form (cold_starts()): the closed form's depth, the
 // signed distance from the side's line in X's meridian plane, where X lies within the cone (the
 // queries' distance from the side's segment is no less) or its foot on that line lies on the
-// side (the same distance); the queries report no deeper point beyond an open end's plane
-// (second_contact_bounds() above)
+// side (the same distance); beyond an open end's plane the queries report no deeper point
 double depth_bound(const RegionFace &face, const SuperEllipsoid::Body &b, const Vec3 &local)
 {
   const ConeFace *cone = face.closed_cone;
-  if (!cone || !(std::fabs(cone->sin_a) < 0.8)) return std::numeric_limits<double>::infinity();
+  if (!cone) return std::numeric_limits<double>::infinity();
   const Vec3 d = b.center + b.rot * local - cone->axis_point;
   const double s = cone->axis.dot(d), r = (d - s * cone->axis).norm();
   const double D = SuperEllipsoid::detail::ray_depth(*cone, d, r), t = cone->generator(r, s);
@@ -1497,7 +1495,7 @@ void FixWallGranRegionSuperellipsoid::post_force(int /*vflag*/)
             solve(cone_face);
             break;
           case 4:
-            face.closed_cone = &cone_face;
+            if (std::fabs(cone_face.sin_a) < 0.8) face.closed_cone = &cone_face;
             solve(face);
             break;
           default:
